@@ -1,0 +1,1 @@
+"""Builders that wire the apprentice's systems into Drake Diagrams, and their configs."""

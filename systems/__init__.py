@@ -1,0 +1,1 @@
+"""Drake LeafSystems of the cleaning apprentice, each beside the plain-Python core it wraps."""

@@ -1,0 +1,60 @@
+"""The ``apprentice`` console script: one subcommand per module of ``apprentice.commands``.
+
+Each command module defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args)``,
+which returns the exit status. Commands are imported only when chosen, so ``--help`` is fast
+and one command's heavy imports never slow another.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from apprentice.errors import UsageError
+
+COMMAND_MODULES = {
+    # name: (module under apprentice.commands, one-line help)
+    "reproduce": ("reproduce", "Reproduce the paper's Fig. 11 (RL against IRL) and its table."),
+    "train-affordances": ("train_affordances",
+                          "Train the affordance networks and save their weights under models/."),
+}
+
+
+def _load(module_name: str):
+    return importlib.import_module(f"apprentice.commands.{module_name}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Parse ``argv`` and run the chosen command; bad input exits with status 2 and one line."""
+    argv = sys.argv[1:] if argv is None else argv
+    parser = build_parser_for(argv)
+    args = parser.parse_args(argv)
+    if not getattr(args, "_module", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(_load(args._module).run(args) or 0)
+    except UsageError as error:
+        print(f"apprentice {args.command}: error: {error}", file=sys.stderr)
+        return 2
+
+
+def build_parser_for(argv: list[str]) -> argparse.ArgumentParser:
+    """The parser with the arguments of the command named in ``argv`` (all of them for help)."""
+    parser = argparse.ArgumentParser(
+        prog="apprentice",
+        description="A robot apprentice learns to clean a table by reinforcement learning, "
+                    "sped up by a teacher's spoken advice (Cruz et al., IJCNN 2015).")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    chosen = argv[0] if argv else None
+    for name, (module_name, help_text) in COMMAND_MODULES.items():
+        sub = subparsers.add_parser(name, help=help_text, description=help_text)
+        sub.set_defaults(_module=module_name)
+        if name == chosen:
+            _load(module_name).add_arguments(sub)
+    return parser
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,219 @@
+"""Scenario configs: dataclasses that mirror the scenario YAML files, with validation.
+
+A scenario file (see ``scenarios/``) holds an ``ExperimentConfig``; the command line overrides
+single fields with ``--set section.field=value``. Loading goes through Drake's
+``yaml_load_typed``, so an unknown key is an error rather than silently ignored, and every value
+is checked by ``validate`` before anything runs, with an error that names the field.
+"""
+
+
+import dataclasses
+import typing
+from pathlib import Path
+
+import yaml
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+from apprentice.diagrams.paper_numbers import (CONSISTENCY, FEEDBACK_PROBABILITY, MICROPHONES,
+                                               PLACEMENTS)
+
+
+class ConfigError(ValueError):
+    """A config value is missing, unknown or out of range; the message names the field."""
+
+
+@dataclasses.dataclass
+class LearnerConfig:
+    """SARSA with epsilon-greedy choice over afforded actions (the paper's Algorithm 1)."""
+
+    alpha: float = 0.3
+    gamma: float = 0.9
+    epsilon: float = 0.2
+
+
+@dataclasses.dataclass
+class TeacherConfig:
+    """The advise teacher: speaks with probability L (feedback) and C (consistency).
+
+    ``inconsistency``: ``silent`` reads Algorithm 1 literally (an inconsistent teacher says
+    nothing; wrong advice comes only from recognition errors); ``wrong_advice`` is the reading
+    of the authors' 2016 follow-up (with probability 1 - C the teacher advises a wrong action).
+    """
+
+    feedback_probability: float = FEEDBACK_PROBABILITY
+    consistency: float = CONSISTENCY
+    inconsistency: str = "silent"
+
+
+@dataclasses.dataclass
+class HearingConfig:
+    """How the teacher's instruction reaches the learner.
+
+    ``channel``: a recognition channel that hears the right class with the sentence accuracy of
+    the set-up's microphone (Table II) and another class at random otherwise.
+    ``sentence_accuracy`` overrides Table II when set (0..1).
+    """
+
+    mode: str = "channel"
+    sentence_accuracy: typing.Optional[float] = None
+
+
+@dataclasses.dataclass
+class AffordanceConfig:
+    """Which affordance predictor the learner asks (``dmlp``: the paper's network; ``onehot``:
+    our classifier), and the weights file (empty: the trained file shipped under models/)."""
+
+    model: str = "dmlp"
+    weights: str = ""
+
+
+@dataclasses.dataclass
+class SetupConfig:
+    """One experimental set-up of Fig. 11: RL alone, or IRL through a microphone."""
+
+    name: str = "rl"
+    teacher: bool = False
+    microphone: str = ""
+    placement: str = ""
+
+
+def _paper_setups() -> list[SetupConfig]:
+    return [
+        SetupConfig(name="rl"),
+        SetupConfig(name="irl_pro1_1m", teacher=True, microphone="pro1", placement="1m"),
+        SetupConfig(name="irl_snowflake_1m", teacher=True, microphone="snowflake", placement="1m"),
+    ]
+
+
+@dataclasses.dataclass
+class ExperimentConfig:
+    """A whole experiment: which set-ups, how many runs and episodes, and every parameter.
+
+    ``runs_per_task`` is how many runs one task steps at once (vectorised inside the systems);
+    it changes speed, never results.
+    """
+
+    runs: int = 100
+    episodes: int = 100
+    seed: int = 0
+    robot: str = "symbolic"
+    max_actions_per_episode: int = 100_000
+    runs_per_task: int = 25
+    setups: typing.List[SetupConfig] = dataclasses.field(default_factory=_paper_setups)
+    learner: LearnerConfig = dataclasses.field(default_factory=LearnerConfig)
+    teacher: TeacherConfig = dataclasses.field(default_factory=TeacherConfig)
+    hearing: HearingConfig = dataclasses.field(default_factory=HearingConfig)
+    affordance: AffordanceConfig = dataclasses.field(default_factory=AffordanceConfig)
+
+    def setup(self, name: str) -> SetupConfig:
+        """The set-up called ``name``, or a ConfigError listing the known ones."""
+        for setup in self.setups:
+            if setup.name == name:
+                return setup
+        known = ", ".join(s.name for s in self.setups)
+        raise ConfigError(f"unknown set-up {name!r}; this scenario has: {known}")
+
+
+ROBOTS = ("symbolic", "baxter")
+HEARING_MODES = ("channel", "speech")
+AFFORDANCE_MODELS = ("dmlp", "onehot")
+INCONSISTENCY_READINGS = ("silent", "wrong_advice")
+
+
+def _check(condition: bool, field: str, value, requirement: str) -> None:
+    if not condition:
+        raise ConfigError(f"{field} = {value!r} is invalid: it must be {requirement}")
+
+
+def _check_probability(field: str, value) -> None:
+    _check(isinstance(value, (int, float)) and 0.0 <= value <= 1.0, field, value,
+           "a probability between 0 and 1")
+
+
+def validate(config: ExperimentConfig) -> ExperimentConfig:
+    """Check every field; raise ConfigError naming the first bad one. Returns ``config``."""
+    _check(config.runs >= 1, "runs", config.runs, "at least 1")
+    _check(config.episodes >= 1, "episodes", config.episodes, "at least 1")
+    _check(config.seed >= 0, "seed", config.seed, "a non-negative integer")
+    _check(config.robot in ROBOTS, "robot", config.robot, f"one of {', '.join(ROBOTS)}")
+    _check(config.max_actions_per_episode >= 13, "max_actions_per_episode",
+           config.max_actions_per_episode, "at least 13 (the shortest solution)")
+    _check(config.runs_per_task >= 1, "runs_per_task", config.runs_per_task, "at least 1")
+    _check(0.0 < config.learner.alpha <= 1.0, "learner.alpha", config.learner.alpha,
+           "in (0, 1]")
+    _check(0.0 <= config.learner.gamma <= 1.0, "learner.gamma", config.learner.gamma,
+           "in [0, 1]")
+    _check_probability("learner.epsilon", config.learner.epsilon)
+    _check_probability("teacher.feedback_probability", config.teacher.feedback_probability)
+    _check_probability("teacher.consistency", config.teacher.consistency)
+    _check(config.teacher.inconsistency in INCONSISTENCY_READINGS, "teacher.inconsistency",
+           config.teacher.inconsistency, f"one of {', '.join(INCONSISTENCY_READINGS)}")
+    _check(config.hearing.mode in HEARING_MODES, "hearing.mode", config.hearing.mode,
+           f"one of {', '.join(HEARING_MODES)}")
+    if config.hearing.sentence_accuracy is not None:
+        _check_probability("hearing.sentence_accuracy", config.hearing.sentence_accuracy)
+    _check(config.affordance.model in AFFORDANCE_MODELS, "affordance.model",
+           config.affordance.model, f"one of {', '.join(AFFORDANCE_MODELS)}")
+    if config.affordance.weights:
+        _check(Path(config.affordance.weights).is_file(), "affordance.weights",
+               config.affordance.weights, "an existing weights file (train one with "
+               "`apprentice train-affordances`)")
+    _check(len(config.setups) >= 1, "setups", config.setups, "a non-empty list")
+    names = [s.name for s in config.setups]
+    _check(len(set(names)) == len(names), "setups", names, "a list of distinct names")
+    for i, setup in enumerate(config.setups):
+        field = f"setups[{i}] ({setup.name})"
+        _check(bool(setup.name) and setup.name.replace("_", "").replace("-", "").isalnum(),
+               f"{field}.name", setup.name, "a name of letters, digits, '_' or '-'")
+        if setup.teacher:
+            _check(setup.microphone in MICROPHONES, f"{field}.microphone", setup.microphone,
+                   f"one of {', '.join(MICROPHONES)}")
+            _check(setup.placement in PLACEMENTS, f"{field}.placement", setup.placement,
+                   f"one of {', '.join(PLACEMENTS)}")
+    return config
+
+
+def parse_override(text: str) -> dict:
+    """Turn ``section.field=value`` into nested YAML data ``{section: {field: value}}``."""
+    if "=" not in text:
+        raise ConfigError(f"override {text!r} must look like section.field=value")
+    path, raw = text.split("=", 1)
+    keys = [k for k in path.strip().split(".") if k]
+    if not keys:
+        raise ConfigError(f"override {text!r} names no field")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else ""
+    except yaml.YAMLError as error:
+        raise ConfigError(f"override {text!r}: the value is not valid YAML ({error})") from None
+    data = value
+    for key in reversed(keys):
+        data = {key: data}
+    return data
+
+
+def load_config(scenario_file: str | Path | None = None,
+                overrides: typing.Sequence[str] = ()) -> ExperimentConfig:
+    """Load a scenario file (or the defaults), apply overrides in order, and validate."""
+    config = ExperimentConfig()
+    if scenario_file is not None:
+        path = Path(scenario_file)
+        if not path.is_file():
+            raise ConfigError(f"scenario file {str(path)!r} does not exist")
+        config = _load_yaml_text(path.read_text(), config, f"scenario file {path}")
+    for text in overrides:
+        config = _load_yaml_text(yaml.safe_dump(parse_override(text)), config,
+                                 f"override {text!r}")
+    return validate(config)
+
+
+def _load_yaml_text(text: str, defaults: ExperimentConfig, origin: str) -> ExperimentConfig:
+    try:
+        return yaml_load_typed(schema=ExperimentConfig, data=text, defaults=defaults)
+    except (RuntimeError, ValueError, TypeError) as error:
+        message = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise ConfigError(f"{origin}: {message}") from None
+
+
+def dump_config(config: ExperimentConfig) -> str:
+    """The resolved config as YAML text (what ``reproduce`` writes to ``config.yaml``)."""
+    return yaml_dump_typed(config)

@@ -1,0 +1,62 @@
+"""Counter-based random numbers, vectorised over independent runs.
+
+Every random draw of a run is a pure function of (the run's key, the decision index, a stream
+id), so a run's numbers do not depend on which other runs share its batch, which worker runs it,
+or how many systems draw before it. That is what makes results identical whatever ``--workers``
+and whatever the batching, and it lets the learner, the teacher and the hearing systems draw
+without sharing a generator. The mixer is SplitMix64's finaliser, applied twice.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_STREAM_STRIDE = np.uint64(1 << 8)
+_TO_UNIT = 1.0 / float(1 << 53)
+
+
+def _mix(z: np.ndarray) -> np.ndarray:
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    return z ^ (z >> np.uint64(31))
+
+
+def run_keys(seed: int, label: str, run_indices: np.ndarray | list[int]) -> np.ndarray:
+    """One 64-bit key per run, from the experiment seed, a label (e.g. the set-up) and the run.
+
+    Uses numpy's SeedSequence so that nearby seeds and run numbers give unrelated keys.
+    """
+    label_entropy = [ord(ch) for ch in label]
+    keys = [
+        np.random.SeedSequence([int(seed), int(run), *label_entropy]).generate_state(1, np.uint64)[0]
+        for run in run_indices
+    ]
+    return np.asarray(keys, dtype=np.uint64)
+
+
+def uniform(keys: np.ndarray, counters: np.ndarray, stream: int) -> np.ndarray:
+    """Uniform numbers in [0, 1), one per run: ``u[i] = U(keys[i], counters[i], stream)``.
+
+    ``counters`` is each run's decision index; ``stream`` (0..255) separates the draws made at
+    the same decision for different purposes. Draws with distinct (counter, stream) pairs are
+    independent for practical purposes.
+    """
+    with np.errstate(over="ignore"):
+        counter = np.asarray(counters, dtype=np.uint64) * _STREAM_STRIDE + np.uint64(stream)
+        z = _mix(keys ^ _mix(counter * _GOLDEN + _GOLDEN))
+    return (z >> np.uint64(11)).astype(np.float64) * _TO_UNIT
+
+
+def choose_among(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Per row, the index of a uniformly chosen True entry of ``mask`` (shape (runs, n)).
+
+    ``u`` holds one uniform number per row. Rows with no True entry give -1.
+    """
+    counts = mask.sum(axis=1)
+    pick = np.minimum((u * counts).astype(np.int64), np.maximum(counts - 1, 0))
+    cumulative = np.cumsum(mask, axis=1)
+    chosen = np.argmax(cumulative > pick[:, None], axis=1)
+    return np.where(counts > 0, chosen, -1)

@@ -84,14 +84,18 @@ class Advice:
 class HeardInstruction:
     """hearing -> learner: the instruction class the robot understood, or ``NO_ACTION``.
 
-    ``confidence`` is in [0, 1] (1 for a perfect channel); ``failure`` counts, per run, why
+    ``confidence`` is in [0, 1] (1 for a perfect channel); ``failure`` says, per run, why
     nothing was understood although something was said (0 = understood or nothing said,
     otherwise a code of the hearing system, e.g. bad audio or rejected by threshold).
+    ``correct`` is simulation ground truth, True where the heard class is the teacher's
+    correct (optimal) advice; it lets experiments measure the interactive feedback rate
+    I = L x C x S_acc actually received, and the learner never decides on it.
     """
 
     action: np.ndarray
     confidence: np.ndarray
     failure: np.ndarray
+    correct: np.ndarray
     step: np.ndarray
 
 

@@ -1,0 +1,48 @@
+"""The plain reference loop: the same cores as the Diagram, stepped by a Python while-loop.
+
+It exists to check the Diagram's wiring and event ordering (a test holds both to the same
+episode lengths for the same seed) and as the speed baseline of the benchmarks. Each pass of
+the loop is one decision period: first the robot executes the newest commands, then the
+learner decides on the fresh observations, exactly as the Diagram orders its events.
+"""
+
+from __future__ import annotations
+
+import typing
+
+import numpy as np
+
+from apprentice.diagrams.cleaning_diagram import (advise_parameters, channel_accuracy,
+                                                  sarsa_parameters, setup_run_keys)
+from apprentice.diagrams.config import ExperimentConfig
+from apprentice.systems.advise import advise
+from apprentice.systems.affordance_models import load_affordance_model
+from apprentice.systems.messages import ActionCommand, AffordanceMask, Observation
+from apprentice.systems.noisy_channel import hear_through_channel
+from apprentice.systems.sarsa import SarsaState, sarsa_decide
+from apprentice.systems.symbolic_robot import execute_commands
+from apprentice.systems.task_model import START
+
+
+def RunReferenceLoop(config: ExperimentConfig, setup_name: str,
+                     run_indices: typing.Sequence[int]) -> SarsaState:
+    """Learn the given runs of a set-up with the symbolic robot and the recognition channel."""
+    setup = config.setup(setup_name)
+    keys = setup_run_keys(config, setup, run_indices)
+    params = sarsa_parameters(config)
+    teacher = advise_parameters(config, setup)
+    accuracy = channel_accuracy(config, setup)
+    predicted_next = load_affordance_model(config.affordance.model,
+                                           config.affordance.weights).predict_table()
+    runs = len(keys)
+    learner = SarsaState.initial(keys, params.episodes)
+    observation = Observation.initial(runs, START)
+    executed = np.zeros(runs, dtype=np.int64)
+    while not learner.done.all():
+        command = ActionCommand(action=learner.command_action, sequence=learner.command_sequence)
+        observation, executed = execute_commands(observation, executed, command)
+        nxt = predicted_next[observation.state]
+        affordances = AffordanceMask(afforded=nxt >= 0, predicted_next=nxt)
+        heard = hear_through_channel(accuracy, keys, advise(teacher, keys, observation))
+        sarsa_decide(learner, params, observation, affordances, heard)
+    return learner

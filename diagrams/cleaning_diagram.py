@@ -1,0 +1,147 @@
+"""``MakeCleaningDiagram``: the paper's three modules wired into one Drake Diagram.
+
+    robot (SymbolicTable | Baxter station) --observation--> affordance predictor, teacher, learner
+    teacher --advice--> hearing (recognition channel | speech path) --heard--> learner
+    affordance predictor --affordances--> learner --command--> robot
+
+One Diagram steps a batch of independent runs of one set-up at once (vectorised inside the
+systems); the symbolic robot executes at the start of each decision period and the learner
+decides at mid-period, so each reads the other's newest output and no system sees a stale one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Diagram, DiagramBuilder
+
+from apprentice.diagrams.config import ExperimentConfig, SetupConfig
+from apprentice.diagrams.paper_numbers import sentence_accuracy
+from apprentice.systems import counter_rng
+from apprentice.systems.advise import AdviseParameters
+from apprentice.systems.affordance_models import load_affordance_model
+from apprentice.systems.affordance_predictor import AffordancePredictor
+from apprentice.systems.learner import Learner
+from apprentice.systems.recognition_channel import RecognitionChannel
+from apprentice.systems.sarsa import SarsaParameters, SarsaState
+from apprentice.systems.symbolic_table import SymbolicTable
+from apprentice.systems.teacher import Teacher
+
+SYMBOLIC_PERIOD = 1.0
+"""One decision per simulated second with the symbolic robot (time has no physical meaning)."""
+
+
+@dataclasses.dataclass
+class CleaningDiagram:
+    """A built Diagram and the handles needed to run it and read its results."""
+
+    diagram: Diagram
+    learner: Learner
+    setup: SetupConfig
+    run_indices: np.ndarray
+    decision_period: float
+
+
+def sarsa_parameters(config: ExperimentConfig) -> SarsaParameters:
+    """The learner's parameters from a config."""
+    return SarsaParameters(alpha=config.learner.alpha, gamma=config.learner.gamma,
+                           epsilon=config.learner.epsilon, episodes=config.episodes,
+                           max_actions=config.max_actions_per_episode)
+
+
+def advise_parameters(config: ExperimentConfig, setup: SetupConfig) -> AdviseParameters:
+    """The teacher's parameters for a set-up (disabled for RL alone)."""
+    return AdviseParameters(feedback_probability=config.teacher.feedback_probability,
+                            consistency=config.teacher.consistency,
+                            inconsistency=config.teacher.inconsistency,
+                            enabled=setup.teacher)
+
+
+def channel_accuracy(config: ExperimentConfig, setup: SetupConfig) -> float:
+    """The sentence accuracy of a set-up's recognition channel (Table II unless overridden)."""
+    if config.hearing.sentence_accuracy is not None:
+        return float(config.hearing.sentence_accuracy)
+    if not setup.teacher:
+        return 1.0
+    return sentence_accuracy(setup.microphone, setup.placement)
+
+
+def setup_run_keys(config: ExperimentConfig, setup: SetupConfig,
+                   run_indices: typing.Sequence[int]) -> np.ndarray:
+    """The counter_rng keys of the given runs of a set-up (from the config's one seed)."""
+    return counter_rng.run_keys(config.seed, setup.name, run_indices)
+
+
+def _add_hearing(builder: DiagramBuilder, config: ExperimentConfig, setup: SetupConfig,
+                 keys: np.ndarray):
+    """Add the hearing systems; return their "advice" input and "heard" output ports."""
+    if config.hearing.mode == "speech" and setup.teacher:
+        from apprentice.diagrams.speech_hearing import AddSpeechHearing
+        return AddSpeechHearing(builder, config, setup, keys)
+    channel = builder.AddSystem(RecognitionChannel(channel_accuracy(config, setup), keys))
+    return channel.GetInputPort("advice"), channel.GetOutputPort("heard")
+
+
+def _add_robot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshcat):
+    """Add the robot; return its "command" input, "observation" output and the decision
+    period at which the learner looks for fresh observations."""
+    if config.robot == "baxter":
+        if runs != 1:
+            raise ValueError(f"the Baxter station is one physical robot: it runs one run at a "
+                             f"time, not {runs} (set runs_per_task: 1)")
+        from apprentice.diagrams.baxter_station import AddBaxterRobot
+        return AddBaxterRobot(builder, config, meshcat=meshcat)
+    robot = builder.AddSystem(SymbolicTable(runs, period=SYMBOLIC_PERIOD, offset=0.0))
+    return robot.GetInputPort("command"), robot.GetOutputPort("observation"), SYMBOLIC_PERIOD
+
+
+def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
+                        run_indices: typing.Sequence[int], meshcat=None) -> CleaningDiagram:
+    """Build the Diagram that steps the given runs of one set-up of ``config``."""
+    setup = config.setup(setup_name)
+    run_indices = np.asarray(run_indices, dtype=np.int64)
+    keys = setup_run_keys(config, setup, run_indices)
+    builder = DiagramBuilder()
+    command_in, observation_out, period = _add_robot(builder, config, len(keys), meshcat)
+    model = load_affordance_model(config.affordance.model, config.affordance.weights)
+    affordances = builder.AddSystem(AffordancePredictor(model))
+    teacher = builder.AddSystem(Teacher(advise_parameters(config, setup), keys))
+    advice_in, heard_out = _add_hearing(builder, config, setup, keys)
+    learner = builder.AddSystem(Learner(sarsa_parameters(config), keys, period=period,
+                                        offset=period / 2))
+    builder.Connect(observation_out, affordances.GetInputPort("observation"))
+    builder.Connect(observation_out, teacher.GetInputPort("observation"))
+    builder.Connect(observation_out, learner.GetInputPort("observation"))
+    builder.Connect(affordances.GetOutputPort("affordances"), learner.GetInputPort("affordances"))
+    builder.Connect(teacher.GetOutputPort("advice"), advice_in)
+    builder.Connect(heard_out, learner.GetInputPort("heard"))
+    builder.Connect(learner.GetOutputPort("command"), command_in)
+    diagram = builder.Build()
+    diagram.set_name(f"cleaning_{setup.name}")
+    return CleaningDiagram(diagram=diagram, learner=learner, setup=setup,
+                           run_indices=run_indices, decision_period=period)
+
+
+def SimulateUntilDone(cleaning: CleaningDiagram, chunk_decisions: int = 512,
+                      on_progress: typing.Callable[[SarsaState], None] | None = None
+                      ) -> SarsaState:
+    """Run the Diagram until every run has finished its episodes; return the learner state.
+
+    Advances in chunks of ``chunk_decisions`` decision periods, calling ``on_progress`` with
+    the learner state after each chunk.
+    """
+    simulator = Simulator(cleaning.diagram)
+    simulator.Initialize()
+    context = simulator.get_context()
+    learner_context = cleaning.learner.GetMyContextFromRoot(context)
+    chunk = chunk_decisions * cleaning.decision_period
+    while True:
+        state = cleaning.learner.learner_state(learner_context)
+        if on_progress is not None:
+            on_progress(state)
+        if state.done.all():
+            return state
+        simulator.AdvanceTo(context.get_time() + chunk)

@@ -1,0 +1,68 @@
+"""The advise teacher (Algorithm 1 lines 19-24): an artificial agent that knows the task.
+
+At each fresh observation the teacher speaks with probability L (feedback probability) and C
+(consistency). What a consistent teacher says is an optimal action (a first step of a shortest
+path to FINAL, ties broken at random). The two readings of inconsistency (SPEC 2):
+
+- ``silent`` (Algorithm 1 read literally): with probability 1 - C the teacher says nothing, so
+  wrong instructions come only from recognition errors;
+- ``wrong_advice`` (the authors' 2016 follow-up): with probability 1 - C it advises a wrong
+  action, drawn uniformly from the actions that are not optimal in that state.
+
+The teacher never advises in FINAL. Randomness is keyed by the observation step, so this is a
+pure function of the observation.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from apprentice.systems import counter_rng
+from apprentice.systems.messages import NO_ACTION, Advice, Observation
+from apprentice.systems.task_model import FINAL, OPTIMAL_ACTIONS
+
+STREAM_FEEDBACK = 3
+STREAM_CONSISTENCY = 4
+STREAM_OPTIMAL_TIE = 5
+STREAM_WRONG_ACTION = 6
+
+READINGS = ("silent", "wrong_advice")
+
+
+@dataclasses.dataclass(frozen=True)
+class AdviseParameters:
+    """L, C, the reading of inconsistency, and whether the teacher takes part at all."""
+
+    feedback_probability: float = 0.2
+    consistency: float = 0.9
+    inconsistency: str = "silent"
+    enabled: bool = True
+
+    def __post_init__(self):
+        if self.inconsistency not in READINGS:
+            raise ValueError(f"inconsistency {self.inconsistency!r} must be one of {READINGS}")
+
+
+def advise(params: AdviseParameters, keys: np.ndarray, observation: Observation) -> Advice:
+    """The teacher's advice for every run's current observation."""
+    state, step = observation.state, observation.step
+    runs = len(state)
+    silent = np.full(runs, NO_ACTION, dtype=np.int64)
+    if not params.enabled:
+        return Advice(action=silent, correct=np.zeros(runs, bool), step=step.copy())
+    speaks = (counter_rng.uniform(keys, step, STREAM_FEEDBACK) < params.feedback_probability)
+    speaks &= state != FINAL
+    consistent = counter_rng.uniform(keys, step, STREAM_CONSISTENCY) < params.consistency
+    optimal = OPTIMAL_ACTIONS[state]
+    best = counter_rng.choose_among(optimal, counter_rng.uniform(keys, step, STREAM_OPTIMAL_TIE))
+    if params.inconsistency == "silent":
+        speaks &= consistent
+        action, correct = best, np.ones(runs, bool)
+    else:
+        wrong = counter_rng.choose_among(
+            ~optimal, counter_rng.uniform(keys, step, STREAM_WRONG_ACTION))
+        action, correct = np.where(consistent, best, wrong), consistent
+    return Advice(action=np.where(speaks, action, NO_ACTION), correct=speaks & correct,
+                  step=step.copy())

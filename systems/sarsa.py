@@ -1,0 +1,198 @@
+"""SARSA over afforded actions (the paper's Algorithm 1), vectorised over independent runs.
+
+The learner's whole memory is a ``SarsaState``: one Q-table per run plus the bookkeeping of the
+current episode. ``sarsa_decide`` is the one step the learner takes whenever the robot reports a
+fresh observation; the Drake ``Learner`` system and the plain reference loop both call it, so
+the two give identical episodes for the same seed.
+
+Per fresh observation of a run (Algorithm 1):
+
+- episode start: choose a_0 epsilon-greedily among the afforded actions (lines 1-8; the
+  teacher does not advise the first action);
+- terminal observation: Q(s, a) += alpha (r - Q(s, a)), record the episode, ask for a reset;
+- otherwise: choose a' epsilon-greedily among the afforded actions (lines 12-18); if an
+  instruction was heard for this observation and it is afforded, it replaces a' (lines 19-24);
+  then Q(s, a) += alpha (r + gamma Q(s', a') - Q(s, a)) (line 25).
+
+Epsilon-greedy here means: with probability epsilon a uniformly random afforded action, else a
+greedy one, ties broken uniformly at random (Q starts at zero, so the first episode is a random
+afforded walk). An episode that reaches ``max_actions`` is truncated: recorded with reward 0 and
+reset without a terminal update (truncation is not termination).
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+
+import numpy as np
+
+from apprentice.systems import counter_rng
+from apprentice.systems.messages import RESET, AffordanceMask, HeardInstruction, Observation
+from apprentice.systems.task_model import NUM_ACTIONS, NUM_STATES
+
+# Streams of counter_rng used by the learner at each observation step.
+STREAM_EXPLORE = 0
+STREAM_RANDOM_ACTION = 1
+STREAM_TIE_BREAK = 2
+
+
+@dataclasses.dataclass(frozen=True)
+class SarsaParameters:
+    """Learning rate, discount, exploration rate, and the episode budget of each run."""
+
+    alpha: float = 0.3
+    gamma: float = 0.9
+    epsilon: float = 0.2
+    episodes: int = 100
+    max_actions: int = 100_000
+
+
+@dataclasses.dataclass
+class SarsaState:
+    """Everything the learner remembers, one row per run (arrays are updated in place)."""
+
+    keys: np.ndarray                # (R,) uint64 counter_rng keys of the runs
+    q: np.ndarray                   # (R, 46, 8) action values
+    state: np.ndarray               # (R,) s_t
+    action: np.ndarray              # (R,) a_t
+    in_episode: np.ndarray          # (R,) bool: a_t has been chosen in this episode
+    last_step: np.ndarray           # (R,) the newest observation step acted upon
+    episode: np.ndarray             # (R,) episodes finished
+    actions_in_episode: np.ndarray  # (R,) actions commanded in the current episode
+    episode_actions: np.ndarray     # (R, E) actions per finished episode
+    episode_rewards: np.ndarray     # (R, E) reward collected per finished episode
+    advice_heard: np.ndarray        # (R,) decisions at which an instruction was heard
+    advice_followed: np.ndarray     # (R,) ... and it was afforded, so it replaced a'
+    advice_correct: np.ndarray      # (R,) ... and it was the teacher's correct advice
+    hearing_failures: np.ndarray    # (R,) decisions where something was said, nothing heard
+    decisions: np.ndarray           # (R,) decisions a_{t+1} taken inside episodes
+    command_action: np.ndarray      # (R,) the last command sent to the robot
+    command_sequence: np.ndarray    # (R,) how many commands were sent
+
+    @staticmethod
+    def initial(keys: np.ndarray, episodes: int) -> "SarsaState":
+        runs = len(keys)
+        zeros = lambda dtype=np.int64: np.zeros(runs, dtype=dtype)  # noqa: E731
+        return SarsaState(
+            keys=np.asarray(keys, dtype=np.uint64).copy(),
+            q=np.zeros((runs, NUM_STATES, NUM_ACTIONS)),
+            state=zeros(), action=zeros(), in_episode=zeros(bool),
+            last_step=np.full(runs, -1, dtype=np.int64),
+            episode=zeros(), actions_in_episode=zeros(),
+            episode_actions=np.zeros((runs, episodes), dtype=np.int64),
+            episode_rewards=np.zeros((runs, episodes)),
+            advice_heard=zeros(), advice_followed=zeros(), advice_correct=zeros(),
+            hearing_failures=zeros(), decisions=zeros(),
+            command_action=np.full(runs, -1, dtype=np.int64), command_sequence=zeros(),
+        )
+
+    @property
+    def done(self) -> np.ndarray:
+        """(R,) bool: the run has finished all its episodes."""
+        return self.episode >= self.episode_actions.shape[1]
+
+    def __deepcopy__(self, memo) -> "SarsaState":
+        # Drake copies abstract state for every unrestricted update; copying the arrays
+        # directly is several times faster than the generic deepcopy.
+        return SarsaState(**{f.name: getattr(self, f.name).copy()
+                             for f in dataclasses.fields(self)})
+
+
+def epsilon_greedy(q_rows: np.ndarray, afforded: np.ndarray, keys: np.ndarray,
+                   steps: np.ndarray, epsilon: float) -> np.ndarray:
+    """One epsilon-greedy choice per run among its afforded actions.
+
+    ``q_rows`` (n, 8) are the Q-values of each run's current state, ``afforded`` (n, 8) the
+    predicted affordances. A run with no afforded action gets -1.
+    """
+    explore = counter_rng.uniform(keys, steps, STREAM_EXPLORE) < epsilon
+    random_pick = counter_rng.choose_among(
+        afforded, counter_rng.uniform(keys, steps, STREAM_RANDOM_ACTION))
+    masked = np.where(afforded, q_rows, -np.inf)
+    best = afforded & (masked == masked.max(axis=1, keepdims=True))
+    greedy_pick = counter_rng.choose_among(best, counter_rng.uniform(keys, steps, STREAM_TIE_BREAK))
+    return np.where(explore, random_pick, greedy_pick)
+
+
+def fresh_runs(learner: SarsaState, observation: Observation) -> np.ndarray:
+    """Indices of the runs with an observation newer than the last one acted upon."""
+    return np.flatnonzero((observation.step > learner.last_step) & ~learner.done)
+
+
+def sarsa_decide(learner: SarsaState, params: SarsaParameters, observation: Observation,
+                 affordances: AffordanceMask, heard: HeardInstruction) -> np.ndarray:
+    """Act on every fresh observation (see the module docstring); updates ``learner`` in place.
+
+    Returns the indices of the runs that were sent a new command.
+    """
+    runs = fresh_runs(learner, observation)
+    if runs.size == 0:
+        return runs
+    learner.last_step[runs] = observation.step[runs]
+    new_state = observation.state[runs]
+    afforded = affordances.afforded[runs]
+    steps = observation.step[runs]
+    keys = learner.keys[runs]
+    starting = ~learner.in_episode[runs]
+    terminal = ~starting & observation.terminated[runs]
+    truncated = (~starting & ~terminal
+                 & (learner.actions_in_episode[runs] >= params.max_actions))
+    continuing = ~starting & ~terminal & ~truncated
+
+    choice = epsilon_greedy(learner.q[runs, new_state], afforded, keys, steps, params.epsilon)
+    choice = _follow_heard_advice(learner, runs, continuing, choice, afforded, heard,
+                                  observation)
+
+    old_state, old_action = learner.state[runs], learner.action[runs]
+    reward = observation.reward[runs]
+    q_old = learner.q[runs, old_state, old_action]
+    bootstrap = np.where(continuing, learner.q[runs, new_state, np.maximum(choice, 0)], 0.0)
+    update = continuing | terminal
+    target = reward + params.gamma * bootstrap
+    learner.q[runs[update], old_state[update], old_action[update]] = (
+        q_old[update] + params.alpha * (target[update] - q_old[update]))
+
+    ending = terminal | truncated
+    _record_episodes(learner, runs[ending], np.where(terminal, reward, 0.0)[ending])
+
+    acting = starting | continuing
+    command = np.where(acting, choice, RESET)
+    learner.state[runs[acting]] = new_state[acting]
+    learner.action[runs[acting]] = choice[acting]
+    learner.in_episode[runs] = acting
+    learner.actions_in_episode[runs[acting]] += 1
+    learner.decisions[runs[continuing]] += 1
+    learner.command_action[runs] = command
+    learner.command_sequence[runs] += 1
+    return runs
+
+
+def _follow_heard_advice(learner: SarsaState, runs: np.ndarray, continuing: np.ndarray,
+                         choice: np.ndarray, afforded: np.ndarray, heard: HeardInstruction,
+                         observation: Observation) -> np.ndarray:
+    """Algorithm 1 lines 19-24: an instruction heard about this observation, if afforded,
+    replaces the learner's own choice. Counts what was heard, followed and correct (the
+    ``correct`` flag is ground truth for measuring the feedback rate I, never decided on)."""
+    about_this = continuing & (heard.step[runs] == observation.step[runs])
+    action = heard.action[runs]
+    was_heard = about_this & (action >= 0)
+    followed = was_heard & afforded[np.arange(runs.size), np.maximum(action, 0)]
+    learner.advice_heard[runs[was_heard]] += 1
+    learner.advice_followed[runs[followed]] += 1
+    learner.hearing_failures[runs[about_this & (heard.failure[runs] != 0)]] += 1
+    learner.advice_correct[runs[followed & heard.correct[runs]]] += 1
+    return np.where(followed, action, choice)
+
+
+def _record_episodes(learner: SarsaState, runs: np.ndarray, rewards: np.ndarray) -> None:
+    episode = learner.episode[runs]
+    learner.episode_actions[runs, episode] = learner.actions_in_episode[runs]
+    learner.episode_rewards[runs, episode] = rewards
+    learner.episode[runs] += 1
+    learner.actions_in_episode[runs] = 0
+
+
+def copy_state(learner: SarsaState) -> SarsaState:
+    """An independent copy (what Drake does to abstract state; handy in tests)."""
+    return copy.deepcopy(learner)

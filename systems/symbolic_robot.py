@@ -1,0 +1,40 @@
+"""The symbolic robot: carries out actions by looking them up in the task model.
+
+This is the fast robot of the paper's learning experiments (no physics): an afforded action
+moves the task to its next state; anything else fails and leaves the state as it was; RESET
+starts a new episode from START. Vectorised over runs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from apprentice.systems.messages import RESET, ActionCommand, Observation
+from apprentice.systems.task_model import FINAL, NOT_AFFORDED, START, TRANSITIONS
+
+
+def execute_commands(observation: Observation, executed: np.ndarray,
+                     command: ActionCommand) -> tuple[Observation, np.ndarray]:
+    """Execute every command newer than ``executed`` (per-run sequence numbers).
+
+    Returns the new observation and the new executed sequence numbers; runs without a new
+    command keep their observation unchanged.
+    """
+    new = command.sequence > executed
+    if not new.any():
+        return observation, executed
+    action = command.action
+    reset = new & (action == RESET)
+    act = new & (action >= 0)
+    nxt = np.where(act, TRANSITIONS[observation.state, np.maximum(action, 0)], NOT_AFFORDED)
+    succeeded = np.where(act, nxt != NOT_AFFORDED, observation.succeeded) | reset
+    state = np.where(act & (nxt != NOT_AFFORDED), nxt, observation.state)
+    state = np.where(reset, START, state)
+    reached_final = act & (state == FINAL)
+    return Observation(
+        state=state,
+        reward=np.where(new, np.where(reached_final, 1.0, 0.0), observation.reward),
+        terminated=np.where(new, state == FINAL, observation.terminated),
+        succeeded=succeeded,
+        step=observation.step + new,
+    ), np.where(new, command.sequence, executed)

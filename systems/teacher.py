@@ -1,0 +1,36 @@
+"""``Teacher``: the advise teacher as a Drake LeafSystem (wraps ``advise.advise``).
+
+Stateless: the advice is a pure function of the robot's observation (randomness keyed by the
+observation step), so Drake computes it on demand and caches it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem
+
+from apprentice.systems.advise import AdviseParameters, advise
+from apprentice.systems.messages import NO_ACTION, Advice, Observation
+from apprentice.systems.task_model import START
+
+
+class Teacher(LeafSystem):
+    """Input "observation" (Observation), output "advice" (Advice)."""
+
+    def __init__(self, params: AdviseParameters, keys: np.ndarray):
+        super().__init__()
+        self.set_name("teacher")
+        self._params = params
+        self._keys = np.asarray(keys, dtype=np.uint64)
+        runs = len(self._keys)
+        self._observation = self.DeclareAbstractInputPort(
+            "observation", AbstractValue.Make(Observation.initial(runs, START)))
+        silence = Advice(action=np.full(runs, NO_ACTION), correct=np.zeros(runs, bool),
+                         step=np.zeros(runs, dtype=np.int64))
+        self.DeclareAbstractOutputPort(
+            "advice", lambda: AbstractValue.Make(silence), self._calc_advice,
+            prerequisites_of_calc={self._observation.ticket()})
+
+    def _calc_advice(self, context, output) -> None:
+        output.set_value(advise(self._params, self._keys, self._observation.Eval(context)))

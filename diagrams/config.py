@@ -217,3 +217,8 @@ def _load_yaml_text(text: str, defaults: ExperimentConfig, origin: str) -> Exper
 def dump_config(config: ExperimentConfig) -> str:
     """The resolved config as YAML text (what ``reproduce`` writes to ``config.yaml``)."""
     return yaml_dump_typed(config)
+
+
+def load_config_text(text: str) -> ExperimentConfig:
+    """A config from YAML text (e.g. a run folder's ``config.yaml``), validated."""
+    return validate(_load_yaml_text(text, ExperimentConfig(), "config text"))

@@ -1,0 +1,83 @@
+"""``apprentice reproduce``: the paper's Fig. 11 (RL against IRL) and its table."""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from apprentice.errors import UsageError
+
+NAME = "reproduce"
+HELP = "Reproduce the paper's Fig. 11 (RL against IRL) and its table."
+DEFAULT_OUT = "results/reproduce"
+
+
+def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options every experiment command shares: scenario, overrides, size and seed."""
+    parser.add_argument("--scenario", metavar="FILE",
+                        help="scenario YAML (see scenarios/); default: the paper's set-ups")
+    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
+                        dest="overrides",
+                        help="override one config field, e.g. --set learner.epsilon=0.1 "
+                             "(repeatable; applied after the scenario)")
+    parser.add_argument("--runs", type=int, help="runs per set-up (default 100)")
+    parser.add_argument("--episodes", type=int, help="episodes per run (default 100)")
+    parser.add_argument("--seed", type=int, help="the one seed all randomness flows from")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="processes of the local pool (default: all cores); results do "
+                             "not depend on it")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_experiment_arguments(parser)
+    parser.add_argument("--setups", metavar="NAMES",
+                        help="comma-separated set-ups to run (default: all of the scenario's: "
+                             "rl, irl_pro1_1m, irl_snowflake_1m)")
+    parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
+                        help=f"run folder (default {DEFAULT_OUT}); rerun with the same folder "
+                             "to finish a killed run")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def resolve_config(args: argparse.Namespace):
+    """The validated config of an experiment command: scenario, then --set, then options."""
+    from apprentice.diagrams.config import ConfigError, load_config
+
+    overrides = list(args.overrides)
+    for field in ("runs", "episodes", "seed"):
+        value = getattr(args, field)
+        if value is not None:
+            overrides.append(f"{field}={value}")
+    try:
+        config = load_config(args.scenario, overrides)
+        if getattr(args, "setups", None):
+            names = [name.strip() for name in args.setups.split(",") if name.strip()]
+            config.setups = [config.setup(name) for name in names]
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+    return config
+
+
+def resolve_workers(args: argparse.Namespace) -> int:
+    from apprentice.runner import default_workers
+
+    if args.workers is None:
+        return default_workers()
+    if args.workers < 1:
+        raise UsageError(f"--workers {args.workers} is invalid: give 1 or more processes")
+    return args.workers
+
+
+def run(args: argparse.Namespace) -> int:
+    config = resolve_config(args)
+    workers = resolve_workers(args)
+    from apprentice.experiment import reproduce
+    from apprentice.summary import format_table
+
+    started = time.perf_counter()
+    summary = reproduce(config, args.out, workers, progress=not args.quiet)
+    print(format_table(summary))
+    print(f"\n{config.runs} runs x {config.episodes} episodes per set-up on {workers} "
+          f"worker(s) in {time.perf_counter() - started:.1f} s; results in {args.out}/ "
+          f"(fig11.png, episodes.csv, summary.json, qtables.npz, config.yaml)")
+    return 0

@@ -1,0 +1,90 @@
+"""The experiment behind ``apprentice reproduce``: run every task missing from the run
+folder, then assemble ``episodes.csv``, ``qtables.npz``, ``summary.json`` and ``fig11.png``."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import typing
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from apprentice.diagrams.cleaning_diagram import channel_accuracy
+from apprentice.diagrams.config import ExperimentConfig, dump_config
+from apprentice.plots import fig11_png
+from apprentice.results import RunFolder, Task, npz_bytes, write_atomically
+from apprentice.runner import plan_tasks, run_tasks_locally
+from apprentice.summary import summarise_setup
+
+
+def run_missing_tasks(config: ExperimentConfig, folder: RunFolder, tasks: typing.Sequence[Task],
+                      workers: int, progress: bool = True) -> None:
+    """Run the tasks that have no part file yet, saving each as it finishes."""
+    pending = [task for task in tasks if folder.load_part(task) is None]
+    total_runs = sum(len(task.runs) for task in tasks)
+    done_runs = total_runs - sum(len(task.runs) for task in pending)
+    with tqdm(total=total_runs, initial=done_runs, unit="run", desc="learning",
+              disable=not progress, dynamic_ncols=True) as bar:
+        def on_done(task: Task, arrays: dict[str, np.ndarray]) -> None:
+            folder.save_part(task, arrays)
+            bar.set_postfix_str(f"{task.setup} runs {task.runs[0]}-{task.runs[-1]}")
+            bar.update(len(task.runs))
+        run_tasks_locally(config, pending, workers, on_done)
+
+
+def gather_setup(folder: RunFolder, tasks: typing.Sequence[Task],
+                 setup: str) -> dict[str, np.ndarray]:
+    """Concatenate the part files of one set-up in run order."""
+    parts = [folder.load_part(task) for task in tasks if task.setup == setup]
+    if any(part is None for part in parts):
+        raise RuntimeError(f"set-up {setup}: some tasks have no results in {folder.root}")
+    parts.sort(key=lambda part: int(part["runs"][0]))
+    return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
+
+
+def episodes_csv(results: dict[str, dict[str, np.ndarray]]) -> str:
+    """``setup,run,episode,actions,reward``: one row per episode (episodes count from 1)."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["setup", "run", "episode", "actions", "reward"])
+    for setup, arrays in results.items():
+        for run, actions, rewards in zip(arrays["runs"], arrays["episode_actions"],
+                                         arrays["episode_rewards"]):
+            for episode, (count, reward) in enumerate(zip(actions, rewards), start=1):
+                writer.writerow([setup, int(run), episode, int(count), f"{reward:g}"])
+    return buffer.getvalue()
+
+
+def setup_sentence_accuracy(config: ExperimentConfig, setup_name: str) -> float:
+    """S_acc of a set-up's hearing: Table II for the channel, measured for real speech."""
+    setup = config.setup(setup_name)
+    if config.hearing.mode == "speech" and setup.teacher:
+        from apprentice.diagrams.speech_hearing import measured_sentence_accuracy
+        return measured_sentence_accuracy(config, setup)
+    return channel_accuracy(config, setup)
+
+
+def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
+              progress: bool = True) -> dict:
+    """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
+    folder = RunFolder(out)
+    folder.claim(dump_config(config))
+    names = [setup.name for setup in config.setups]
+    tasks = plan_tasks(config, names)
+    run_missing_tasks(config, folder, tasks, workers, progress)
+    results = {name: gather_setup(folder, tasks, name) for name in names}
+    summary = {
+        "config": "config.yaml",
+        "setups": {name: summarise_setup(config, config.setup(name), arrays,
+                                         setup_sentence_accuracy(config, name))
+                   for name, arrays in results.items()},
+    }
+    write_atomically(folder.root / "episodes.csv", episodes_csv(results))
+    write_atomically(folder.root / "qtables.npz",
+                     npz_bytes({name: arrays["q"] for name, arrays in results.items()}))
+    write_atomically(folder.root / "summary.json", json.dumps(summary, indent=1) + "\n")
+    write_atomically(folder.root / "fig11.png", fig11_png(summary))
+    return summary

@@ -1,0 +1,97 @@
+"""Run experiments: split set-ups x runs into tasks, run them on a local process pool, keep
+every finished task on disk, and assemble the results.
+
+A task steps ``runs_per_task`` runs of one set-up in one Diagram. Workers receive the config as
+YAML text plus the task and build their own Diagram; every random number of a run is keyed by
+(seed, set-up, run index), so results are identical whatever the number of workers or the
+batching. ``run_tasks_locally`` is the pool that ``reproduce`` (and the local sweep backend)
+use.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import multiprocessing
+import os
+import typing
+
+import numpy as np
+
+from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
+from apprentice.diagrams.config import ExperimentConfig, dump_config, load_config_text
+from apprentice.results import Task
+from apprentice.systems.sarsa import SarsaState
+
+RESULT_FIELDS = ("episode_actions", "episode_rewards", "q", "advice_heard", "advice_followed",
+                 "advice_correct", "hearing_failures", "decisions")
+"""The per-run arrays of a SarsaState that a task returns and a part file keeps."""
+
+
+def plan_tasks(config: ExperimentConfig, setup_names: typing.Sequence[str]) -> list[Task]:
+    """All tasks of an experiment: each set-up's runs in chunks of ``runs_per_task``."""
+    tasks = []
+    for name in setup_names:
+        config.setup(name)
+        for first in range(0, config.runs, config.runs_per_task):
+            last = min(first + config.runs_per_task, config.runs)
+            tasks.append(Task(setup=name, runs=tuple(range(first, last))))
+    return tasks
+
+
+def simulate_task(config: ExperimentConfig, task: Task) -> dict[str, np.ndarray]:
+    """Build the Diagram for one task, run it to the end, and return its per-run arrays."""
+    learner = SimulateUntilDone(MakeCleaningDiagram(config, task.setup, task.runs))
+    return task_arrays(task, learner)
+
+
+def task_arrays(task: Task, learner: SarsaState) -> dict[str, np.ndarray]:
+    """The arrays a part file keeps for a finished task."""
+    arrays = {name: np.asarray(getattr(learner, name)) for name in RESULT_FIELDS}
+    arrays["runs"] = np.asarray(task.runs, dtype=np.int64)
+    return arrays
+
+
+def _worker_initialise() -> None:
+    """Keep each worker on one thread: the pool, not torch or BLAS, uses the cores."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    try:
+        import torch
+        torch.set_num_threads(1)
+    except ImportError:
+        pass
+
+
+def _simulate_task_from_text(config_text: str, task: Task) -> tuple[Task, dict[str, np.ndarray]]:
+    return task, simulate_task(load_config_text(config_text), task)
+
+
+def default_workers() -> int:
+    """All the cores this process may use."""
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+               else (os.cpu_count() or 1))
+
+
+def run_tasks_locally(config: ExperimentConfig, tasks: typing.Sequence[Task], workers: int,
+                      on_done: typing.Callable[[Task, dict[str, np.ndarray]], None]) -> None:
+    """Run ``tasks`` on ``workers`` processes (in this process when 1), calling ``on_done``
+    in this process as each task finishes, in completion order."""
+    if not tasks:
+        return
+    if workers <= 1 or len(tasks) == 1:
+        for task in tasks:
+            on_done(task, simulate_task(config, task))
+        return
+    config_text = dump_config(config)
+    context = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
+    with concurrent.futures.ProcessPoolExecutor(
+            max_workers=min(workers, len(tasks)), mp_context=context,
+            initializer=_worker_initialise) as pool:
+        futures = [pool.submit(_simulate_task_from_text, config_text, task) for task in tasks]
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                task, arrays = future.result()
+                on_done(task, arrays)
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise

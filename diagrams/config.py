@@ -14,6 +14,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
+from apprentice.diagrams.baxter_config import BaxterStationConfig, check_station_config
 from apprentice.diagrams.paper_numbers import (CONSISTENCY, FEEDBACK_PROBABILITY, MICROPHONES,
                                                PLACEMENTS)
 
@@ -104,6 +105,7 @@ class ExperimentConfig:
     teacher: TeacherConfig = dataclasses.field(default_factory=TeacherConfig)
     hearing: HearingConfig = dataclasses.field(default_factory=HearingConfig)
     affordance: AffordanceConfig = dataclasses.field(default_factory=AffordanceConfig)
+    baxter: BaxterStationConfig = dataclasses.field(default_factory=BaxterStationConfig)
 
     def setup(self, name: str) -> SetupConfig:
         """The set-up called ``name``, or a ConfigError listing the known ones."""
@@ -170,6 +172,7 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
                    f"one of {', '.join(MICROPHONES)}")
             _check(setup.placement in PLACEMENTS, f"{field}.placement", setup.placement,
                    f"one of {', '.join(PLACEMENTS)}")
+    check_station_config(config.baxter, _check)
     return config
 
 

@@ -1,0 +1,91 @@
+"""Settings of the Baxter station: where the table and objects are, and how motions are made.
+
+``BaxterStationConfig`` is the ``baxter`` section of a scenario file (``scenarios/baxter.yaml``).
+Positions are in the robot's ``base`` frame (the torso frame; x forward, y to the robot's left,
+z up, the floor at z = -0.924). The three spots of the task (home, where the sponge is kept, and
+the left and right zones of the table) are given as table-top (x, y) points; SPEC 5 says where
+the right arm reaches with the suction tip pointing down. This file must not use
+``from __future__ import annotations``: Drake's ``yaml_load_typed`` reads the field types.
+"""
+
+import dataclasses
+import typing
+
+PLANNERS = ("RRTConnect", "RRT", "RRTstar", "PRM", "KPIECE1", "BKPIECE1", "LBKPIECE1")
+"""OMPL geometric planners the station can plan ``go`` motions with."""
+
+
+@dataclasses.dataclass
+class BaxterStationConfig:
+    """The table, the objects and the motion settings of the physical robot.
+
+    ``time_step``: the discrete plant's step (s); SAP is stable at a few ms with our gains.
+    ``table_top_z``: height of the table top. ``table_center``/``table_size``: the table top's
+    (x, y) centre and (x, y) extent. ``home``/``left_zone``/``right_zone``: (x, y) of the spots.
+    ``zone_size``: side of a square zone's dirty patch; ``dirt_cells``: dirt cells along a side.
+    ``clean_fraction``: a zone counts as clean when at least this share of its dirt is wiped.
+    ``hover_height``: suction-tip height above the table top when the hand is "at" a spot.
+    ``planner``/``planning_timeout``: OMPL planner and its time limit (s) per ``go``.
+    ``speed_fraction``: share of the joint velocity limits used by planned motions.
+    ``cartesian_speed``: tip speed (m/s) of approach, retreat and wiping strokes.
+    ``suction_tolerance``: how close (m) the tip must be to an object's grasp point for the
+    suction to take hold. ``poll_period``: how often (s) the learner looks for a new
+    observation. ``realtime_rate``: 0 runs the physics as fast as it goes, 1 in real time.
+    ``planning_seed``: OMPL's random seed (set once per process).
+    """
+
+    time_step: float = 0.004
+    table_top_z: float = -0.14
+    table_center: typing.List[float] = dataclasses.field(default_factory=lambda: [0.70, -0.40])
+    table_size: typing.List[float] = dataclasses.field(default_factory=lambda: [0.50, 1.10])
+    home: typing.List[float] = dataclasses.field(default_factory=lambda: [0.55, -0.40])
+    left_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.63, -0.12])
+    right_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.63, -0.68])
+    zone_size: float = 0.20
+    dirt_cells: int = 5
+    clean_fraction: float = 0.9
+    hover_height: float = 0.20
+    planner: str = "RRTConnect"
+    planning_timeout: float = 1.0
+    speed_fraction: float = 0.5
+    cartesian_speed: float = 0.15
+    suction_tolerance: float = 0.006
+    poll_period: float = 0.05
+    realtime_rate: float = 0.0
+    planning_seed: int = 1
+
+
+def check_station_config(config: BaxterStationConfig, check) -> None:
+    """Validate the ``baxter`` section with ``check(condition, field, value, requirement)``."""
+    check(0.0005 <= config.time_step <= 0.01, "baxter.time_step", config.time_step,
+          "between 0.0005 and 0.01 s")
+    for name in ("table_center", "table_size", "home", "left_zone", "right_zone"):
+        value = getattr(config, name)
+        check(len(value) == 2, f"baxter.{name}", value, "a list of two numbers [x, y]")
+    for name in ("home", "left_zone", "right_zone"):
+        x, y = getattr(config, name)
+        check(0.4 <= x <= 0.72 and -0.8 <= y <= 0.2, f"baxter.{name}", [x, y],
+              "within the arm's reach (x 0.4..0.72 m, y -0.8..0.2 m, SPEC 5)")
+    check(0.05 <= config.zone_size <= 0.3, "baxter.zone_size", config.zone_size,
+          "between 0.05 and 0.3 m")
+    check(2 <= config.dirt_cells <= 12, "baxter.dirt_cells", config.dirt_cells,
+          "between 2 and 12")
+    check(0.5 <= config.clean_fraction <= 1.0, "baxter.clean_fraction", config.clean_fraction,
+          "between 0.5 and 1")
+    check(0.14 <= config.hover_height <= 0.35, "baxter.hover_height", config.hover_height,
+          "between 0.14 and 0.35 m (a held cup must clear the table)")
+    check(config.planner in PLANNERS, "baxter.planner", config.planner,
+          f"one of {', '.join(PLANNERS)}")
+    check(config.planning_timeout > 0, "baxter.planning_timeout", config.planning_timeout,
+          "positive")
+    check(0 < config.speed_fraction <= 1, "baxter.speed_fraction", config.speed_fraction,
+          "in (0, 1]")
+    check(0 < config.cartesian_speed <= 0.5, "baxter.cartesian_speed", config.cartesian_speed,
+          "in (0, 0.5] m/s")
+    check(0.001 <= config.suction_tolerance <= 0.02, "baxter.suction_tolerance",
+          config.suction_tolerance, "between 0.001 and 0.02 m")
+    check(config.poll_period > 0, "baxter.poll_period", config.poll_period, "positive")
+    check(config.realtime_rate >= 0, "baxter.realtime_rate", config.realtime_rate,
+          "0 (as fast as possible) or a positive rate")
+    check(config.planning_seed >= 1, "baxter.planning_seed", config.planning_seed,
+          "a positive integer (OMPL rejects 0)")

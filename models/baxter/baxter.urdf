@@ -1,0 +1,462 @@
+<?xml version="1.0"?>
+<!-- Our own Baxter model for the apprentice (primitive geometry, authored for this project).
+     Kinematics, joint limits, efforts, velocities, damping and link masses follow Rethink
+     Robotics' published description (BSD-3) as tabulated in SPEC 5: every joint rotates about
+     its local +z; frame "base" is the torso frame, the pedestal's bottom is at z = -0.924.
+     Link geometry: cylinders between successive joint origins (radius about 0.06 m), with a
+     sphere at each joint; inertias are those of the solid cylinders. The right hand carries a
+     suction gripper whose tip frame is right_suction_tip (0.08 m along the hand's z). -->
+<robot name="baxter">
+  <material name="red"><color rgba="0.65 0.08 0.08 1"/></material>
+  <material name="dark"><color rgba="0.15 0.15 0.17 1"/></material>
+  <material name="grey"><color rgba="0.55 0.55 0.58 1"/></material>
+  <link name="base"/>
+  <link name="torso">
+    <inertial><origin xyz="-0.01 0 0.41"/><mass value="35.34"/>
+      <inertia ixx="3.96397" ixy="0" ixz="0" iyy="3.1217" iyz="0" izz="1.88127"/></inertial>
+    <visual><origin xyz="-0.01 0 0.41"/><geometry><box size="0.42 0.68 0.94"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="-0.01 0 0.41"/><geometry><box size="0.42 0.68 0.94"/></geometry></collision>
+  </link>
+  <joint name="torso_t0" type="fixed">
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <parent link="base"/>
+    <child link="torso"/>
+  </joint>
+  <link name="pedestal">
+    <inertial><origin xyz="-0.04 0 -0.49"/><mass value="60.86"/>
+      <inertia ixx="7.32957" ixy="0" ixz="0" iyy="8.04366" iyz="0" izz="7.87123"/></inertial>
+    <visual><origin xyz="-0.04 0 -0.49"/><geometry><box size="0.92 0.84 0.86"/></geometry><material name="grey"/></visual>
+    <collision><origin xyz="-0.04 0 -0.49"/><geometry><box size="0.92 0.84 0.86"/></geometry></collision>
+  </link>
+  <joint name="pedestal_fixed" type="fixed">
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <parent link="torso"/>
+    <child link="pedestal"/>
+  </joint>
+  <link name="right_arm_mount"/>
+  <joint name="right_torso_arm_mount" type="fixed">
+    <origin xyz="0.024645 -0.219645 0.118588" rpy="0 0 -0.7854"/>
+    <parent link="torso"/>
+    <child link="right_arm_mount"/>
+  </joint>
+  <link name="right_upper_shoulder">
+    <inertial>
+      <origin xyz="0.0345 0 0.135175" rpy="0 0 0"/>
+      <mass value="5.7"/>
+      <inertia ixx="0.0401611" ixy="0" ixz="-0.00763149" iyy="0.0421088" iyz="0" izz="0.0122077"/>
+    </inertial>
+    <visual><origin xyz="0.0345 0 0.135175" rpy="0 0.24989 0"/><geometry><cylinder radius="0.06" length="0.279016"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0.0345 0 0.135175" rpy="0 0.24989 0"/><geometry><cylinder radius="0.06" length="0.279016"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
+  </link>
+  <joint name="right_s0" type="revolute">
+    <origin xyz="0.055695 0 0.011038" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="right_arm_mount"/>
+    <child link="right_upper_shoulder"/>
+    <limit lower="-1.70167993878" upper="1.70167993878" effort="50" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="right_s0_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="right_s0"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="right_s0_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="right_lower_shoulder">
+    <inertial>
+      <origin xyz="0.051 0 0" rpy="0 0 0"/>
+      <mass value="3.23"/>
+      <inertia ixx="0.005814" ixy="0" ixz="0" iyy="0.00570741" iyz="0" izz="0.00570741"/>
+    </inertial>
+    <visual><origin xyz="0.051 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.06" length="0.102000"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="0.051 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.06" length="0.102000"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
+  </link>
+  <joint name="right_s1" type="revolute">
+    <origin xyz="0.069 0 0.27035" rpy="-1.57079632679 0 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="right_upper_shoulder"/>
+    <child link="right_lower_shoulder"/>
+    <limit lower="-2.147" upper="1.047" effort="100" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="right_s1_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="right_s1"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="right_s1_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="right_upper_elbow">
+    <inertial>
+      <origin xyz="0.0345 0 0.13121" rpy="0 0 0"/>
+      <mass value="4.31"/>
+      <inertia ixx="0.0288636" ixy="0" ixz="-0.00554944" iyy="0.0303227" iyz="0" izz="0.00921716"/>
+    </inertial>
+    <visual><origin xyz="0.0345 0 0.13121" rpy="0 0.257117 0"/><geometry><cylinder radius="0.06" length="0.271340"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0.0345 0 0.13121" rpy="0 0.257117 0"/><geometry><cylinder radius="0.06" length="0.271340"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
+  </link>
+  <joint name="right_e0" type="revolute">
+    <origin xyz="0.102 0 0" rpy="1.57079632679 0 1.57079632679"/>
+    <axis xyz="0 0 1"/>
+    <parent link="right_lower_shoulder"/>
+    <child link="right_upper_elbow"/>
+    <limit lower="-3.05417993878" upper="3.05417993878" effort="50" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="right_e0_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="right_e0"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="right_e0_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="right_lower_elbow">
+    <inertial>
+      <origin xyz="0.051795 0 0" rpy="0 0 0"/>
+      <mass value="2.07"/>
+      <inertia ixx="0.00313087" ixy="0" ixz="0" iyy="0.00341652" iyz="0" izz="0.00341652"/>
+    </inertial>
+    <visual><origin xyz="0.051795 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.055" length="0.103590"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.055"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="0.051795 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.055" length="0.103590"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.055"/></geometry></collision>
+  </link>
+  <joint name="right_e1" type="revolute">
+    <origin xyz="0.069 0 0.26242" rpy="-1.57079632679 -1.57079632679 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="right_upper_elbow"/>
+    <child link="right_lower_elbow"/>
+    <limit lower="-0.05" upper="2.618" effort="50" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="right_e1_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="right_e1"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="right_e1_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="right_upper_forearm">
+    <inertial>
+      <origin xyz="0.005 0 0.13535" rpy="0 0 0"/>
+      <mass value="2.25"/>
+      <inertia ixx="0.0151479" ixy="0" ixz="-0.000455685" iyy="0.0151647" iyz="0" izz="0.00282933"/>
+    </inertial>
+    <visual><origin xyz="0.005 0 0.13535" rpy="0 0.0369245 0"/><geometry><cylinder radius="0.05" length="0.270885"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0.005 0 0.13535" rpy="0 0.0369245 0"/><geometry><cylinder radius="0.05" length="0.270885"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <joint name="right_w0" type="revolute">
+    <origin xyz="0.10359 0 0" rpy="1.57079632679 0 1.57079632679"/>
+    <axis xyz="0 0 1"/>
+    <parent link="right_lower_elbow"/>
+    <child link="right_upper_forearm"/>
+    <limit lower="-3.059" upper="3.059" effort="15" velocity="4.0"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="right_w0_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="right_w0"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="right_w0_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="right_lower_forearm">
+    <inertial>
+      <origin xyz="0.0579875 0 0" rpy="0 0 0"/>
+      <mass value="1.61"/>
+      <inertia ixx="0.0020125" ixy="0" ixz="0" iyy="0.00281082" iyz="0" izz="0.00281082"/>
+    </inertial>
+    <visual><origin xyz="0.0579875 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.115975"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="0.0579875 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.115975"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <joint name="right_w1" type="revolute">
+    <origin xyz="0.01 0 0.2707" rpy="-1.57079632679 -1.57079632679 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="right_upper_forearm"/>
+    <child link="right_lower_forearm"/>
+    <limit lower="-1.57079632679" upper="2.094" effort="15" velocity="4.0"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="right_w1_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="right_w1"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="right_w1_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="right_wrist">
+    <inertial>
+      <origin xyz="0 0 0.056775" rpy="0 0 0"/>
+      <mass value="0.35"/>
+      <inertia ixx="0.000553251" ixy="0" ixz="0" iyy="0.000553251" iyz="0" izz="0.000354375"/>
+    </inertial>
+    <visual><origin xyz="0 0 0.056775" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.113550"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.045"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0 0 0.056775" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.113550"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.045"/></geometry></collision>
+  </link>
+  <joint name="right_w2" type="revolute">
+    <origin xyz="0.115975 0 0" rpy="1.57079632679 0 1.57079632679"/>
+    <axis xyz="0 0 1"/>
+    <parent link="right_lower_forearm"/>
+    <child link="right_wrist"/>
+    <limit lower="-3.059" upper="3.059" effort="15" velocity="4.0"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="right_w2_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="right_w2"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="right_w2_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="right_hand">
+    <inertial>
+      <origin xyz="0 0 0.01" rpy="0 0 0"/>
+      <mass value="0.19"/>
+      <inertia ixx="8.23333e-05" ixy="0" ixz="0" iyy="8.23333e-05" iyz="0" izz="0.000152"/>
+    </inertial>
+    <visual><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.04"/></geometry><material name="grey"/></visual>
+    <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.04"/></geometry></collision>
+  </link>
+  <joint name="right_hand" type="fixed">
+    <origin xyz="0 0 0.11355" rpy="0 0 0"/>
+    <parent link="right_wrist"/>
+    <child link="right_hand"/>
+  </joint>
+  <link name="left_arm_mount"/>
+  <joint name="left_torso_arm_mount" type="fixed">
+    <origin xyz="0.024645 0.219645 0.118588" rpy="0 0 0.7854"/>
+    <parent link="torso"/>
+    <child link="left_arm_mount"/>
+  </joint>
+  <link name="left_upper_shoulder">
+    <inertial>
+      <origin xyz="0.0345 0 0.135175" rpy="0 0 0"/>
+      <mass value="5.7"/>
+      <inertia ixx="0.0401611" ixy="0" ixz="-0.00763149" iyy="0.0421088" iyz="0" izz="0.0122077"/>
+    </inertial>
+    <visual><origin xyz="0.0345 0 0.135175" rpy="0 0.24989 0"/><geometry><cylinder radius="0.06" length="0.279016"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0.0345 0 0.135175" rpy="0 0.24989 0"/><geometry><cylinder radius="0.06" length="0.279016"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
+  </link>
+  <joint name="left_s0" type="revolute">
+    <origin xyz="0.055695 0 0.011038" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="left_arm_mount"/>
+    <child link="left_upper_shoulder"/>
+    <limit lower="-1.70167993878" upper="1.70167993878" effort="50" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="left_s0_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="left_s0"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_s0_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="left_lower_shoulder">
+    <inertial>
+      <origin xyz="0.051 0 0" rpy="0 0 0"/>
+      <mass value="3.23"/>
+      <inertia ixx="0.005814" ixy="0" ixz="0" iyy="0.00570741" iyz="0" izz="0.00570741"/>
+    </inertial>
+    <visual><origin xyz="0.051 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.06" length="0.102000"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="0.051 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.06" length="0.102000"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
+  </link>
+  <joint name="left_s1" type="revolute">
+    <origin xyz="0.069 0 0.27035" rpy="-1.57079632679 0 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="left_upper_shoulder"/>
+    <child link="left_lower_shoulder"/>
+    <limit lower="-2.147" upper="1.047" effort="100" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="left_s1_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="left_s1"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_s1_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="left_upper_elbow">
+    <inertial>
+      <origin xyz="0.0345 0 0.13121" rpy="0 0 0"/>
+      <mass value="4.31"/>
+      <inertia ixx="0.0288636" ixy="0" ixz="-0.00554944" iyy="0.0303227" iyz="0" izz="0.00921716"/>
+    </inertial>
+    <visual><origin xyz="0.0345 0 0.13121" rpy="0 0.257117 0"/><geometry><cylinder radius="0.06" length="0.271340"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0.0345 0 0.13121" rpy="0 0.257117 0"/><geometry><cylinder radius="0.06" length="0.271340"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
+  </link>
+  <joint name="left_e0" type="revolute">
+    <origin xyz="0.102 0 0" rpy="1.57079632679 0 1.57079632679"/>
+    <axis xyz="0 0 1"/>
+    <parent link="left_lower_shoulder"/>
+    <child link="left_upper_elbow"/>
+    <limit lower="-3.05417993878" upper="3.05417993878" effort="50" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="left_e0_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="left_e0"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_e0_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="left_lower_elbow">
+    <inertial>
+      <origin xyz="0.051795 0 0" rpy="0 0 0"/>
+      <mass value="2.07"/>
+      <inertia ixx="0.00313087" ixy="0" ixz="0" iyy="0.00341652" iyz="0" izz="0.00341652"/>
+    </inertial>
+    <visual><origin xyz="0.051795 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.055" length="0.103590"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.055"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="0.051795 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.055" length="0.103590"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.055"/></geometry></collision>
+  </link>
+  <joint name="left_e1" type="revolute">
+    <origin xyz="0.069 0 0.26242" rpy="-1.57079632679 -1.57079632679 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="left_upper_elbow"/>
+    <child link="left_lower_elbow"/>
+    <limit lower="-0.05" upper="2.618" effort="50" velocity="1.5"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="left_e1_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="left_e1"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_e1_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="left_upper_forearm">
+    <inertial>
+      <origin xyz="0.005 0 0.13535" rpy="0 0 0"/>
+      <mass value="2.25"/>
+      <inertia ixx="0.0151479" ixy="0" ixz="-0.000455685" iyy="0.0151647" iyz="0" izz="0.00282933"/>
+    </inertial>
+    <visual><origin xyz="0.005 0 0.13535" rpy="0 0.0369245 0"/><geometry><cylinder radius="0.05" length="0.270885"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0.005 0 0.13535" rpy="0 0.0369245 0"/><geometry><cylinder radius="0.05" length="0.270885"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <joint name="left_w0" type="revolute">
+    <origin xyz="0.10359 0 0" rpy="1.57079632679 0 1.57079632679"/>
+    <axis xyz="0 0 1"/>
+    <parent link="left_lower_elbow"/>
+    <child link="left_upper_forearm"/>
+    <limit lower="-3.059" upper="3.059" effort="15" velocity="4.0"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="left_w0_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="left_w0"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_w0_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="left_lower_forearm">
+    <inertial>
+      <origin xyz="0.0579875 0 0" rpy="0 0 0"/>
+      <mass value="1.61"/>
+      <inertia ixx="0.0020125" ixy="0" ixz="0" iyy="0.00281082" iyz="0" izz="0.00281082"/>
+    </inertial>
+    <visual><origin xyz="0.0579875 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.115975"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="0.0579875 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.115975"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry></collision>
+  </link>
+  <joint name="left_w1" type="revolute">
+    <origin xyz="0.01 0 0.2707" rpy="-1.57079632679 -1.57079632679 0"/>
+    <axis xyz="0 0 1"/>
+    <parent link="left_upper_forearm"/>
+    <child link="left_lower_forearm"/>
+    <limit lower="-1.57079632679" upper="2.094" effort="15" velocity="4.0"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="left_w1_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="left_w1"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_w1_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="left_wrist">
+    <inertial>
+      <origin xyz="0 0 0.056775" rpy="0 0 0"/>
+      <mass value="0.35"/>
+      <inertia ixx="0.000553251" ixy="0" ixz="0" iyy="0.000553251" iyz="0" izz="0.000354375"/>
+    </inertial>
+    <visual><origin xyz="0 0 0.056775" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.113550"/></geometry><material name="red"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.045"/></geometry><material name="red"/></visual>
+    <collision><origin xyz="0 0 0.056775" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.113550"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.045"/></geometry></collision>
+  </link>
+  <joint name="left_w2" type="revolute">
+    <origin xyz="0.115975 0 0" rpy="1.57079632679 0 1.57079632679"/>
+    <axis xyz="0 0 1"/>
+    <parent link="left_lower_forearm"/>
+    <child link="left_wrist"/>
+    <limit lower="-3.059" upper="3.059" effort="15" velocity="4.0"/>
+    <dynamics damping="0.7" friction="0"/>
+  </joint>
+  <transmission name="left_w2_tran"><type>transmission_interface/SimpleTransmission</type>
+    <joint name="left_w2"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>
+    <actuator name="left_w2_motor"><mechanicalReduction>1</mechanicalReduction></actuator>
+  </transmission>
+  <link name="left_hand">
+    <inertial>
+      <origin xyz="0 0 0.01" rpy="0 0 0"/>
+      <mass value="0.19"/>
+      <inertia ixx="8.23333e-05" ixy="0" ixz="0" iyy="8.23333e-05" iyz="0" izz="0.000152"/>
+    </inertial>
+    <visual><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.04"/></geometry><material name="grey"/></visual>
+    <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.04"/></geometry></collision>
+  </link>
+  <joint name="left_hand" type="fixed">
+    <origin xyz="0 0 0.11355" rpy="0 0 0"/>
+    <parent link="left_wrist"/>
+    <child link="left_hand"/>
+  </joint>
+  <link name="right_suction_gripper">
+    <inertial>
+      <origin xyz="0 0 0.04" rpy="0 0 0"/>
+      <mass value="0.3"/>
+      <inertia ixx="0.00019" ixy="0" ixz="0" iyy="0.00019" iyz="0" izz="6e-05"/>
+    </inertial>
+    <visual><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.080000"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.02"/></geometry><material name="grey"/></visual>
+    <collision><origin xyz="0 0 0.04" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.080000"/></geometry></collision>
+    <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.02"/></geometry></collision>
+  </link>
+  <joint name="right_suction_gripper_fixed" type="fixed">
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <parent link="right_hand"/>
+    <child link="right_suction_gripper"/>
+  </joint>
+  <link name="right_suction_tip"/>
+  <joint name="right_suction_tip_fixed" type="fixed">
+    <origin xyz="0 0 0.08" rpy="0 0 0"/>
+    <parent link="right_suction_gripper"/>
+    <child link="right_suction_tip"/>
+  </joint>
+  <!-- Links of one arm touch their neighbours by design; the shoulders sit in the torso. -->
+  <drake:collision_filter_group name="body">
+    <drake:member link="torso"/>
+    <drake:member link="pedestal"/>
+    <drake:ignored_collision_filter_group name="body"/>
+    <drake:ignored_collision_filter_group name="shoulders"/>
+  </drake:collision_filter_group>
+  <drake:collision_filter_group name="shoulders">
+    <drake:member link="right_upper_shoulder"/>
+    <drake:member link="right_lower_shoulder"/>
+    <drake:member link="left_upper_shoulder"/>
+    <drake:member link="left_lower_shoulder"/>
+    <drake:ignored_collision_filter_group name="body"/>
+    <drake:ignored_collision_filter_group name="shoulders"/>
+  </drake:collision_filter_group>
+  <drake:collision_filter_group name="right_arm">
+    <drake:member link="right_upper_shoulder"/>
+    <drake:member link="right_lower_shoulder"/>
+    <drake:member link="right_upper_elbow"/>
+    <drake:member link="right_lower_elbow"/>
+    <drake:member link="right_upper_forearm"/>
+    <drake:member link="right_lower_forearm"/>
+    <drake:member link="right_wrist"/>
+    <drake:member link="right_hand"/>
+    <drake:member link="right_suction_gripper"/>
+    <drake:ignored_collision_filter_group name="right_arm"/>
+  </drake:collision_filter_group>
+  <drake:collision_filter_group name="left_arm">
+    <drake:member link="left_upper_shoulder"/>
+    <drake:member link="left_lower_shoulder"/>
+    <drake:member link="left_upper_elbow"/>
+    <drake:member link="left_lower_elbow"/>
+    <drake:member link="left_upper_forearm"/>
+    <drake:member link="left_lower_forearm"/>
+    <drake:member link="left_wrist"/>
+    <drake:member link="left_hand"/>
+    <drake:ignored_collision_filter_group name="left_arm"/>
+  </drake:collision_filter_group>
+</robot>

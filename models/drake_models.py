@@ -1,0 +1,20 @@
+"""Where the Drake models of this project live, and how a parser finds them.
+
+Every model (the Baxter, the table, the sponge, the cup) is loaded by a
+``package://apprentice/...`` URL that ``models/package.xml`` resolves; nothing is fetched from
+the network (``package://drake_models`` would be).
+"""
+
+from pathlib import Path
+
+PACKAGE_XML = Path(__file__).resolve().parent / "package.xml"
+BAXTER_URL = "package://apprentice/baxter/baxter.urdf"
+TABLE_URL = "package://apprentice/scene/table.sdf"
+SPONGE_URL = "package://apprentice/scene/sponge.sdf"
+CUP_URL = "package://apprentice/scene/cup.sdf"
+
+
+def register_models(parser) -> None:
+    """Teach a ``pydrake.multibody.parsing.Parser`` the ``package://apprentice`` URLs."""
+    if not parser.package_map().Contains("apprentice"):
+        parser.package_map().AddPackageXml(str(PACKAGE_XML))

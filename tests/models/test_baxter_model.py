@@ -1,0 +1,121 @@
+"""Our Baxter model against SPEC 5: forward-kinematics oracles, masses, limits, and the
+reference description (parsed here with a few lines of XML + numpy, never loaded as a model)."""
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+
+from apprentice.models.drake_models import BAXTER_URL, register_models
+
+REFERENCE = Path(__file__).resolve().parents[2] / ".." / "shared" / "reference" / \
+    "baxter_description" / "baxter.urdf"
+ARM_JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
+
+
+@pytest.fixture(scope="module")
+def baxter():
+    plant = MultibodyPlant(0.0)
+    parser = Parser(plant)
+    register_models(parser)
+    model = parser.AddModelsFromUrl(BAXTER_URL)[0]
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+    plant.Finalize()
+    return plant, model, plant.CreateDefaultContext()
+
+
+def _tip(baxter, q_right, frame="right_suction_tip"):
+    plant, _, context = baxter
+    q = np.zeros(plant.num_positions())
+    q[:7] = q_right
+    plant.SetPositions(context, q)
+    return plant.GetFrameByName(frame).CalcPoseInWorld(context)
+
+
+def test_joint_names_and_order(baxter):
+    plant, _, _ = baxter
+    names = [plant.get_joint(plant.GetJointByName(f"{side}_{j}").index()).position_start()
+             for side in ("right", "left") for j in ARM_JOINTS]
+    assert names == list(range(14))
+    assert np.array_equal(plant.MakeActuationMatrix(), np.eye(14))
+    for frame in ("right_hand", "left_hand", "right_suction_tip", "base"):
+        assert plant.HasFrameNamed(frame)
+
+
+def test_spec_oracles(baxter):
+    X = _tip(baxter, np.zeros(7))
+    np.testing.assert_allclose(X.translation(), [0.854, -1.049, 0.321], atol=1e-3)
+    np.testing.assert_allclose(X.rotation().matrix()[:, 2], [0.707, -0.707, 0], atol=1e-3)
+    X = _tip(baxter, [0, -0.55, 0, 0.75, 0, 1.26, 0])
+    np.testing.assert_allclose(X.translation(), [0.640, -0.835, 0.140], atol=1e-3)
+    assert X.rotation().matrix()[2, 2] < -0.99
+
+
+def test_masses_and_limits(baxter):
+    plant, _, _ = baxter
+    masses = {"upper_shoulder": 5.70, "lower_shoulder": 3.23, "upper_elbow": 4.31,
+              "lower_elbow": 2.07, "upper_forearm": 2.25, "lower_forearm": 1.61,
+              "wrist": 0.35, "hand": 0.19}
+    for link, mass in masses.items():
+        assert plant.GetBodyByName(f"right_{link}").default_mass() == pytest.approx(mass)
+    assert plant.GetBodyByName("right_suction_gripper").default_mass() == pytest.approx(0.3)
+    s1 = plant.GetJointByName("right_s1")
+    assert s1.position_lower_limits()[0] == pytest.approx(-2.147)
+    assert s1.position_upper_limits()[0] == pytest.approx(1.047)
+    assert s1.velocity_upper_limits()[0] == pytest.approx(1.5)
+    assert plant.GetJointActuatorByName("right_w1_motor").effort_limit() == pytest.approx(15)
+    assert s1.default_damping() == pytest.approx(0.7)
+
+
+def _reference_chain(end_link):
+    """Joint origins (and axes) from the reference file, walked from ``base`` to ``end_link``."""
+    root = ET.parse(REFERENCE).getroot()
+    by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
+    chain, link = [], end_link
+    while link in by_child:
+        joint = by_child[link]
+        chain.append(joint)
+        link = joint.find("parent").get("link")
+    assert link == "base"
+    return chain[::-1]
+
+
+def _reference_pose(chain, q_by_name):
+    X = np.eye(4)
+    for joint in chain:
+        origin = joint.find("origin")
+        xyz = [float(v) for v in origin.get("xyz").split()]
+        rpy = [float(v) for v in origin.get("rpy").split()]
+        T = np.eye(4)
+        T[:3, :3] = RotationMatrix(RollPitchYaw(rpy)).matrix()
+        T[:3, 3] = xyz
+        X = X @ T
+        if joint.get("type") == "revolute":
+            axis = [float(v) for v in joint.find("axis").get("xyz").split()]
+            assert axis == [0, 0, 1]
+            R = np.eye(4)
+            R[:3, :3] = RotationMatrix.MakeZRotation(q_by_name[joint.get("name")]).matrix()
+            X = X @ R
+    return X
+
+
+@pytest.mark.skipif(not REFERENCE.is_file(), reason="reference Baxter description absent")
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_matches_reference_for_random_joints(baxter, side):
+    plant, _, context = baxter
+    chain = _reference_chain(f"{side}_hand")
+    rng = np.random.default_rng(7)
+    lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    for _ in range(20):
+        q = rng.uniform(lower, upper)
+        plant.SetPositions(context, q)
+        ours = plant.GetFrameByName(f"{side}_hand").CalcPoseInWorld(context).GetAsMatrix4()
+        names = {f"{s}_{j}": q[i * 7 + k] for i, s in enumerate(("right", "left"))
+                 for k, j in enumerate(ARM_JOINTS)}
+        theirs = _reference_pose(chain, names)
+        np.testing.assert_allclose(ours[:3, 3], theirs[:3, 3], atol=1e-6)
+        np.testing.assert_allclose(ours[:3, :3], theirs[:3, :3], atol=1e-6)

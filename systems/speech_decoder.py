@@ -1,0 +1,148 @@
+"""The offline recogniser: pocketsphinx, 10 distinct best hypotheses per utterance.
+
+``generic`` (the default) is what replaces the paper's cloud recogniser: pocketsphinx's US
+English acoustic model, its CMU dictionary and its generic trigram language model, which knows
+nothing of the task. ``grammar`` (a JSGF grammar of exactly the instruction sentences) and
+``domain`` (a bigram model of the sentences, written as ARPA text) are options for comparison.
+pocketsphinx's n-best generator repeats hypotheses, so duplicates are skipped until ``nbest``
+distinct ones are found. Bad audio (see ``audio.diagnose``) is never decoded: it is reported
+with its failure code. ``settings`` lists everything that changes a recognition; the speech
+cache keys recognitions by it and the audio's content.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import importlib.metadata
+import json
+import math
+import tempfile
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+from apprentice.systems.audio import (FAILURE_NONE, FAILURE_NOTHING_RECOGNISED, SAMPLE_RATE,
+                                      diagnose, pcm16)
+from apprentice.systems.instructions import Instructions
+
+LANGUAGE_MODELS = ("generic", "grammar", "domain")
+NBEST = 10
+
+
+@dataclasses.dataclass(frozen=True)
+class Recognition:
+    """The recogniser's output for one utterance: distinct hypotheses, best first, or a
+    failure code (``audio.FAILURE_*``) and no hypotheses."""
+
+    hypotheses: tuple[str, ...]
+    failure: int = FAILURE_NONE
+
+
+def _arpa_bigram(sentences: tuple[str, ...]) -> str:
+    """A bigram model of the sentences (absolute discounting 0.5, back-off to unigrams)."""
+    unigrams: Counter = Counter()
+    bigrams: Counter = Counter()
+    for sentence in sentences:
+        words = ["<s>", *sentence.split(), "</s>"]
+        unigrams.update(words)
+        bigrams.update(zip(words, words[1:]))
+    total = sum(c for w, c in unigrams.items() if w != "<s>")
+    discount = 0.5
+    lines = ["\\data\\", f"ngram 1={len(unigrams)}", f"ngram 2={len(bigrams)}", "", "\\1-grams:"]
+    followers: Counter = Counter(a for a, _ in bigrams)
+    for word in sorted(unigrams):
+        probability = -99.0 if word == "<s>" else math.log10(unigrams[word] / total)
+        history = unigrams[word] if word != "</s>" else 0
+        backoff = (math.log10(discount * followers[word] / history) if history and followers[word]
+                   else 0.0)
+        lines.append(f"{probability:.4f} {word} {backoff:.4f}")
+    lines += ["", "\\2-grams:"]
+    for (a, b), count in sorted(bigrams.items()):
+        lines.append(f"{math.log10((count - discount) / unigrams[a]):.4f} {a} {b}")
+    lines += ["", "\\end\\", ""]
+    return "\n".join(lines)
+
+
+def _jsgf(sentences: tuple[str, ...]) -> str:
+    body = " | ".join(f"( {s} )" for s in sentences)
+    return f"#JSGF V1.0;\ngrammar instructions;\npublic <instruction> = {body};\n"
+
+
+class SpeechDecoder:
+    """pocketsphinx with a chosen language model (plain Python, no Drake); decodes 16 kHz mono
+    float waveforms into ``Recognition``s. The decoder is built on first use."""
+
+    def __init__(self, instructions: Instructions, language_model: str = "generic",
+                 nbest: int = NBEST):
+        if language_model not in LANGUAGE_MODELS:
+            raise ValueError(f"language model {language_model!r} is unknown; choose one of "
+                             f"{', '.join(LANGUAGE_MODELS)}")
+        if nbest < 1:
+            raise ValueError(f"nbest = {nbest} must be at least 1")
+        self.instructions = instructions
+        self.language_model = language_model
+        self.nbest = nbest
+        self._decoder = None
+
+    @property
+    def settings(self) -> dict:
+        """Everything that changes what this decoder returns for given audio."""
+        settings = {"recogniser": f"pocketsphinx {importlib.metadata.version('pocketsphinx')}",
+                    "language_model": self.language_model, "nbest": self.nbest,
+                    "sample_rate": SAMPLE_RATE}
+        if self.language_model != "generic":
+            settings["sentences"] = list(self.instructions.sentences)
+        return settings
+
+    @property
+    def settings_key(self) -> str:
+        return hashlib.sha256(json.dumps(self.settings, sort_keys=True).encode()).hexdigest()[:16]
+
+    def _build(self):
+        from pocketsphinx import Decoder
+
+        decoder = Decoder(logfn="/dev/null")
+        if self.language_model == "grammar":
+            decoder.add_jsgf_string("instructions", _jsgf(self.instructions.sentences))
+            decoder.activate_search("instructions")
+        elif self.language_model == "domain":
+            from pocketsphinx import NGramModel
+
+            with tempfile.TemporaryDirectory() as folder:
+                path = Path(folder) / "domain.arpa"
+                path.write_text(_arpa_bigram(self.instructions.sentences))
+                model = NGramModel(decoder.config, decoder.logmath, str(path))
+            decoder.add_lm("domain", model)
+            decoder.activate_search("domain")
+        return decoder
+
+    def decode(self, samples: np.ndarray | None, rate: int = SAMPLE_RATE) -> Recognition:
+        """The distinct n-best hypotheses of one utterance, or the reason there are none."""
+        failure = diagnose(samples, rate)
+        if failure != FAILURE_NONE:
+            return Recognition(hypotheses=(), failure=failure)
+        if self._decoder is None:
+            self._decoder = self._build()
+        decoder = self._decoder
+        decoder.start_utt()
+        decoder.process_raw(pcm16(samples).tobytes(), full_utt=True)
+        decoder.end_utt()
+        if decoder.hyp() is None:
+            return Recognition(hypotheses=(), failure=FAILURE_NOTHING_RECOGNISED)
+        distinct: list[str] = []
+        best = " ".join(decoder.hyp().hypstr.split())
+        if best:
+            distinct.append(best)
+        for hypothesis in decoder.nbest():
+            if hypothesis is None:
+                continue
+            text = " ".join(hypothesis.hypstr.split())
+            if text and text not in distinct:
+                distinct.append(text)
+            if len(distinct) >= self.nbest:
+                break
+        if not distinct:
+            return Recognition(hypotheses=(), failure=FAILURE_NOTHING_RECOGNISED)
+        return Recognition(hypotheses=tuple(distinct))

@@ -1,0 +1,95 @@
+"""``apprentice train-affordances``: train both affordance predictors, measure them, save them.
+
+Trains the paper's DMLP (Levenberg-Marquardt) and our one-hot classifier on all 368
+state-action pairs, measures each on all pairs and on pairs held out by k-fold
+cross-validation, and writes ``dmlp.pt``, ``onehot.pt`` and ``report.json`` to ``--out``
+(by default the shipped ``models/affordance`` folder the learner loads from).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+
+from apprentice.errors import UsageError
+
+NAME = "train-affordances"
+HELP = "Train the affordance networks and save their weights under models/."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--seed", type=int, default=0,
+                        help="seed of every initialisation and of the folds (default 0)")
+    parser.add_argument("--out", default="",
+                        help="folder for dmlp.pt, onehot.pt and report.json "
+                             "(default: the package's models/affordance)")
+    parser.add_argument("--folds", type=int, default=5,
+                        help="folds of the held-out cross-validation (default 5)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _validate(args: argparse.Namespace) -> None:
+    if args.seed < 0:
+        raise UsageError(f"--seed {args.seed} must be 0 or more")
+    if not 2 <= args.folds <= 368:
+        raise UsageError(f"--folds {args.folds} must be between 2 and 368 (the number of pairs)")
+    if args.out and pathlib.Path(args.out).exists() and not pathlib.Path(args.out).is_dir():
+        raise UsageError(f"--out {args.out} is a file; give a folder")
+
+
+def _percent(value: float) -> str:
+    return f"{100.0 * value:6.2f} %"
+
+
+def run(args: argparse.Namespace) -> int:
+    _validate(args)
+    from tqdm import tqdm
+
+    from apprentice.systems.affordance_common import accuracy, all_pairs
+    from apprentice.systems.affordance_models import (MODELS, cross_validate,
+                                                      shipped_weights_folder, train_model,
+                                                      weights_file_name)
+
+    out = pathlib.Path(args.out) if args.out else shipped_weights_folder()
+    states, actions, targets = all_pairs()
+    bar = tqdm(total=len(MODELS) * (1 + args.folds), unit="fit", disable=args.quiet,
+               desc="training")
+
+    def progress(message: str) -> None:
+        bar.set_postfix_str(message, refresh=True)
+
+    report = {"seed": args.seed, "folds": args.folds, "pairs": len(targets), "models": {}}
+    trained = {}
+    for name in MODELS:
+        model = train_model(name, args.seed, progress=progress)
+        bar.update(1)
+        trained[name] = model
+        held_out = cross_validate(name, args.seed, args.folds, progress=progress,
+                                  fold_done=lambda: bar.update(1))
+        report["models"][name] = {
+            "weights": weights_file_name(name),
+            "all_pairs": accuracy(model.predict(states, actions), targets),
+            "held_out": held_out,
+            "training": model.metadata,
+        }
+    bar.close()
+
+    out.mkdir(parents=True, exist_ok=True)
+    for name, model in trained.items():
+        model.save(out / weights_file_name(name))
+    partial = out / "report.json.partial"
+    partial.write_text(json.dumps(report, indent=2) + "\n")
+    partial.replace(out / "report.json")
+
+    print(f"affordance accuracy (seed {args.seed}; held out: {args.folds}-fold cross-validation)")
+    print(f"{'model':8} {'pairs':9} {'correct':>9} {'exact':>9} {'afforded':>9} "
+          f"{'not aff.':>9} {'decision':>9}")
+    for name, entry in report["models"].items():
+        for label in ("all_pairs", "held_out"):
+            acc = entry[label]
+            print(f"{name:8} {label:9} {acc['correct']:>4}/{acc['pairs']:<4} "
+                  f"{_percent(acc['exact'])} {_percent(acc['afforded'])} "
+                  f"{_percent(acc['not_afforded'])} {_percent(acc['decision'])}")
+    print(f"wrote {', '.join(weights_file_name(n) for n in trained)} and report.json to {out}")
+    return 0

@@ -1,0 +1,49 @@
+"""The cleaning Diagram: same episodes as the plain loop, independent of batching, and the
+learning curves of Fig. 11 in shape."""
+
+import numpy as np
+import pytest
+
+from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
+from apprentice.diagrams.config import load_config
+from apprentice.reference_loop import RunReferenceLoop
+
+SETUPS = ("rl", "irl_pro1_1m", "irl_snowflake_1m")
+
+
+@pytest.mark.parametrize("setup", SETUPS)
+def test_diagram_and_reference_loop_give_identical_episodes(setup):
+    config = load_config(overrides=["episodes=15", "seed=4"])
+    runs = range(6)
+    diagram = SimulateUntilDone(MakeCleaningDiagram(config, setup, runs))
+    reference = RunReferenceLoop(config, setup, runs)
+    assert np.array_equal(diagram.episode_actions, reference.episode_actions)
+    assert np.array_equal(diagram.q, reference.q)
+    assert np.array_equal(diagram.advice_followed, reference.advice_followed)
+
+
+def test_a_run_does_not_depend_on_its_batch():
+    config = load_config(overrides=["episodes=8"])
+    together = SimulateUntilDone(MakeCleaningDiagram(config, "irl_pro1_1m", [0, 1, 2, 3]))
+    alone = SimulateUntilDone(MakeCleaningDiagram(config, "irl_pro1_1m", [2]))
+    assert np.array_equal(together.episode_actions[2], alone.episode_actions[0])
+
+
+def test_the_wrong_advice_teacher_runs_through_the_diagram():
+    config = load_config(overrides=["episodes=10", "teacher.inconsistency=wrong_advice",
+                                    "teacher.consistency=0.5"])
+    learner = SimulateUntilDone(MakeCleaningDiagram(config, "irl_snowflake_1m", range(4)))
+    assert learner.done.all() and (learner.episode_rewards == 1.0).all()
+    assert learner.advice_followed.sum() > learner.advice_correct.sum() > 0
+
+
+def test_learning_curves_have_the_shape_of_fig_11():
+    """IRL below RL in the first ten episodes; every set-up near 13-17 actions at the end."""
+    config = load_config(overrides=["runs=40", "episodes=100"])
+    curves = {setup: SimulateUntilDone(MakeCleaningDiagram(config, setup, range(40)))
+              .episode_actions.mean(axis=0) for setup in SETUPS}
+    for irl in SETUPS[1:]:
+        assert curves[irl][:10].mean() < 0.75 * curves["rl"][:10].mean()
+    for curve in curves.values():
+        assert 13.0 <= curve[-10:].mean() <= 18.0
+    assert curves["rl"][0] > 150          # a random afforded walk: 221 on average

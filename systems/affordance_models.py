@@ -76,3 +76,16 @@ def cross_validate(name: str, seed: int, folds: int = 5,
         if fold_done is not None:
             fold_done()
     return accuracy(predicted, targets)
+
+
+def accuracy_table(results: dict[str, dict[str, dict]]) -> str:
+    """A printable table of ``{model: {"all_pairs": accuracy, "held_out": accuracy}}``."""
+    lines = [f"{'model':8} {'pairs':9} {'correct':>9} {'exact':>8} {'afforded':>8} "
+             f"{'not aff.':>8} {'decision':>8}"]
+    for name, entry in results.items():
+        for label in ("all_pairs", "held_out"):
+            acc = entry[label]
+            cells = " ".join(f"{100.0 * acc[key]:7.2f}%"
+                             for key in ("exact", "afforded", "not_afforded", "decision"))
+            lines.append(f"{name:8} {label:9} {acc['correct']:>4}/{acc['pairs']:<4} {cells}")
+    return "\n".join(lines)

@@ -114,7 +114,9 @@ class OneHotNetwork(nn.Module):
 
 
 def outcome_log_probabilities(logits: torch.Tensor) -> torch.Tensor:
-    """(N, 47) log-probabilities of the outcomes: column 0 not afforded, column k + 1 state k."""
+    """(N, 47) log-probabilities of the outcomes under the head's independent factors: column 0
+    not afforded, column k + 1 state k. They do not sum to one: combinations that are no state
+    (holding the cup with the cup on the table, or FINAL's other variables) get no column."""
     afforded = logits[:, 0]
     heads = torch.split(logits[:, 1:], HEAD_SIZES, dim=1)
     log_p = [torch.log_softmax(head, dim=1) for head in heads]

@@ -38,16 +38,12 @@ def _validate(args: argparse.Namespace) -> None:
         raise UsageError(f"--out {args.out} is a file; give a folder")
 
 
-def _percent(value: float) -> str:
-    return f"{100.0 * value:6.2f} %"
-
-
 def run(args: argparse.Namespace) -> int:
     _validate(args)
     from tqdm import tqdm
 
     from apprentice.systems.affordance_common import accuracy, all_pairs
-    from apprentice.systems.affordance_models import (MODELS, cross_validate,
+    from apprentice.systems.affordance_models import (MODELS, accuracy_table, cross_validate,
                                                       shipped_weights_folder, train_model,
                                                       weights_file_name)
 
@@ -83,13 +79,6 @@ def run(args: argparse.Namespace) -> int:
     partial.replace(out / "report.json")
 
     print(f"affordance accuracy (seed {args.seed}; held out: {args.folds}-fold cross-validation)")
-    print(f"{'model':8} {'pairs':9} {'correct':>9} {'exact':>9} {'afforded':>9} "
-          f"{'not aff.':>9} {'decision':>9}")
-    for name, entry in report["models"].items():
-        for label in ("all_pairs", "held_out"):
-            acc = entry[label]
-            print(f"{name:8} {label:9} {acc['correct']:>4}/{acc['pairs']:<4} "
-                  f"{_percent(acc['exact'])} {_percent(acc['afforded'])} "
-                  f"{_percent(acc['not_afforded'])} {_percent(acc['decision'])}")
+    print(accuracy_table(report["models"]))
     print(f"wrote {', '.join(weights_file_name(n) for n in trained)} and report.json to {out}")
     return 0

@@ -20,8 +20,8 @@ class BaxterStationConfig:
     """The table, the objects and the motion settings of the physical robot.
 
     ``time_step``: the discrete plant's step (s); SAP is stable at a few ms with our gains.
-    ``table_top_z``: height of the table top. ``table_center``/``table_size``: the table top's
-    (x, y) centre and (x, y) extent. ``home``/``left_zone``/``right_zone``: (x, y) of the spots.
+    ``table_top_z``: height of the table top. ``table_center``: (x, y) of the centre of the
+    table top (0.5 m x 1.1 m, models/scene/table.sdf). ``home``/``left_zone``/``right_zone``: (x, y) of the spots.
     ``zone_size``: side of a square zone's dirty patch; ``dirt_cells``: dirt cells along a side.
     ``clean_fraction``: a zone counts as clean when at least this share of its dirt is wiped.
     ``hover_height``: suction-tip height above the table top when the hand is "at" a spot.
@@ -37,14 +37,13 @@ class BaxterStationConfig:
     time_step: float = 0.004
     table_top_z: float = -0.14
     table_center: typing.List[float] = dataclasses.field(default_factory=lambda: [0.70, -0.40])
-    table_size: typing.List[float] = dataclasses.field(default_factory=lambda: [0.50, 1.10])
-    home: typing.List[float] = dataclasses.field(default_factory=lambda: [0.55, -0.40])
-    left_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.63, -0.12])
-    right_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.63, -0.68])
-    zone_size: float = 0.20
-    dirt_cells: int = 5
+    home: typing.List[float] = dataclasses.field(default_factory=lambda: [0.50, -0.44])
+    left_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.60, -0.22])
+    right_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.60, -0.66])
+    zone_size: float = 0.18
+    dirt_cells: int = 4
     clean_fraction: float = 0.9
-    hover_height: float = 0.20
+    hover_height: float = 0.16
     planner: str = "RRTConnect"
     planning_timeout: float = 1.0
     speed_fraction: float = 0.5
@@ -59,7 +58,7 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
     """Validate the ``baxter`` section with ``check(condition, field, value, requirement)``."""
     check(0.0005 <= config.time_step <= 0.01, "baxter.time_step", config.time_step,
           "between 0.0005 and 0.01 s")
-    for name in ("table_center", "table_size", "home", "left_zone", "right_zone"):
+    for name in ("table_center", "home", "left_zone", "right_zone"):
         value = getattr(config, name)
         check(len(value) == 2, f"baxter.{name}", value, "a list of two numbers [x, y]")
     for name in ("home", "left_zone", "right_zone"):

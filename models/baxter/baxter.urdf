@@ -5,17 +5,19 @@
      its local +z; frame "base" is the torso frame, the pedestal's bottom is at z = -0.924.
      Link geometry: cylinders between successive joint origins (radius about 0.06 m), with a
      sphere at each joint; inertias are those of the solid cylinders. The right hand carries a
-     suction gripper whose tip frame is right_suction_tip (0.08 m along the hand's z). -->
+     suction gripper whose tip frame is right_suction_tip (0.08 m along the hand's z).
+     The torso box is narrower than the real torso (y -0.2..0.2, x -0.22..0.12) so that the
+     upper elbows, which sit against the real torso's shell, are not always in collision. -->
 <robot name="baxter">
   <material name="red"><color rgba="0.65 0.08 0.08 1"/></material>
   <material name="dark"><color rgba="0.15 0.15 0.17 1"/></material>
   <material name="grey"><color rgba="0.55 0.55 0.58 1"/></material>
   <link name="base"/>
   <link name="torso">
-    <inertial><origin xyz="-0.01 0 0.41"/><mass value="35.34"/>
-      <inertia ixx="3.96397" ixy="0" ixz="0" iyy="3.1217" iyz="0" izz="1.88127"/></inertial>
-    <visual><origin xyz="-0.01 0 0.41"/><geometry><box size="0.42 0.68 0.94"/></geometry><material name="dark"/></visual>
-    <collision><origin xyz="-0.01 0 0.41"/><geometry><box size="0.42 0.68 0.94"/></geometry></collision>
+    <inertial><origin xyz="-0.05 0 0.41"/><mass value="35.34"/>
+      <inertia ixx="3.0734" ixy="0" ixz="0" iyy="2.94264" iyz="0" izz="0.811642"/></inertial>
+    <visual><origin xyz="-0.05 0 0.41"/><geometry><box size="0.34 0.4 0.94"/></geometry><material name="dark"/></visual>
+    <collision><origin xyz="-0.05 0 0.41"/><geometry><box size="0.34 0.4 0.94"/></geometry></collision>
   </link>
   <joint name="torso_t0" type="fixed">
     <origin xyz="0 0 0" rpy="0 0 0"/>

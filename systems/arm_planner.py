@@ -1,0 +1,255 @@
+"""Motion planning for the Baxter's right arm: IK goals, OMPL paths, diff-IK strokes, timing.
+
+A plain-Python core (no LeafSystem): the ``ActionExecutor`` asks it for joint trajectories and
+feeds them to the simulated arm. Everything is planned on a separate, arm-only planning plant
+(the Baxter, the table, and the objects added as collision shapes): SPEC 6 notes that
+``InverseKinematics`` enforces every weld constraint of a plant, and the simulation plant has
+the suction welds. The left arm is parked; only the right arm's seven joints are planned.
+
+- ``go`` motions: OMPL (RRTConnect unless configured otherwise) in the 7-D joint space, with
+  Drake's ``SceneGraphCollisionChecker`` as the validity test, the held object attached to the
+  gripper, OMPL's path simplification, a dense re-check of every edge of the final path, and a
+  time parameterisation within the joint velocity limits.
+- fine motions (approach, retreat, grasp, drop, wipe): differential IK along straight tip
+  paths, integrated offline into joint waypoints.
+"""
+
+import time
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+from pydrake.geometry import Box, Cylinder
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.multibody.inverse_kinematics import (DifferentialInverseKinematicsParameters,
+                                                  DifferentialInverseKinematicsStatus,
+                                                  DoDifferentialInverseKinematics,
+                                                  InverseKinematics)
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
+from pydrake.solvers import Solve
+from pydrake.trajectories import PiecewisePolynomial
+
+from apprentice.models.drake_models import BAXTER_URL, TABLE_URL, register_models
+
+ARM_DOF = 7
+LEFT_ARM_PARK = np.array([0.3, -1.0, -1.19, 1.94, 0.67, 1.03, -0.5])
+"""Left-arm joints while parked: folded up and back, out of the right arm's way."""
+R_TIP_DOWN = RotationMatrix(RollPitchYaw(np.pi, 0.0, 0.0))
+"""Tip orientation for every task pose: z straight down, x along the base's x."""
+IK_SEED = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
+"""A right-arm posture with the tip pointing down over the table (SPEC 5's second oracle)."""
+SPONGE_SIZE = (0.07, 0.10, 0.04)
+CUP_RADIUS, CUP_HEIGHT = 0.04, 0.10
+DIFF_IK_STEP = 0.02
+EDGE_STEP = 0.01
+
+
+class PlanningError(RuntimeError):
+    """A goal is out of reach, or no collision-free path was found in time."""
+
+
+def object_shape(name: str):
+    """Collision shape of a held object and its pose in the tip frame (tip z points down)."""
+    if name == "sponge":
+        height = SPONGE_SIZE[2]
+        return Box(*SPONGE_SIZE), RigidTransform(RotationMatrix(RollPitchYaw(np.pi, 0, 0)),
+                                                 [0, 0, height / 2])
+    if name == "cup":
+        return Cylinder(CUP_RADIUS, CUP_HEIGHT), RigidTransform([0, 0, CUP_HEIGHT / 2])
+    raise ValueError(f"unknown object {name!r}; the objects are sponge and cup")
+
+
+class ArmPlanner:
+    """Plans right-arm motions on an arm-only plant that mirrors the station's table."""
+
+    _ompl_seeded = False
+
+    def __init__(self, config):
+        self.config = config
+        builder = RobotDiagramBuilder(time_step=0.0)
+        plant = builder.plant()
+        parser = builder.parser()
+        register_models(parser)
+        baxter = parser.AddModelsFromUrl(BAXTER_URL)[0]
+        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+        parser.AddModelsFromUrl(TABLE_URL)
+        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("table_top"),
+                         RigidTransform([*config.table_center, config.table_top_z]))
+        plant.Finalize()
+        self.checker = SceneGraphCollisionChecker(
+            model=builder.Build(), robot_model_instances=[baxter], edge_step_size=EDGE_STEP,
+            env_collision_padding=0.01, self_collision_padding=0.005)
+        self.plant = self.checker.plant()
+        self.diagram_context = self.checker.model().CreateDefaultContext()
+        self.context = self.plant.GetMyMutableContextFromRoot(self.diagram_context)
+        self.tip = self.plant.GetFrameByName("right_suction_tip")
+        self.tip_body = self.plant.GetBodyByName("right_suction_tip")
+        self.lower = self.plant.GetPositionLowerLimits()[:ARM_DOF]
+        self.upper = self.plant.GetPositionUpperLimits()[:ARM_DOF]
+        self.velocity_limits = self.plant.GetVelocityUpperLimits()[:ARM_DOF]
+        self._hover_cache = {}
+        self.last_planning_time = 0.0
+        if not ArmPlanner._ompl_seeded:
+            ou.RNG.setSeed(config.planning_seed)
+            ArmPlanner._ompl_seeded = True
+        ou.setLogLevel(ou.LOG_WARN)
+
+    # --- configurations ---------------------------------------------------------------
+    def full_q(self, q_arm: np.ndarray) -> np.ndarray:
+        """Both arms' joints from the right arm's seven (the left arm parked)."""
+        return np.concatenate([q_arm, LEFT_ARM_PARK])
+
+    def tip_pose(self, q_arm: np.ndarray) -> RigidTransform:
+        self.plant.SetPositions(self.context, self.full_q(q_arm))
+        return self.tip.CalcPoseInWorld(self.context)
+
+    def spot_pose(self, xy, height: float) -> RigidTransform:
+        """The tip pointing down at ``height`` above the table top over table point ``xy``."""
+        return RigidTransform(R_TIP_DOWN, [xy[0], xy[1], self.config.table_top_z + height])
+
+    def is_free(self, q_arm: np.ndarray) -> bool:
+        return self.checker.CheckConfigCollisionFree(self.full_q(q_arm))
+
+    def solve_ik(self, X_WT: RigidTransform, seed: np.ndarray = IK_SEED) -> np.ndarray:
+        """Right-arm joints that put the tip at ``X_WT`` (1 mm, 0.01 rad), near ``seed``, with
+        every link at least 15 mm from everything else (the added object shapes excepted)."""
+        ik = InverseKinematics(self.plant, self.context, with_joint_limits=True)
+        q = ik.q()
+        ik.AddMinimumDistanceLowerBoundConstraint(0.015)
+        p = X_WT.translation()
+        ik.AddPositionConstraint(self.tip, [0, 0, 0], self.plant.world_frame(), p - 1e-3,
+                                 p + 1e-3)
+        ik.AddOrientationConstraint(self.tip, RotationMatrix(), self.plant.world_frame(),
+                                    X_WT.rotation(), 0.01)
+        prog = ik.get_mutable_prog()
+        prog.AddBoundingBoxConstraint(LEFT_ARM_PARK, LEFT_ARM_PARK, q[ARM_DOF:])
+        full_seed = self.full_q(seed)
+        prog.AddQuadraticErrorCost(np.eye(2 * ARM_DOF), full_seed, q)
+        prog.SetInitialGuess(q, full_seed)
+        result = Solve(prog)
+        if not result.is_success():
+            raise PlanningError(f"no IK solution for the tip at {np.round(p, 3).tolist()}")
+        return result.GetSolution(q)[:ARM_DOF]
+
+    def hover_q(self, name: str, xy) -> np.ndarray:
+        """The arm configuration hovering over spot ``name`` (solved once, then cached)."""
+        if name not in self._hover_cache:
+            q = self.solve_ik(self.spot_pose(xy, self.config.hover_height))
+            if not self.is_free(q):
+                raise PlanningError(f"the hover pose over {name} is in collision; move "
+                                    f"baxter.{name} or raise baxter.hover_height")
+            self._hover_cache[name] = q
+        return self._hover_cache[name]
+
+    # --- the scene as the planner sees it -----------------------------------------------
+    def set_held_object(self, name: str | None) -> None:
+        """Attach the held object's shape to the gripper (or none)."""
+        self.checker.RemoveAllAddedCollisionShapes("held")
+        if name is not None:
+            shape, X_TO = object_shape(name)
+            self.checker.AddCollisionShapeToBody("held", self.tip_body, shape, X_TO)
+
+    def set_obstacles(self, objects: dict) -> None:
+        """Objects standing on the table, ``{name: X_WO}`` (model frame at the bottom centre)."""
+        self.checker.RemoveAllAddedCollisionShapes("objects")
+        for name, X_WO in objects.items():
+            shape, X_TO = object_shape(name)
+            # On the table the object stands upright: its centre is half its height up.
+            half = SPONGE_SIZE[2] / 2 if name == "sponge" else CUP_HEIGHT / 2
+            X_WC = X_WO @ RigidTransform([0, 0, half])
+            self.checker.AddCollisionShapeToFrame("objects", self.plant.world_frame(), shape,
+                                                  X_WC)
+
+    # --- go: OMPL in joint space ----------------------------------------------------------
+    def plan(self, q_start: np.ndarray, q_goal: np.ndarray) -> np.ndarray:
+        """A collision-free joint path (rows are waypoints) from ``q_start`` to ``q_goal``."""
+        for label, q in (("start", q_start), ("goal", q_goal)):
+            if not self.is_free(q):
+                raise PlanningError(f"the {label} configuration is in collision")
+        space = ob.RealVectorStateSpace(ARM_DOF)
+        bounds = ob.RealVectorBounds(ARM_DOF)
+        for i in range(ARM_DOF):
+            bounds.setLow(i, float(self.lower[i]))
+            bounds.setHigh(i, float(self.upper[i]))
+        space.setBounds(bounds)
+        space.setLongestValidSegmentFraction(EDGE_STEP * 2 / space.getMaximumExtent())
+        setup = og.SimpleSetup(space)
+        setup.setStateValidityChecker(
+            lambda state: self.is_free(np.array([state[i] for i in range(ARM_DOF)])))
+        start, goal = space.allocState(), space.allocState()
+        for i in range(ARM_DOF):
+            start[i], goal[i] = float(q_start[i]), float(q_goal[i])
+        setup.setStartAndGoalStates(start, goal)
+        setup.setPlanner(getattr(og, self.config.planner)(setup.getSpaceInformation()))
+        began = time.perf_counter()
+        solved = setup.solve(self.config.planning_timeout)
+        if not (solved and setup.haveExactSolutionPath()):
+            self.last_planning_time = time.perf_counter() - began
+            raise PlanningError(f"{self.config.planner} found no path within "
+                                f"{self.config.planning_timeout} s")
+        setup.simplifySolution(self.config.planning_timeout)
+        self.last_planning_time = time.perf_counter() - began
+        states = setup.getSolutionPath().getStates()
+        path = np.array([[s[i] for i in range(ARM_DOF)] for s in states])
+        for a, b in zip(path[:-1], path[1:]):
+            if not self.checker.CheckEdgeCollisionFree(self.full_q(a), self.full_q(b)):
+                raise PlanningError("the simplified path failed the dense collision re-check")
+        return path
+
+    def time_parameterize(self, path: np.ndarray) -> PiecewisePolynomial:
+        """Joint trajectory through ``path``: each segment a cubic with rest at both ends.
+
+        The smooth step 3s^2 - 2s^3 peaks at 1.5 times the mean speed, so a segment lasts
+        1.5 times its largest joint travel over that joint's allowed speed.
+        """
+        limits = self.velocity_limits * self.config.speed_fraction
+        times = [0.0]
+        for a, b in zip(path[:-1], path[1:]):
+            times.append(times[-1] + max(0.05, 1.5 * float(np.max(np.abs(b - a) / limits))))
+        return PiecewisePolynomial.CubicHermite(np.array(times), path.T,
+                                                np.zeros_like(path.T))
+
+    # --- fine motions: differential IK -----------------------------------------------------
+    def cartesian_path(self, q_start: np.ndarray, targets: list) -> PiecewisePolynomial:
+        """Joints moving the tip along straight lines through the poses ``targets``.
+
+        Differential IK (Drake's QP with joint position and velocity limits) integrated at
+        20 ms steps; each step aims at the next point of the line, so no drift accumulates.
+        """
+        params = DifferentialInverseKinematicsParameters(ARM_DOF, ARM_DOF)
+        params.set_time_step(DIFF_IK_STEP)
+        params.set_joint_position_limits((self.lower, self.upper))
+        params.set_joint_velocity_limits((-self.velocity_limits, self.velocity_limits))
+        params.set_nominal_joint_position(IK_SEED)
+        params.set_joint_centering_gain(0.05 * np.eye(ARM_DOF))
+        q = np.array(q_start, dtype=float)
+        samples = [q.copy()]
+        speed = self.config.cartesian_speed
+        for X_target in targets:
+            X_start = self.tip_pose(q)
+            distance = np.linalg.norm(X_target.translation() - X_start.translation())
+            steps = max(2, int(np.ceil(distance / (speed * DIFF_IK_STEP))))
+            for k in range(1, steps + 4):
+                s = min(1.0, k / steps)
+                p_des = (1 - s) * X_start.translation() + s * X_target.translation()
+                X_now = self.tip_pose(q)
+                R_err = X_target.rotation() @ X_now.rotation().inverse()
+                angle_axis = R_err.ToAngleAxis()
+                V = np.concatenate([angle_axis.axis() * angle_axis.angle(),
+                                    p_des - X_now.translation()]) / DIFF_IK_STEP
+                J = self.plant.CalcJacobianSpatialVelocity(
+                    self.context, JacobianWrtVariable.kV, self.tip, [0, 0, 0],
+                    self.plant.world_frame(), self.plant.world_frame())[:, :ARM_DOF]
+                result = DoDifferentialInverseKinematics(q, np.zeros(ARM_DOF), V, J, params)
+                if result.status == DifferentialInverseKinematicsStatus.kNoSolutionFound:
+                    raise PlanningError("differential IK found no joint velocity")
+                q = q + result.joint_velocities.reshape(-1) * DIFF_IK_STEP
+                samples.append(q.copy())
+            error = np.linalg.norm(self.tip_pose(q).translation() - X_target.translation())
+            if error > 2e-3:
+                raise PlanningError(f"differential IK ended {error * 1000:.1f} mm from the "
+                                    "target (out of reach?)")
+        times = DIFF_IK_STEP * np.arange(len(samples))
+        return PiecewisePolynomial.FirstOrderHold(times, np.array(samples).T)

@@ -33,7 +33,7 @@ def decisions_per_second(runner, repeats: int) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=25, help="runs stepped together")
+    parser.add_argument("--runs", type=int, default=50, help="runs stepped together")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-reproduce", action="store_true")
     args = parser.parse_args()

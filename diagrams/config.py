@@ -99,7 +99,7 @@ class ExperimentConfig:
     seed: int = 0
     robot: str = "symbolic"
     max_actions_per_episode: int = 100_000
-    runs_per_task: int = 25
+    runs_per_task: int = 50
     setups: typing.List[SetupConfig] = dataclasses.field(default_factory=_paper_setups)
     learner: LearnerConfig = dataclasses.field(default_factory=LearnerConfig)
     teacher: TeacherConfig = dataclasses.field(default_factory=TeacherConfig)

@@ -44,9 +44,16 @@ def uniform(keys: np.ndarray, counters: np.ndarray, stream: int) -> np.ndarray:
     the same decision for different purposes. Draws with distinct (counter, stream) pairs are
     independent for practical purposes.
     """
-    with np.errstate(over="ignore"):
-        counter = np.asarray(counters, dtype=np.uint64) * _STREAM_STRIDE + np.uint64(stream)
-        z = _mix(keys ^ _mix(counter * _GOLDEN + _GOLDEN))
+    return uniform_streams(keys, counters, (stream,))[0]
+
+
+def uniform_streams(keys: np.ndarray, counters: np.ndarray,
+                    streams: tuple[int, ...]) -> np.ndarray:
+    """``uniform`` for several streams at once: shape (len(streams), runs), in one pass."""
+    # Unsigned array arithmetic wraps modulo 2**64 silently, which is what the mixer wants.
+    counter = (np.asarray(counters, dtype=np.uint64)[None, :] * _STREAM_STRIDE
+               + np.asarray(streams, dtype=np.uint64)[:, None])
+    z = _mix(np.asarray(keys, dtype=np.uint64)[None, :] ^ _mix(counter * _GOLDEN + _GOLDEN))
     return (z >> np.uint64(11)).astype(np.float64) * _TO_UNIT
 
 

@@ -24,13 +24,17 @@ def hear_through_channel(sentence_accuracy: float, keys: np.ndarray,
     if not 0.0 <= sentence_accuracy <= 1.0:
         raise ValueError(f"sentence accuracy {sentence_accuracy!r} must be between 0 and 1")
     said = advice.action >= 0
-    recognised = counter_rng.uniform(keys, advice.step, STREAM_RECOGNISED) < sentence_accuracy
-    offset = 1 + np.minimum(
-        (counter_rng.uniform(keys, advice.step, STREAM_CONFUSION) * (NUM_ACTIONS - 1)).astype(
-            np.int64), NUM_ACTIONS - 2)
+    runs = len(said)
+    if not said.any():
+        return HeardInstruction(action=advice.action.copy(), confidence=np.zeros(runs),
+                                failure=np.zeros(runs, dtype=np.int64),
+                                correct=np.zeros(runs, bool), step=advice.step.copy())
+    u_recognised, u_confusion = counter_rng.uniform_streams(
+        keys, advice.step, (STREAM_RECOGNISED, STREAM_CONFUSION))
+    recognised = u_recognised < sentence_accuracy
+    offset = 1 + np.minimum((u_confusion * (NUM_ACTIONS - 1)).astype(np.int64), NUM_ACTIONS - 2)
     misheard = (advice.action + offset) % NUM_ACTIONS
     action = np.where(said, np.where(recognised, advice.action, misheard), NO_ACTION)
-    runs = len(action)
     return HeardInstruction(
         action=action,
         confidence=np.where(said, 1.0, 0.0),

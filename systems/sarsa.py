@@ -95,8 +95,10 @@ class SarsaState:
     def __deepcopy__(self, memo) -> "SarsaState":
         # Drake copies abstract state for every unrestricted update; copying the arrays
         # directly is several times faster than the generic deepcopy.
-        return SarsaState(**{f.name: getattr(self, f.name).copy()
-                             for f in dataclasses.fields(self)})
+        return SarsaState(*[getattr(self, name).copy() for name in _SARSA_FIELDS])
+
+
+_SARSA_FIELDS = tuple(field.name for field in dataclasses.fields(SarsaState))
 
 
 def epsilon_greedy(q_rows: np.ndarray, afforded: np.ndarray, keys: np.ndarray,
@@ -106,12 +108,13 @@ def epsilon_greedy(q_rows: np.ndarray, afforded: np.ndarray, keys: np.ndarray,
     ``q_rows`` (n, 8) are the Q-values of each run's current state, ``afforded`` (n, 8) the
     predicted affordances. A run with no afforded action gets -1.
     """
-    explore = counter_rng.uniform(keys, steps, STREAM_EXPLORE) < epsilon
-    random_pick = counter_rng.choose_among(
-        afforded, counter_rng.uniform(keys, steps, STREAM_RANDOM_ACTION))
+    u_explore, u_random, u_tie = counter_rng.uniform_streams(
+        keys, steps, (STREAM_EXPLORE, STREAM_RANDOM_ACTION, STREAM_TIE_BREAK))
+    explore = u_explore < epsilon
+    random_pick = counter_rng.choose_among(afforded, u_random)
     masked = np.where(afforded, q_rows, -np.inf)
     best = afforded & (masked == masked.max(axis=1, keepdims=True))
-    greedy_pick = counter_rng.choose_among(best, counter_rng.uniform(keys, steps, STREAM_TIE_BREAK))
+    greedy_pick = counter_rng.choose_among(best, u_tie)
     return np.where(explore, random_pick, greedy_pick)
 
 

@@ -14,6 +14,8 @@ import sys
 from apprentice.errors import UsageError
 
 COMMAND_MODULES = {
+    "simulate": ("simulate", "Run episodes on one robot (the Baxter in Meshcat, or the "
+                             "symbolic table)."),
     # name: (module under apprentice.commands, one-line help)
     "reproduce": ("reproduce", "Reproduce the paper's Fig. 11 (RL against IRL) and its table."),
     "train-affordances": ("train_affordances",

@@ -31,7 +31,8 @@ from pydrake.systems.framework import DiagramBuilder
 
 from apprentice.models.drake_models import BAXTER_URL, CUP_URL, SPONGE_URL, TABLE_URL, \
     register_models
-from apprentice.systems.arm_planner import ARM_DOF, LEFT_ARM_PARK
+from apprentice.systems.action_executor import ActionExecutor, ActionSkills
+from apprentice.systems.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner
 from apprentice.systems.dirt_wiper import DirtWiper
 from apprentice.systems.joint_trajectory_source import (JointTrajectorySource, TimedTrajectory,
                                                         hold)
@@ -244,3 +245,24 @@ def _filter_collisions(plant, scene_graph, baxter, gripper, bodies) -> None:
     manager = scene_graph.collision_filter_manager()
     manager.Apply(CollisionFilterDeclaration().ExcludeWithin(robot)
                   .ExcludeBetween(gripper_set, objects))
+
+
+def MakeBaxterStation(config, meshcat=None) -> ActionSkills:
+    """The planner, the world and the skills of a station (``config``: BaxterStationConfig)."""
+    planner = ArmPlanner(config)
+    world = MakeBaxterWorld(config, planner.hover_q("home", config.home), meshcat)
+    return ActionSkills(world, planner, GRASP_HEIGHTS)
+
+
+def AddBaxterRobot(builder, config, meshcat=None):
+    """Add the Baxter station to ``builder`` as the robot of the learning Diagram.
+
+    ``config`` is the ExperimentConfig (its ``baxter`` section is used). Returns the
+    executor's "command" input port, its "observation" output port and the period at which
+    the learner should poll for fresh observations.
+    """
+    skills = MakeBaxterStation(config.baxter, meshcat)
+    executor = builder.AddNamedSystem("baxter_station",
+                                      ActionExecutor(skills, config.baxter.poll_period))
+    return (executor.GetInputPort("command"), executor.GetOutputPort("observation"),
+            config.baxter.poll_period)

@@ -1,0 +1,192 @@
+"""``apprentice simulate``: episodes on one robot, the Baxter watched live in Meshcat.
+
+Policies: ``learn`` (SARSA with the set-up's teacher, the full learning Diagram), ``optimal``
+(the teacher's shortest-path policy) and ``qtable`` (the greedy policy of a Q-table saved by
+``apprentice reproduce``). ``--html`` saves the Meshcat recording as a self-contained page;
+``--out`` writes ``episodes.csv`` (as ``reproduce`` does) and the resolved ``config.yaml``.
+"""
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from apprentice.errors import UsageError
+
+NAME = "simulate"
+HELP = "Run episodes on one robot (the Baxter in Meshcat, or the symbolic table)."
+POLICIES = ("learn", "optimal", "qtable")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scenario", metavar="FILE",
+                        help="scenario YAML (default: scenarios/baxter.yaml's settings are the "
+                             "built-in defaults)")
+    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
+                        dest="overrides", help="override one config field (repeatable)")
+    parser.add_argument("--robot", choices=("baxter", "symbolic"), default="baxter",
+                        help="the robot (default baxter)")
+    parser.add_argument("--policy", choices=POLICIES, default="optimal",
+                        help="learn (SARSA + teacher), optimal (the teacher's policy) or "
+                             "qtable (greedy on a saved Q-table); default optimal")
+    parser.add_argument("--episodes", type=int, default=1, help="episodes to run (default 1)")
+    parser.add_argument("--max-actions", type=int, default=None,
+                        help="actions before an episode is cut short (default: the config's "
+                             "max_actions_per_episode)")
+    parser.add_argument("--seed", type=int, help="the one seed all randomness flows from")
+    parser.add_argument("--setup", default="irl_snowflake_1m",
+                        help="set-up whose teacher and hearing --policy learn uses "
+                             "(default irl_snowflake_1m)")
+    parser.add_argument("--qtable", metavar="FILE",
+                        help="qtables.npz written by `apprentice reproduce` (--policy qtable)")
+    parser.add_argument("--qtable-setup", default="irl_snowflake_1m",
+                        help="which set-up's Q-tables of the file (default irl_snowflake_1m)")
+    parser.add_argument("--qtable-run", type=int, default=0,
+                        help="which run's Q-table (default 0)")
+    parser.add_argument("--html", metavar="FILE", help="save the Meshcat recording here")
+    parser.add_argument("--out", metavar="DIR", help="write episodes.csv and config.yaml here")
+    parser.add_argument("--no-viewer", action="store_true",
+                        help="no Meshcat (faster; --html needs the viewer)")
+
+
+def _config(args):
+    from apprentice.diagrams.config import ConfigError, load_config
+
+    overrides = list(args.overrides) + [f"robot={args.robot}", "runs=1", "runs_per_task=1",
+                                        f"episodes={args.episodes}"]
+    if args.seed is not None:
+        overrides.append(f"seed={args.seed}")
+    if args.max_actions is not None:
+        overrides.append(f"max_actions_per_episode={args.max_actions}")
+    try:
+        config = load_config(args.scenario, overrides)
+        if args.policy == "learn":
+            config.setups = [config.setup(args.setup)]
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+    return config
+
+
+def _qtable_values(args) -> np.ndarray:
+    if not args.qtable:
+        raise UsageError("--policy qtable needs --qtable FILE (the qtables.npz of a run "
+                         "folder of `apprentice reproduce`)")
+    path = Path(args.qtable)
+    if not path.is_file():
+        raise UsageError(f"--qtable {args.qtable!r} does not exist; run `apprentice reproduce` "
+                         "and give its qtables.npz")
+    with np.load(path) as tables:
+        if args.qtable_setup not in tables:
+            raise UsageError(f"--qtable-setup {args.qtable_setup!r} is not in {path}; it "
+                             f"holds: {', '.join(tables.files)}")
+        q = tables[args.qtable_setup]
+    if not 0 <= args.qtable_run < len(q):
+        raise UsageError(f"--qtable-run {args.qtable_run} is out of range: {path} holds "
+                         f"runs 0..{len(q) - 1} of {args.qtable_setup}")
+    return q[args.qtable_run]
+
+
+def _add_robot(builder, config, meshcat):
+    if config.robot == "baxter":
+        from apprentice.diagrams.baxter_station import AddBaxterRobot
+        return AddBaxterRobot(builder, config, meshcat=meshcat)
+    from apprentice.diagrams.cleaning_diagram import SYMBOLIC_PERIOD
+    from apprentice.systems.symbolic_table import SymbolicTable
+    robot = builder.AddSystem(SymbolicTable(1, period=SYMBOLIC_PERIOD, offset=0.0))
+    return robot.GetInputPort("command"), robot.GetOutputPort("observation"), SYMBOLIC_PERIOD
+
+
+def _policy_diagram(config, values, meshcat):
+    """Robot, affordance predictor and a PolicyDriver in one Diagram."""
+    from pydrake.systems.framework import DiagramBuilder
+
+    from apprentice.systems.affordance_models import load_affordance_model
+    from apprentice.systems.affordance_predictor import AffordancePredictor
+    from apprentice.systems.policy_driver import PolicyDriver
+
+    builder = DiagramBuilder()
+    command_in, observation_out, period = _add_robot(builder, config, meshcat)
+    affordances = builder.AddSystem(AffordancePredictor(
+        load_affordance_model(config.affordance.model, config.affordance.weights)))
+    driver = builder.AddNamedSystem("policy", PolicyDriver(
+        values, config.episodes, config.max_actions_per_episode, period, period / 2))
+    builder.Connect(observation_out, affordances.GetInputPort("observation"))
+    builder.Connect(observation_out, driver.GetInputPort("observation"))
+    builder.Connect(affordances.GetOutputPort("affordances"),
+                    driver.GetInputPort("affordances"))
+    builder.Connect(driver.GetOutputPort("command"), command_in)
+    return builder.Build(), driver, period
+
+
+def _run_policy(config, values, meshcat, on_start):
+    from pydrake.systems.analysis import Simulator
+
+    diagram, driver, period = _policy_diagram(config, values, meshcat)
+    simulator = Simulator(diagram)
+    on_start(diagram)
+    simulator.Initialize()
+    context = driver.GetMyContextFromRoot(simulator.get_context())
+    while not driver.episodes(context).done:
+        simulator.AdvanceTo(simulator.get_context().get_time() + 20 * period)
+    record = driver.episodes(context)
+    return np.array([record.episode_actions]), np.array([record.episode_rewards])
+
+
+def _run_learning(config, meshcat, on_start):
+    from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
+
+    cleaning = MakeCleaningDiagram(config, config.setups[0].name, [0], meshcat=meshcat)
+    on_start(cleaning.diagram)
+    state = SimulateUntilDone(cleaning, chunk_decisions=20)
+    return state.episode_actions, state.episode_rewards
+
+
+def run(args: argparse.Namespace) -> int:
+    config = _config(args)
+    if args.html and (args.robot != "baxter" or args.no_viewer):
+        raise UsageError("--html records the Meshcat scene: it needs --robot baxter and "
+                         "the viewer (drop --no-viewer)")
+    if args.policy == "qtable":
+        values = _qtable_values(args)
+    elif args.policy == "optimal":
+        from apprentice.systems.policy_driver import optimal_policy
+        values = optimal_policy(np.random.default_rng(config.seed))
+    meshcat = None
+    if args.robot == "baxter" and not args.no_viewer:
+        from pydrake.geometry import Meshcat
+        meshcat = Meshcat()
+        print(f"Meshcat: {meshcat.web_url()}", flush=True)
+    world = []
+
+    def on_start(diagram):
+        if config.robot == "baxter":
+            world.append(diagram.GetSubsystemByName("baxter_station").skills.world)
+            if args.html:
+                world[0].start_recording()
+
+    started = time.perf_counter()
+    if args.policy == "learn":
+        actions, rewards = _run_learning(config, meshcat, on_start)
+    else:
+        actions, rewards = _run_policy(config, values, meshcat, on_start)
+    wall = time.perf_counter() - started
+    label = args.setup if args.policy == "learn" else args.policy
+    for episode, (count, reward) in enumerate(zip(actions[0], rewards[0]), start=1):
+        print(f"episode {episode}: {int(count)} actions, reward {reward:g}")
+    physics = f", {world[0].time:.1f} s simulated" if world else ""
+    print(f"{len(actions[0])} episode(s) on the {config.robot} robot in {wall:.1f} s{physics}")
+    if args.html:
+        world[0].save_recording(args.html)
+        print(f"recording: {args.html}")
+    if args.out:
+        from apprentice.diagrams.config import dump_config
+        from apprentice.experiment import episodes_csv
+        from apprentice.results import write_atomically
+        out = Path(args.out)
+        results = {label: {"runs": np.array([0]), "episode_actions": actions,
+                           "episode_rewards": rewards}}
+        write_atomically(out / "episodes.csv", episodes_csv(results))
+        write_atomically(out / "config.yaml", dump_config(config))
+        print(f"results: {out / 'episodes.csv'}")
+    return 0

@@ -70,7 +70,8 @@ class CleanTableEnv(gymnasium.Env):
         if self._over:
             raise RuntimeError("the episode is over (terminated or truncated); call reset()")
         if not self.action_space.contains(action):
-            raise ValueError(f"action {action!r} is not an action code 0..{task_model.NUM_ACTIONS - 1}")
+            raise ValueError(f"action {action!r} is not an action code "
+                             f"0..{task_model.NUM_ACTIONS - 1}")
         nxt = int(task_model.TRANSITIONS[self._state, int(action)])
         afforded = nxt != task_model.NOT_AFFORDED
         if afforded:

@@ -7,12 +7,13 @@ sigmoid units -> 1 linear output, the next state's code (-1 = not afforded).
 Input scaling (ours; the paper does not say): the codes are mapped linearly onto [-1, 1],
 ``x_state = 2 s / 45 - 1`` and ``x_action = 2 a / 7 - 1``, the input range the Nguyen-Widrow
 rule assumes. Likewise the target code range -1..45 is mapped onto [-1, 1] (``(code - 22) / 23``,
-as MATLAB's default ``mapminmax`` would do) and the output mapped back; with unscaled targets
-Levenberg-Marquardt fitted far fewer restarts in our trials.
+as MATLAB's default ``mapminmax`` would do) and the output mapped back. In our trials (1000
+epochs per draw) no Nguyen-Widrow draw of 4 fitted all pairs with unscaled targets; with scaled
+ones 8 of 10 do (``benchmarks/affordance_accuracy.py``).
 
-Decode rule: the output y becomes the nearest code, ``floor(y + 0.5)`` clipped to -1..45; so
-anything below -0.5 reads as not afforded, and a prediction is right exactly when it lies within
-0.5 of the true code.
+Decode rule: the output y (in code units) becomes the nearest code, ``floor(y + 0.5)`` clipped to
+-1..45; so anything below -0.5 reads as not afforded, and an output within 0.5 of the true code
+always decodes right.
 
 Initialisation: the Nguyen-Widrow rule (Nguyen and Widrow, IJCNN 1990) for each hidden layer,
 written here from the published rule (see ``nguyen_widrow``); the linear output layer starts
@@ -74,7 +75,8 @@ def decode_outputs(y: torch.Tensor | np.ndarray) -> np.ndarray:
 
 
 def nguyen_widrow(fan_in: int, units: int, rng: np.random.Generator,
-                  input_low: float = -1.0, input_high: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+                  input_low: float = -1.0,
+                  input_high: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Nguyen-Widrow weights (units, fan_in) and biases (units,) for a logistic-sigmoid layer.
 
     The published rule, for tanh-like units on inputs in [-1, 1]: draw weights uniformly in
@@ -163,7 +165,10 @@ class LmResult:
     history: list[float]
 
 
-def levenberg_marquardt(residuals_and_jacobian: Callable[[torch.Tensor], tuple[torch.Tensor, torch.Tensor]],
+ResidualsAndJacobian = Callable[[torch.Tensor], tuple[torch.Tensor, torch.Tensor]]
+
+
+def levenberg_marquardt(residuals_and_jacobian: ResidualsAndJacobian,
                         residuals: Callable[[torch.Tensor], torch.Tensor],
                         theta0: torch.Tensor, *, max_epochs: int = 1000, mu: float = 1e-3,
                         mu_decrease: float = 0.1, mu_increase: float = 10.0,
@@ -235,7 +240,8 @@ class DmlpPredictor(AffordanceModel):
         return self.network.state_dict()
 
     @classmethod
-    def from_state_dict(cls, state_dict: dict[str, torch.Tensor], metadata: dict) -> "DmlpPredictor":
+    def from_state_dict(cls, state_dict: dict[str, torch.Tensor],
+                        metadata: dict) -> "DmlpPredictor":
         hidden = tuple(int(h) for h in metadata.get("hidden_units", HIDDEN_UNITS))
         network = DmlpNetwork(hidden)
         network.load_state_dict(state_dict)
@@ -260,9 +266,10 @@ def fit_dmlp(states: np.ndarray, actions: np.ndarray, targets: np.ndarray,
         with torch.no_grad():
             return network(x) - y
 
+    margin = FIT_MARGIN / TARGET_HALF_RANGE
     result = levenberg_marquardt(residuals_and_jacobian, residuals, network.parameter_vector(),
                                  max_epochs=max_epochs,
-                                 done=lambda r: float(r.abs().max()) * TARGET_HALF_RANGE < FIT_MARGIN)
+                                 done=lambda r: float(r.abs().max()) < margin)
     network.set_parameter_vector(result.theta)
     return network, result
 
@@ -281,7 +288,8 @@ def train_dmlp(states: np.ndarray, actions: np.ndarray, targets: np.ndarray, see
         correct = int((decoded == np.asarray(targets)).sum())
         if progress is not None:
             progress(f"dmlp restart {restart}: {correct}/{len(targets)} right, "
-                     f"sse {result.sse * TARGET_HALF_RANGE ** 2:.3g}, {result.epochs} epochs ({result.stop_reason})")
+                     f"sse {result.sse * TARGET_HALF_RANGE ** 2:.3g}, "
+                     f"{result.epochs} epochs ({result.stop_reason})")
         score = (correct, -result.sse)
         if best is None or score > best[0]:
             best = (score, network, restart, result)

@@ -14,7 +14,8 @@ from collections.abc import Callable
 import numpy as np
 
 from apprentice.errors import UsageError
-from apprentice.systems.affordance_common import AffordanceModel, accuracy, all_pairs, stratified_folds
+from apprentice.systems.affordance_common import (AffordanceModel, accuracy, all_pairs,
+                                                  stratified_folds)
 from apprentice.systems.affordance_dmlp import DmlpPredictor, train_dmlp
 from apprentice.systems.affordance_onehot import OneHotPredictor, train_onehot
 

@@ -80,12 +80,15 @@ def to_recognizer_format(samples: np.ndarray, rate: int) -> np.ndarray:
 
 
 def spectral_flatness(samples: np.ndarray) -> float:
-    """Geometric over arithmetic mean of the power spectrum, averaged over 32 ms frames."""
+    """Geometric over arithmetic mean of the power spectrum, the median over the loudest third
+    of 32 ms frames (pauses between words hold only background noise and are left out)."""
     frame = 512
     usable = samples[: len(samples) // frame * frame].reshape(-1, frame).astype(np.float64)
     if usable.size == 0:
         return 0.0
-    power = np.abs(np.fft.rfft(usable * np.hanning(frame), axis=1)[:, 1:]) ** 2 + 1e-20
+    energy = np.mean(usable ** 2, axis=1)
+    loudest = usable[energy >= np.quantile(energy, 2 / 3)]
+    power = np.abs(np.fft.rfft(loudest * np.hanning(frame), axis=1)[:, 1:]) ** 2 + 1e-20
     flatness = np.exp(np.mean(np.log(power), axis=1)) / np.mean(power, axis=1)
     return float(np.median(flatness))
 

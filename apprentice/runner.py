@@ -51,7 +51,7 @@ def task_arrays(task: Task, learner: SarsaState) -> dict[str, np.ndarray]:
     return arrays
 
 
-def _worker_initialise() -> None:
+def initialise_worker() -> None:
     """Keep each worker on one thread: the pool, not torch or BLAS, uses the cores."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     try:
@@ -61,7 +61,12 @@ def _worker_initialise() -> None:
         pass
 
 
-def _simulate_task_from_text(config_text: str, task: Task) -> tuple[Task, dict[str, np.ndarray]]:
+def simulate_task_from_text(config_text: str, task: Task) -> tuple[Task, dict[str, np.ndarray]]:
+    """What a worker runs: the config arrives as YAML text, the worker builds its own Diagram.
+
+    Shared by the local pool here and by the sweep backends (``apprentice.backends``,
+    ``apprentice.ray_backend``), so every backend computes a task the same way.
+    """
     return task, simulate_task(load_config_text(config_text), task)
 
 
@@ -85,8 +90,8 @@ def run_tasks_locally(config: ExperimentConfig, tasks: typing.Sequence[Task], wo
     context = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
     with concurrent.futures.ProcessPoolExecutor(
             max_workers=min(workers, len(tasks)), mp_context=context,
-            initializer=_worker_initialise) as pool:
-        futures = [pool.submit(_simulate_task_from_text, config_text, task) for task in tasks]
+            initializer=initialise_worker) as pool:
+        futures = [pool.submit(simulate_task_from_text, config_text, task) for task in tasks]
         try:
             for future in concurrent.futures.as_completed(futures):
                 task, arrays = future.result()

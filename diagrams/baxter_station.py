@@ -149,6 +149,15 @@ class BaxterWorld:
         self.wiper.reset(self._context(self.wiper))
         self.wait(settle)
 
+    def snapshot(self):
+        """A copy of the whole physical state (poses, suction, dirt, arm command)."""
+        return self.root_context.Clone()
+
+    def restore(self, snapshot) -> None:
+        """Go back to a ``snapshot`` (its time included)."""
+        self.root_context.SetTimeStateAndParametersFrom(snapshot)
+        self.simulator.Initialize()
+
     # --- recording --------------------------------------------------------------------------
     def start_recording(self) -> None:
         if self.visualizer is not None:

@@ -1,0 +1,67 @@
+"""Every afforded (state, action) pair executed physically on the Baxter station.
+
+Walks the task graph breadth-first from START: each state is first reached physically (its
+snapshot taken), then every afforded action is executed from that snapshot and the estimated
+state compared with the task model's prediction. With ``--unafforded`` the 250 pairs that are
+not afforded are forced through the executor as well; each must fail and leave the state as it
+was. Prints the counts and the wall time.
+
+    python benchmarks/baxter_transitions.py [--unafforded]
+"""
+
+import argparse
+import sys
+import time
+from collections import deque
+
+from apprentice.diagrams.baxter_station import MakeBaxterStation
+from apprentice.diagrams.config import ExperimentConfig
+from apprentice.systems.task_model import (ACTIONS, AFFORDED, NUM_ACTIONS, START, STATE_CODE,
+                                           STATES, TRANSITIONS)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--unafforded", action="store_true",
+                        help="also force the 250 pairs that are not afforded")
+    args = parser.parse_args()
+    skills = MakeBaxterStation(ExperimentConfig().baxter)
+    world = skills.world
+    snapshots = {START: world.snapshot()}
+    queue = deque([START])
+    checked = mismatched = refused = 0
+    began = time.perf_counter()
+    while queue:
+        state = queue.popleft()
+        for action in range(NUM_ACTIONS):
+            if not AFFORDED[state, action] and not args.unafforded:
+                continue
+            world.restore(snapshots[state])
+            succeeded = skills.execute(action)
+            reached = STATE_CODE[world.task_state()]
+            if AFFORDED[state, action]:
+                expected = int(TRANSITIONS[state, action])
+                checked += 1
+                if not succeeded or reached != expected:
+                    mismatched += 1
+                    print(f"MISMATCH {STATES[state].describe()} + {ACTIONS[action]}: got "
+                          f"{STATES[reached].describe()} ({skills.last_failure})")
+                elif expected not in snapshots:
+                    snapshots[expected] = world.snapshot()
+                    queue.append(expected)
+            else:
+                if succeeded or reached != state:
+                    mismatched += 1
+                    print(f"NOT REFUSED {STATES[state].describe()} + {ACTIONS[action]}")
+                else:
+                    refused += 1
+    wall = time.perf_counter() - began
+    print(f"afforded pairs executed: {checked}, states reached: {len(snapshots)}")
+    if args.unafforded:
+        print(f"unafforded pairs refused cleanly: {refused}")
+    print(f"mismatches: {mismatched}; wall time {wall:.1f} s")
+    return 1 if mismatched else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

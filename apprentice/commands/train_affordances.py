@@ -13,6 +13,7 @@ import json
 import pathlib
 
 from apprentice.errors import UsageError
+from apprentice.systems import task_model
 
 NAME = "train-affordances"
 HELP = "Train the affordance networks and save their weights under models/."
@@ -32,8 +33,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _validate(args: argparse.Namespace) -> None:
     if args.seed < 0:
         raise UsageError(f"--seed {args.seed} must be 0 or more")
-    if not 2 <= args.folds <= 368:
-        raise UsageError(f"--folds {args.folds} must be between 2 and 368 (the number of pairs)")
+    pairs = task_model.NUM_STATES * task_model.NUM_ACTIONS
+    if not 2 <= args.folds <= pairs:
+        raise UsageError(f"--folds {args.folds} must be between 2 and {pairs} (the number of "
+                         f"state-action pairs)")
     if args.out and pathlib.Path(args.out).exists() and not pathlib.Path(args.out).is_dir():
         raise UsageError(f"--out {args.out} is a file; give a folder")
 

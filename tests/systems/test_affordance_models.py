@@ -23,6 +23,13 @@ def test_shipped_weights_predict_all_368_pairs(name):
     assert int((table == task_model.TRANSITIONS).sum()) == 368
 
 
+def test_onehot_training_with_the_default_seed_fits_all_368_pairs():
+    # (The DMLP's full fit takes several seconds; benchmarks/affordance_accuracy.py measures it.)
+    model = affordance_models.train_model("onehot", seed=0)
+    assert model.metadata["train_correct"] == 368
+    assert int((model.predict_table() == task_model.TRANSITIONS).sum()) == 368
+
+
 def test_shipped_report_matches_the_shipped_weights():
     report = json.loads((affordance_models.shipped_weights_folder() / "report.json").read_text())
     for name, entry in report["models"].items():

@@ -17,6 +17,13 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from apprentice.diagrams.baxter_config import BaxterStationConfig, check_station_config
 from apprentice.diagrams.paper_numbers import (CONSISTENCY, FEEDBACK_PROBABILITY, MICROPHONES,
                                                PLACEMENTS)
+from apprentice.systems.speech_decoder import LANGUAGE_MODELS
+from apprentice.systems.voices import ENGINES as VOICE_ENGINES
+
+
+SPEECH_VOICES = ("piper:joe", "flite:slt", "flite:rms", "flite:awb", "flite:kal16")
+"""The teacher's default voices on the speech path (flite's need Debian's flite to render; the
+shipped speech cache replays them without it)."""
 
 
 class ConfigError(ValueError):
@@ -53,10 +60,21 @@ class HearingConfig:
     ``channel``: a recognition channel that hears the right class with the sentence accuracy of
     the set-up's microphone (Table II) and another class at random otherwise.
     ``sentence_accuracy`` overrides Table II when set (0..1).
+    ``speech``: the real path (TeacherVoice -> Microphone -> SpeechRecognizer). ``speech`` is
+    ``cached`` (replay recognitions of a pool of pre-rendered utterances from ``speech_cache``,
+    empty: the cache shipped under models/; every sentence x voice x ``noise_draws``) or
+    ``live`` (render and decode in the loop). ``language_model`` is the recogniser's
+    (generic | grammar | domain); under ``rejection_threshold`` confidence nothing is heard.
     """
 
     mode: str = "channel"
     sentence_accuracy: typing.Optional[float] = None
+    speech: str = "cached"
+    voices: typing.List[str] = dataclasses.field(default_factory=lambda: list(SPEECH_VOICES))
+    noise_draws: int = 3
+    language_model: str = "generic"
+    rejection_threshold: float = 0.0
+    speech_cache: str = ""
 
 
 @dataclasses.dataclass
@@ -118,6 +136,7 @@ class ExperimentConfig:
 
 ROBOTS = ("symbolic", "baxter")
 HEARING_MODES = ("channel", "speech")
+SPEECH_MODES = ("cached", "live")
 AFFORDANCE_MODELS = ("dmlp", "onehot")
 INCONSISTENCY_READINGS = ("silent", "wrong_advice")
 
@@ -154,6 +173,17 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
            f"one of {', '.join(HEARING_MODES)}")
     if config.hearing.sentence_accuracy is not None:
         _check_probability("hearing.sentence_accuracy", config.hearing.sentence_accuracy)
+    _check(config.hearing.speech in SPEECH_MODES, "hearing.speech", config.hearing.speech,
+           f"one of {', '.join(SPEECH_MODES)}")
+    _check(len(config.hearing.voices) >= 1 and all(
+        v.partition(":")[0] in VOICE_ENGINES and v.partition(":")[2]
+        for v in config.hearing.voices), "hearing.voices", config.hearing.voices,
+        f"a non-empty list of engine:name voices, engine one of {', '.join(VOICE_ENGINES)}")
+    _check(1 <= config.hearing.noise_draws <= 100, "hearing.noise_draws",
+           config.hearing.noise_draws, "between 1 and 100")
+    _check(config.hearing.language_model in LANGUAGE_MODELS, "hearing.language_model",
+           config.hearing.language_model, f"one of {', '.join(LANGUAGE_MODELS)}")
+    _check_probability("hearing.rejection_threshold", config.hearing.rejection_threshold)
     _check(config.affordance.model in AFFORDANCE_MODELS, "affordance.model",
            config.affordance.model, f"one of {', '.join(AFFORDANCE_MODELS)}")
     if config.affordance.weights:

@@ -1,0 +1,244 @@
+"""Recognitions of pre-rendered utterances, on disk, so 100 x 100 experiments need no decoding.
+
+A pool is every sentence x voice x noise draw for one microphone and placement. Each pool
+entry has a *render key*: a hash of everything that determines its audio (the sentence, the
+voice's engine, version and parameters, the microphone profile file's content, the placement,
+the draw, the signal chain's version). Rendering it gives audio whose *content hash* keys the
+recogniser's output together with the recogniser's settings. The cache file keeps both maps
+(render key -> audio hash, and recogniser settings + audio hash -> hypotheses), so:
+
+- a change to any setting that shapes the audio changes the render key; one that changes the
+  recognition changes the recogniser key: a stale recognition is never replayed;
+- replaying needs no synthesis at all (flite need not even be installed), only the keys;
+- ``verify`` re-renders entries and checks their audio hashes, and a rebuild decodes only what
+  is missing.
+
+The raw n-best lists are stored, not the matched sentence, so the post-processing and the
+rejection threshold can change without decoding anything again. The file is gzip'd JSON.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import gzip
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Callable, Iterable, Sequence
+
+import numpy as np
+
+from apprentice.systems.audio import FAILURE_NONE, FAILURE_REJECTED, audio_hash
+from apprentice.systems.instructions import Instructions
+from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
+from apprentice.systems.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech_decoder import Recognition, SpeechDecoder
+from apprentice.systems.voices import Synthesizer, voice_identity
+
+DEFAULT_CACHE = Path(__file__).resolve().parent.parent / "models" / "speech_cache.json.gz"
+FORMAT = 1
+
+
+class SpeechCacheError(RuntimeError):
+    """The cache lacks recognitions the experiment needs, or its file is unreadable."""
+
+
+def render_key(sentence: str, voice: str, identity: str, microphone_key: str, draw: int) -> str:
+    """The hash of everything that determines one pool entry's audio."""
+    text = json.dumps([sentence, voice, identity, microphone_key, int(draw)])
+    return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+def render_entry(synthesizer: Synthesizer, microphone: MicrophoneModel, sentence: str,
+                 voice: str, draw: int) -> np.ndarray:
+    """The audio of one pool entry: the voice's rendering through the microphone, with the
+    noise realisation of the draw."""
+    clean = synthesizer.render(sentence, voice)
+    return microphone.capture(clean, noise_generator("pool", sentence, voice, microphone.key,
+                                                     int(draw)))
+
+
+@dataclasses.dataclass
+class SpeechCache:
+    """The two maps of the cache file, plus the voice identities recorded when building."""
+
+    renders: dict = dataclasses.field(default_factory=dict)
+    recognitions: dict = dataclasses.field(default_factory=dict)
+    identities: dict = dataclasses.field(default_factory=dict)
+    path: Path = DEFAULT_CACHE
+
+    @staticmethod
+    def load(path: str | Path = DEFAULT_CACHE) -> "SpeechCache":
+        path = Path(path)
+        if not path.exists():
+            return SpeechCache(path=path)
+        try:
+            with gzip.open(path, "rt") as stream:
+                data = json.load(stream)
+        except (OSError, ValueError) as error:
+            raise SpeechCacheError(f"speech cache {path} is unreadable ({error}); delete it "
+                                   "and run `apprentice build-speech-cache`") from None
+        if data.get("format") != FORMAT:
+            raise SpeechCacheError(f"speech cache {path} has format {data.get('format')!r}, "
+                                   f"not {FORMAT}; delete it and run `apprentice "
+                                   "build-speech-cache`")
+        return SpeechCache(renders=data["renders"], recognitions=data["recognitions"],
+                           identities=data["identities"], path=path)
+
+    def save(self) -> None:
+        """Write the whole file atomically (a temporary file renamed over the old one)."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        data = {"format": FORMAT, "identities": dict(sorted(self.identities.items())),
+                "renders": dict(sorted(self.renders.items())),
+                "recognitions": dict(sorted(self.recognitions.items()))}
+        handle, temporary = tempfile.mkstemp(dir=self.path.parent, suffix=".tmp")
+        os.close(handle)
+        with gzip.GzipFile(temporary, "wb", mtime=0) as stream:
+            stream.write(json.dumps(data, separators=(",", ":")).encode())
+        os.replace(temporary, self.path)
+
+    def identity(self, voice: str, synthesizer: Synthesizer | None = None) -> str:
+        """The voice's identity now, or, where it cannot be told here (flite missing), the one
+        recorded when the cache was built."""
+        current = voice_identity(voice) if not voice.startswith("recordings:") else None
+        if current is None and synthesizer is not None and voice.startswith("recordings:"):
+            current = synthesizer.identity(voice)
+        if current is None:
+            current = self.identities.get(voice)
+        if current is None:
+            raise SpeechCacheError(f"voice {voice}: its engine is not installed here and the "
+                                   f"speech cache {self.path} has never seen it")
+        return current
+
+    def lookup(self, key: str, decoder_key: str) -> Recognition | None:
+        audio = self.renders.get(key)
+        if audio is None:
+            return None
+        entry = self.recognitions.get(f"{decoder_key}/{audio}")
+        if entry is None:
+            return None
+        return Recognition(hypotheses=tuple(entry["h"]), failure=int(entry["f"]))
+
+    def store(self, key: str, audio: str, decoder_key: str, recognition: Recognition) -> None:
+        self.renders[key] = audio
+        self.recognitions[f"{decoder_key}/{audio}"] = {"h": list(recognition.hypotheses),
+                                                       "f": recognition.failure}
+
+
+@dataclasses.dataclass(frozen=True)
+class PoolEntry:
+    sentence: int
+    voice: int
+    draw: int
+
+
+def pool_entries(instructions: Instructions, voices: Sequence[str],
+                 draws: int) -> list[PoolEntry]:
+    return [PoolEntry(s, v, d) for s in range(len(instructions.sentences))
+            for v in range(len(voices)) for d in range(draws)]
+
+
+def build_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence[str],
+               microphone: MicrophoneModel, draws: int, decoder: SpeechDecoder,
+               synthesizer: Synthesizer, progress: Callable[[Iterable], Iterable] = iter,
+               entries: Sequence[PoolEntry] | None = None) -> int:
+    """Render and decode every pool entry the cache lacks; return how many were decoded."""
+    decoded = 0
+    for voice in voices:
+        cache.identities[voice] = synthesizer.identity(voice)
+    for entry in progress(entries if entries is not None
+                          else pool_entries(instructions, voices, draws)):
+        sentence, voice = instructions.sentences[entry.sentence], voices[entry.voice]
+        key = render_key(sentence, voice, cache.identities[voice], microphone.key, entry.draw)
+        if cache.lookup(key, decoder.settings_key) is not None:
+            continue
+        audio = render_entry(synthesizer, microphone, sentence, voice, entry.draw)
+        digest = audio_hash(audio)
+        known = cache.recognitions.get(f"{decoder.settings_key}/{digest}")
+        if known is not None:
+            cache.renders[key] = digest
+            continue
+        cache.store(key, digest, decoder.settings_key, decoder.decode(audio))
+        decoded += 1
+    return decoded
+
+
+def verify_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence[str],
+                microphone: MicrophoneModel, entries: Sequence[PoolEntry],
+                synthesizer: Synthesizer) -> list[PoolEntry]:
+    """Re-render ``entries`` and return those whose audio no longer hashes as recorded (their
+    render key is then dropped, so the next build decodes them again)."""
+    stale = []
+    for entry in entries:
+        sentence, voice = instructions.sentences[entry.sentence], voices[entry.voice]
+        key = render_key(sentence, voice, cache.identity(voice, synthesizer), microphone.key,
+                         entry.draw)
+        recorded = cache.renders.get(key)
+        audio = audio_hash(render_entry(synthesizer, microphone, sentence, voice, entry.draw))
+        if recorded is not None and recorded != audio:
+            del cache.renders[key]
+            stale.append(entry)
+    return stale
+
+
+@dataclasses.dataclass(frozen=True)
+class ReplayTable:
+    """What the robot hears for every pool entry, as arrays indexed [sentence, voice, draw]:
+    the heard class (-1 none), its confidence, the failure code and the raw n-best list;
+    ``intended[s]`` is the class sentence s asks for."""
+
+    action: np.ndarray
+    confidence: np.ndarray
+    failure: np.ndarray
+    hypotheses: np.ndarray
+    intended: np.ndarray
+
+    @property
+    def correct(self) -> np.ndarray:
+        return self.action == self.intended[:, None, None]
+
+    @property
+    def sentence_accuracy(self) -> float:
+        """The fraction of pool entries heard as the class they ask for (S_acc by class)."""
+        return float(np.mean(self.correct))
+
+
+def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequence[str],
+                 microphone_key: str, draws: int, decoder_key: str,
+                 matcher: PhoneticMatcher, synthesizer: Synthesizer | None = None
+                 ) -> ReplayTable:
+    """The recognitions of a whole pool, matched; SpeechCacheError naming what is missing."""
+    shape = (len(instructions.sentences), len(voices), draws)
+    action = np.full(shape, -1, dtype=np.int64)
+    confidence = np.zeros(shape)
+    failure = np.zeros(shape, dtype=np.int64)
+    hypotheses = np.empty(shape, dtype=object)
+    identities = [cache.identity(v, synthesizer) for v in voices]
+    missing = 0
+    for entry in pool_entries(instructions, voices, draws):
+        sentence = instructions.sentences[entry.sentence]
+        key = render_key(sentence, voices[entry.voice], identities[entry.voice],
+                         microphone_key, entry.draw)
+        recognition = cache.lookup(key, decoder_key)
+        if recognition is None:
+            missing += 1
+            continue
+        index = (entry.sentence, entry.voice, entry.draw)
+        hypotheses[index] = recognition.hypotheses
+        if recognition.failure != FAILURE_NONE:
+            failure[index] = recognition.failure
+            continue
+        match = matcher.match(recognition.hypotheses)
+        action[index] = match.action
+        confidence[index] = match.confidence
+        if match.rejected:
+            failure[index] = FAILURE_REJECTED
+    if missing:
+        raise SpeechCacheError(
+            f"the speech cache {cache.path} lacks {missing} of {action.size} recognitions for "
+            f"microphone {microphone_key.split('/', 1)[1]} with voices {', '.join(voices)} and "
+            f"{draws} noise draws; run `apprentice build-speech-cache` with the same settings")
+    return ReplayTable(action=action, confidence=confidence, failure=failure,
+                       hypotheses=hypotheses, intended=np.asarray(instructions.classes))

@@ -1,0 +1,59 @@
+"""Make docs/baxter_meshcat.png: the Baxter station in Meshcat, after cleaning the right zone.
+
+Runs the first actions of the optimal plan (get sponge, go right, clean) on the
+station, saves the Meshcat scene as a self-contained page and photographs it with headless
+Chromium (``apt-get install -y chromium``).
+
+    python docs/make_baxter_screenshot.py [--html docs/baxter_meshcat.html]
+"""
+
+import argparse
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from pydrake.geometry import Meshcat
+
+from apprentice.diagrams.baxter_station import MakeBaxterStation
+from apprentice.diagrams.config import ExperimentConfig
+from apprentice.systems.task_model import CLEAN, GET_SPONGE, GO_RIGHT
+
+HERE = Path(__file__).resolve().parent
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                  "--no-first-run", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync", "--hide-scrollbars",
+                  "--window-size=1280,800", "--virtual-time-budget=8000"]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--html", default=None, help="also keep the page here")
+    parser.add_argument("--png", default=str(HERE / "baxter_meshcat.png"))
+    args = parser.parse_args()
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        print("chromium not found: apt-get install -y chromium", file=sys.stderr)
+        return 1
+    meshcat = Meshcat()
+    skills = MakeBaxterStation(ExperimentConfig().baxter, meshcat)
+    for action in (GET_SPONGE, GO_RIGHT, CLEAN):
+        skills.execute(action)
+    skills.world.diagram.ForcedPublish(skills.world.root_context)
+    meshcat.SetProperty("/Grid", "visible", False)
+    meshcat.SetProperty("/Axes", "visible", False)
+    meshcat.SetCameraPose([1.75, -1.55, 0.55], [0.5, -0.45, -0.12])
+    meshcat.SetProperty("/Cameras/default/rotated/<object>", "zoom", 1.3)
+    with tempfile.TemporaryDirectory() as tmp:
+        page = Path(args.html) if args.html else Path(tmp) / "baxter.html"
+        page.write_text(meshcat.StaticHtml())
+        subprocess.run([browser, *CHROMIUM_FLAGS, f"--user-data-dir={tmp}/profile",
+                        f"--screenshot={Path(args.png).resolve()}", page.resolve().as_uri()],
+                       check=True, capture_output=True, timeout=120)
+    print(f"screenshot: {args.png}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

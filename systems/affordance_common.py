@@ -85,29 +85,38 @@ def accuracy(predicted: np.ndarray, targets: np.ndarray) -> dict[str, float | in
 class AffordanceModel(abc.ABC):
     """The interface of a trained predictor: next-state codes for (state, action) codes.
 
-    Subclasses define ``NAME``, ``predict`` and the weights round trip (``state_dict`` /
-    ``from_state_dict``); ``metadata`` holds plain facts about the training (seed, restarts,
-    accuracy), saved beside the weights.
+    A predictor wraps a torch ``network``; subclasses define ``NAME``, ``predict`` and
+    ``build_network`` (an untrained network of the shape the metadata describes, for loading).
+    ``metadata`` holds plain facts about the training (seed, restarts, accuracy), saved beside
+    the weights.
     """
 
     NAME: str = ""
 
-    def __init__(self, metadata: dict | None = None):
+    def __init__(self, network: torch.nn.Module, metadata: dict | None = None):
+        self.network = network
         self.metadata = dict(metadata or {})
 
     @abc.abstractmethod
     def predict(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """Next-state codes (int64, ``NOT_AFFORDED`` where not afforded), one per pair."""
 
-    @abc.abstractmethod
-    def state_dict(self) -> dict[str, torch.Tensor]:
-        """The network's parameters, for saving."""
-
     @classmethod
     @abc.abstractmethod
+    def build_network(cls, metadata: dict) -> torch.nn.Module:
+        """An untrained network shaped as ``metadata`` says, to load saved parameters into."""
+
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """The network's parameters, for saving."""
+        return self.network.state_dict()
+
+    @classmethod
     def from_state_dict(cls, state_dict: dict[str, torch.Tensor],
                         metadata: dict) -> "AffordanceModel":
         """A predictor rebuilt from saved parameters and metadata."""
+        network = cls.build_network(metadata)
+        network.load_state_dict(state_dict)
+        return cls(network, metadata)
 
     def predict_table(self) -> np.ndarray:
         """The prediction for every pair as a (46, 8) int64 table, indexed [state, action]."""

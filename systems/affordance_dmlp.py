@@ -223,10 +223,6 @@ class DmlpPredictor(AffordanceModel):
 
     NAME = "dmlp"
 
-    def __init__(self, network: DmlpNetwork, metadata: dict | None = None):
-        super().__init__(metadata)
-        self.network = network
-
     def outputs(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         """The regression outputs in code units, before decoding."""
         with torch.no_grad():
@@ -236,16 +232,9 @@ class DmlpPredictor(AffordanceModel):
     def predict(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         return decode_outputs(self.outputs(states, actions))
 
-    def state_dict(self) -> dict[str, torch.Tensor]:
-        return self.network.state_dict()
-
     @classmethod
-    def from_state_dict(cls, state_dict: dict[str, torch.Tensor],
-                        metadata: dict) -> "DmlpPredictor":
-        hidden = tuple(int(h) for h in metadata.get("hidden_units", HIDDEN_UNITS))
-        network = DmlpNetwork(hidden)
-        network.load_state_dict(state_dict)
-        return cls(network, metadata)
+    def build_network(cls, metadata: dict) -> DmlpNetwork:
+        return DmlpNetwork(tuple(int(h) for h in metadata.get("hidden_units", HIDDEN_UNITS)))
 
 
 def fit_dmlp(states: np.ndarray, actions: np.ndarray, targets: np.ndarray,

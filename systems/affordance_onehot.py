@@ -150,24 +150,14 @@ class OneHotPredictor(AffordanceModel):
 
     NAME = "onehot"
 
-    def __init__(self, network: OneHotNetwork, metadata: dict | None = None):
-        super().__init__(metadata)
-        self.network = network
-
     def predict(self, states: np.ndarray, actions: np.ndarray) -> np.ndarray:
         with torch.no_grad():
             scores = outcome_log_probabilities(self.network(encode_inputs(states, actions)))
         return scores.argmax(dim=1).numpy().astype(np.int64) - 1
 
-    def state_dict(self) -> dict[str, torch.Tensor]:
-        return self.network.state_dict()
-
     @classmethod
-    def from_state_dict(cls, state_dict: dict[str, torch.Tensor],
-                        metadata: dict) -> "OneHotPredictor":
-        network = OneHotNetwork(int(metadata.get("hidden_units", HIDDEN_UNITS)))
-        network.load_state_dict(state_dict)
-        return cls(network, metadata)
+    def build_network(cls, metadata: dict) -> OneHotNetwork:
+        return OneHotNetwork(int(metadata.get("hidden_units", HIDDEN_UNITS)))
 
 
 def train_onehot(states: np.ndarray, actions: np.ndarray, targets: np.ndarray, seed: int,

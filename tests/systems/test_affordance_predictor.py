@@ -14,23 +14,24 @@ from apprentice.systems.messages import Observation
 
 
 class _TableModel(AffordanceModel):
-    """A stand-in network answering from a given table."""
+    """A stand-in network answering from a given table (held as a buffer)."""
 
     NAME = "table"
 
-    def __init__(self, table):
-        super().__init__()
-        self.table = table
-
     def predict(self, states, actions):
-        return self.table[states, actions]
-
-    def state_dict(self):
-        return {"table": torch.as_tensor(self.table)}
+        return self.network.table.numpy()[states, actions]
 
     @classmethod
-    def from_state_dict(cls, state_dict, metadata):
-        return cls(state_dict["table"].numpy())
+    def build_network(cls, metadata):
+        network = torch.nn.Module()
+        network.register_buffer("table", torch.zeros(46, 8, dtype=torch.int64))
+        return network
+
+    @classmethod
+    def with_table(cls, table):
+        model = cls(cls.build_network({}))
+        model.network.table.copy_(torch.as_tensor(table))
+        return model
 
 
 def _evaluate(model, states):
@@ -64,7 +65,7 @@ def test_the_networks_mistakes_reach_the_learner():
     wrong = task_model.TRANSITIONS.copy()
     wrong[task_model.START, task_model.CLEAN] = 3          # claims "clean" works at the start
     wrong[task_model.START, task_model.GO_LEFT] = -1        # and that "go left" does not
-    mask = _evaluate(_TableModel(wrong), [task_model.START])
+    mask = _evaluate(_TableModel.with_table(wrong), [task_model.START])
     assert mask.afforded[0, task_model.CLEAN] and not mask.afforded[0, task_model.GO_LEFT]
     assert mask.predicted_next[0, task_model.CLEAN] == 3
 

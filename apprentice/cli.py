@@ -18,6 +18,8 @@ COMMAND_MODULES = {
                              "symbolic table)."),
     # name: (module under apprentice.commands, one-line help)
     "reproduce": ("reproduce", "Reproduce the paper's Fig. 11 (RL against IRL) and its table."),
+    "sweep": ("sweep", "Sweep a grid of parameters (L, C, microphone, epsilon...) on the local "
+                       "pool or Ray."),
     "train-affordances": ("train_affordances",
                           "Train the affordance networks and save their weights under models/."),
 }

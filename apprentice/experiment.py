@@ -18,6 +18,7 @@ from apprentice.plots import fig11_png
 from apprentice.results import RunFolder, Task, npz_bytes, write_atomically
 from apprentice.runner import plan_tasks, run_tasks_locally
 from apprentice.summary import summarise_setup
+from apprentice.systems.affordance_models import load_affordance_model
 
 
 def run_missing_tasks(config: ExperimentConfig, folder: RunFolder, tasks: typing.Sequence[Task],
@@ -70,6 +71,8 @@ def setup_sentence_accuracy(config: ExperimentConfig, setup_name: str) -> float:
 def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
               progress: bool = True) -> dict:
     """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
+    # Load the affordance weights once here, so a bad file is one clear error before any work.
+    load_affordance_model(config.affordance.model, config.affordance.weights)
     folder = RunFolder(out)
     folder.claim(dump_config(config))
     names = [setup.name for setup in config.setups]

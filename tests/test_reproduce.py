@@ -92,6 +92,17 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, arguments, named):
     assert not out.exists()
 
 
+def test_a_corrupt_weights_file_is_named_before_any_work(tmp_path, capsys):
+    weights = tmp_path / "broken.pt"
+    weights.write_bytes(b"not a torch file")
+    out = tmp_path / "run"
+    assert main(["reproduce", *SMALL, "--out", str(out), "--set",
+                 f"affordance.weights={weights}"]) == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1 and "broken.pt" in error[0]
+    assert not out.exists()
+
+
 def test_help_lists_the_commands(capsys):
     with pytest.raises(SystemExit):
         main(["--help"])

@@ -1,0 +1,50 @@
+"""``apprentice simulate``: the Baxter cleans the table in 13 actions in Meshcat (with a saved
+recording), the other policies run, and bad input is a one-line usage error."""
+
+import csv
+
+import numpy as np
+
+from apprentice.cli import main
+from apprentice.systems.policy_driver import optimal_policy
+
+
+def _episodes(folder):
+    with open(folder / "episodes.csv") as stream:
+        return list(csv.DictReader(stream))
+
+
+def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
+    html = tmp_path / "episode.html"
+    assert main(["simulate", "--robot", "baxter", "--policy", "optimal", "--html", str(html),
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "Meshcat: http" in out
+    rows = _episodes(tmp_path)
+    assert rows == [{"setup": "optimal", "run": "0", "episode": "1", "actions": "13",
+                     "reward": "1"}]
+    page = html.read_text()
+    assert page.startswith("<!DOCTYPE html>") and "dirt" in page
+    assert (tmp_path / "config.yaml").read_text().count("robot: baxter") == 1
+
+
+def test_symbolic_learning_and_qtable_policies(tmp_path):
+    assert main(["simulate", "--robot", "symbolic", "--policy", "learn", "--episodes", "3",
+                 "--out", str(tmp_path / "learn")]) == 0
+    rows = _episodes(tmp_path / "learn")
+    assert [row["episode"] for row in rows] == ["1", "2", "3"]
+    assert all(row["setup"] == "irl_snowflake_1m" for row in rows)
+    tables = tmp_path / "qtables.npz"
+    np.savez(tables, rl=optimal_policy(np.random.default_rng(0))[None])
+    assert main(["simulate", "--robot", "symbolic", "--policy", "qtable", "--qtable",
+                 str(tables), "--qtable-setup", "rl", "--out", str(tmp_path / "q")]) == 0
+    assert _episodes(tmp_path / "q")[0]["actions"] == "13"
+
+
+def test_bad_input_is_a_usage_error(tmp_path, capsys):
+    assert main(["simulate", "--policy", "qtable", "--no-viewer"]) == 2
+    assert "--qtable FILE" in capsys.readouterr().err
+    assert main(["simulate", "--robot", "symbolic", "--html", str(tmp_path / "x.html")]) == 2
+    assert "--html" in capsys.readouterr().err
+    assert main(["simulate", "--set", "baxter.planner=Dijkstra", "--no-viewer"]) == 2
+    assert "baxter.planner" in capsys.readouterr().err

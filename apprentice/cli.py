@@ -14,14 +14,18 @@ import sys
 from apprentice.errors import UsageError
 
 COMMAND_MODULES = {
-    "simulate": ("simulate", "Run episodes on one robot (the Baxter in Meshcat, or the "
-                             "symbolic table)."),
     # name: (module under apprentice.commands, one-line help)
     "reproduce": ("reproduce", "Reproduce the paper's Fig. 11 (RL against IRL) and its table."),
     "sweep": ("sweep", "Sweep a grid of parameters (L, C, microphone, epsilon...) on the local "
                        "pool or Ray."),
     "train-affordances": ("train_affordances",
                           "Train the affordance networks and save their weights under models/."),
+    "simulate": ("simulate", "Run episodes on one robot (the Baxter in Meshcat, or the "
+                             "symbolic table)."),
+    "build-speech-cache": ("build_speech_cache", "Render and decode the speech pools that "
+                                                 "reproduce and asr-eval replay."),
+    "asr-eval": ("asr_eval", "Reproduce Table II: WER and SER per microphone and placement."),
+    "recognize": ("recognize", "Recognise WAV files: one JSON line per file."),
 }
 
 

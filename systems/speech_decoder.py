@@ -29,6 +29,10 @@ from apprentice.systems.instructions import Instructions
 
 LANGUAGE_MODELS = ("generic", "grammar", "domain")
 NBEST = 10
+SEARCH_OPTIONS = {"fwdflat": False, "maxhmmpf": 3000, "maxwpf": 5}
+"""Search limits for speed (pocketsphinx's flat-lexicon rescoring pass off, at most 3000 HMMs
+and 5 word exits per frame): they roughly halve decoding time at no measured loss after the
+phonetic post-processing, and bring the real-time factor under 0.2 on one core."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -91,7 +95,7 @@ class SpeechDecoder:
         """Everything that changes what this decoder returns for given audio."""
         settings = {"recogniser": f"pocketsphinx {importlib.metadata.version('pocketsphinx')}",
                     "language_model": self.language_model, "nbest": self.nbest,
-                    "sample_rate": SAMPLE_RATE}
+                    "sample_rate": SAMPLE_RATE, "search": SEARCH_OPTIONS}
         if self.language_model != "generic":
             settings["sentences"] = list(self.instructions.sentences)
         return settings
@@ -103,7 +107,7 @@ class SpeechDecoder:
     def _build(self):
         from pocketsphinx import Decoder
 
-        decoder = Decoder(logfn="/dev/null")
+        decoder = Decoder(logfn="/dev/null", **SEARCH_OPTIONS)
         if self.language_model == "grammar":
             decoder.add_jsgf_string("instructions", _jsgf(self.instructions.sentences))
             decoder.activate_search("instructions")

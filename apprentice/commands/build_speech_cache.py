@@ -1,0 +1,96 @@
+"""``apprentice build-speech-cache``: render and decode the utterance pools, save the cache.
+
+Two corpora: ``reproduce`` (every sentence x voice x noise draw for each IRL set-up's microphone
+and placement, what ``apprentice reproduce`` replays with ``hearing.mode=speech``) and ``table2``
+(every sentence x voice, draw 0, for all five microphones at both placements, what ``apprentice
+asr-eval`` reads). Only entries the cache lacks are decoded, and the file is saved after every
+sentence, so a killed build resumes where it stopped. ``--verify N`` re-renders N entries per
+pool and drops those whose audio hash changed (a machine whose synthesis differs).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from apprentice.errors import UsageError
+
+NAME = "build-speech-cache"
+HELP = "Render and decode the speech pools that reproduce and asr-eval replay."
+CORPORA = ("reproduce", "table2", "all")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scenario", metavar="FILE", help="scenario YAML (default: the paper's)")
+    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
+                        help="override a config field, e.g. --set hearing.noise_draws=5")
+    parser.add_argument("--corpus", choices=CORPORA, default="all",
+                        help="which pools to build (default all)")
+    parser.add_argument("--verify", type=int, default=0, metavar="N",
+                        help="re-render N entries per pool and re-decode any whose audio "
+                             "changed (default 0)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def pools(config, corpus: str) -> list[tuple[str, str, int]]:
+    """(microphone, placement, noise draws) of every pool a corpus needs, without repeats."""
+    from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS
+
+    wanted: dict[tuple[str, str], int] = {}
+    if corpus in ("reproduce", "all"):
+        for setup in config.setups:
+            if setup.teacher:
+                key = (setup.microphone, setup.placement)
+                wanted[key] = max(wanted.get(key, 0), config.hearing.noise_draws)
+    if corpus in ("table2", "all"):
+        for microphone in MICROPHONES:
+            for placement in PLACEMENTS:
+                wanted.setdefault((microphone, placement), 1)
+    return [(m, p, d) for (m, p), d in wanted.items()]
+
+
+def run(args: argparse.Namespace) -> int:
+    from apprentice.diagrams.config import ConfigError, load_config
+
+    if args.verify < 0:
+        raise UsageError(f"--verify {args.verify} must be 0 or more")
+    try:
+        config = load_config(args.scenario, args.set)
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+    from tqdm import tqdm
+
+    from apprentice.diagrams.speech_hearing import speech_settings
+    from apprentice.systems.microphone_model import MicrophoneModel
+    from apprentice.systems.speech_cache import (SpeechCache, build_pool, pool_entries,
+                                                 verify_pool)
+    from apprentice.systems.voices import Synthesizer, VoiceError
+
+    settings = speech_settings(config.hearing)
+    synthesizer = Synthesizer(settings.instructions)
+    cache = SpeechCache.load(settings.cache_path)
+    try:
+        for voice in settings.voices:
+            synthesizer.identity(voice)
+    except VoiceError as error:
+        raise UsageError(f"hearing.voices: {error}") from None
+    decoded = 0
+    for microphone_name, placement, draws in pools(config, args.corpus):
+        microphone = MicrophoneModel(microphone_name, placement)
+        entries = pool_entries(settings.instructions, settings.voices, draws)
+        if args.verify:
+            stale = verify_pool(cache, settings.instructions, settings.voices, microphone,
+                                entries[:: max(len(entries) // args.verify, 1)][:args.verify],
+                                synthesizer)
+            print(f"{microphone_name} {placement}: {len(stale)} re-rendered entries differ")
+        bar = tqdm(total=len(entries), desc=f"{microphone_name} {placement}", unit="utt",
+                   disable=args.quiet)
+        per_sentence = len(settings.voices) * draws
+        for start in range(0, len(entries), per_sentence):
+            chunk = entries[start:start + per_sentence]
+            decoded += build_pool(cache, settings.instructions, settings.voices, microphone,
+                                  draws, settings.decoder, synthesizer, entries=chunk)
+            cache.save()
+            bar.update(len(chunk))
+        bar.close()
+    print(f"decoded {decoded} utterance(s); cache: {cache.path}")
+    return 0

@@ -1,0 +1,101 @@
+"""The speech path between the teacher and the learner: TeacherVoice -> Microphone ->
+SpeechRecognizer, built from an experiment's ``hearing`` config.
+
+``AddSpeechHearing`` adds the three systems for one set-up (its microphone and placement) and
+returns the "advice" input and the "heard" output, the same ports the recognition channel has.
+``SpeechSettings`` gathers what the config says about speech (sentences, voices, recogniser,
+matcher, cache); ``measured_sentence_accuracy`` reads S_acc for a microphone and placement
+from the speech cache, the figure to print beside the paper's I = L x C x S_acc.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from pathlib import Path
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
+
+from apprentice.diagrams.config import ExperimentConfig, HearingConfig, SetupConfig
+from apprentice.systems.instructions import Instructions, load_instructions
+from apprentice.systems.microphone_model import load_profiles
+from apprentice.systems.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech_cache import (DEFAULT_CACHE, ReplayTable, SpeechCache,
+                                             replay_table)
+from apprentice.systems.speech_decoder import SpeechDecoder
+
+
+@dataclasses.dataclass(frozen=True)
+class SpeechSettings:
+    """The speech-path parts an experiment's hearing config selects."""
+
+    instructions: Instructions
+    voices: tuple[str, ...]
+    noise_draws: int
+    decoder: SpeechDecoder
+    matcher: PhoneticMatcher
+    cache_path: Path
+    live: bool
+
+    def microphone_key(self, microphone: str, placement: str) -> str:
+        return f"{load_profiles().content_key}/{microphone}/{placement}"
+
+
+def speech_settings(hearing: HearingConfig) -> SpeechSettings:
+    """The sentences, voices, recogniser, matcher and cache file of a hearing config."""
+    instructions = load_instructions()
+    return SpeechSettings(
+        instructions=instructions,
+        voices=tuple(hearing.voices),
+        noise_draws=hearing.noise_draws,
+        decoder=SpeechDecoder(instructions, hearing.language_model),
+        matcher=PhoneticMatcher(instructions, rejection_threshold=hearing.rejection_threshold),
+        cache_path=Path(hearing.speech_cache) if hearing.speech_cache else DEFAULT_CACHE,
+        live=hearing.speech == "live",
+    )
+
+
+@functools.lru_cache(maxsize=8)
+def _cache(path: Path) -> SpeechCache:
+    return SpeechCache.load(path)
+
+
+def load_replay_table(settings: SpeechSettings, microphone: str, placement: str) -> ReplayTable:
+    """The pool's recognitions for a microphone and placement (SpeechCacheError if missing)."""
+    return replay_table(_cache(settings.cache_path), settings.instructions, settings.voices,
+                        settings.microphone_key(microphone, placement), settings.noise_draws,
+                        settings.decoder.settings_key, settings.matcher)
+
+
+def measured_sentence_accuracy(config: ExperimentConfig, microphone: str,
+                               placement: str) -> float:
+    """S_acc measured on the speech pool of ``config.hearing`` for a microphone and placement:
+    the fraction of utterances (sentence x voice x noise draw) heard as their own class."""
+    return load_replay_table(speech_settings(config.hearing), microphone,
+                             placement).sentence_accuracy
+
+
+def AddSpeechHearing(builder: DiagramBuilder, config: ExperimentConfig, setup: SetupConfig,
+                     run_keys: np.ndarray) -> tuple[InputPort, OutputPort]:
+    """Add TeacherVoice, Microphone and SpeechRecognizer for ``setup``'s microphone and
+    placement; return the voice's "advice" input and the recogniser's "heard" output."""
+    from apprentice.systems.microphone import Microphone
+    from apprentice.systems.speech_recognizer import SpeechRecognizer
+    from apprentice.systems.teacher_voice import TeacherVoice
+
+    settings = speech_settings(config.hearing)
+    keys = np.asarray(run_keys, dtype=np.uint64)
+    voice = builder.AddSystem(TeacherVoice(settings.instructions, settings.voices,
+                                           settings.noise_draws, keys, live=settings.live))
+    microphone = builder.AddSystem(Microphone(setup.microphone, setup.placement, keys,
+                                              live=settings.live))
+    if settings.live:
+        recognizer = SpeechRecognizer.live(settings.decoder, settings.matcher, len(keys))
+    else:
+        table = load_replay_table(settings, setup.microphone, setup.placement)
+        recognizer = SpeechRecognizer.cached(table, len(keys))
+    recognizer = builder.AddSystem(recognizer)
+    builder.Connect(voice.GetOutputPort("utterance"), microphone.GetInputPort("utterance"))
+    builder.Connect(microphone.GetOutputPort("captured"), recognizer.GetInputPort("captured"))
+    return voice.GetInputPort("advice"), recognizer.GetOutputPort("heard")

@@ -1,0 +1,136 @@
+"""The plain cores of the speech path's three systems, vectorised over runs.
+
+``speak`` turns the teacher's advice into utterances (which sentence of the advised class, which
+voice, which noise draw; the waveform too in live mode); ``capture`` passes them through a
+microphone; ``hear_cached`` and ``hear_live`` turn captured utterances into what the robot
+hears. All randomness comes from ``counter_rng`` keyed by the run and the advice's step, on
+streams 16-19 (clear of the learner's and teacher's 0-15), so each function is a pure function
+of its inputs, as Drake's output caching assumes.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from apprentice.systems import counter_rng
+from apprentice.systems.audio import FAILURE_NONE, FAILURE_REJECTED
+from apprentice.systems.instructions import Instructions
+from apprentice.systems.messages import NO_ACTION, Advice, HeardInstruction
+from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
+from apprentice.systems.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech_cache import ReplayTable
+from apprentice.systems.speech_decoder import SpeechDecoder
+from apprentice.systems.voices import Synthesizer
+
+STREAM_SENTENCE = 16
+STREAM_VOICE = 17
+STREAM_DRAW = 18
+STREAM_NOISE = 19
+
+
+@dataclasses.dataclass(frozen=True)
+class Utterance:
+    """teacher voice -> microphone -> recogniser: what is said in each run (batched).
+
+    ``sentence`` indexes the instruction list (-1: nothing said); ``voice`` the voice list;
+    ``draw`` the pool's noise draw (cached mode) ; ``intended`` and ``correct`` carry the
+    advice along (ground truth for measuring, never used to recognise); ``audio`` holds one
+    16 kHz waveform per speaking run in live mode (None elsewhere and in cached mode).
+    """
+
+    sentence: np.ndarray
+    voice: np.ndarray
+    draw: np.ndarray
+    intended: np.ndarray
+    correct: np.ndarray
+    step: np.ndarray
+    audio: tuple
+
+    @staticmethod
+    def silent(runs: int) -> "Utterance":
+        none = np.full(runs, -1, dtype=np.int64)
+        return Utterance(sentence=none, voice=none, draw=none, intended=none,
+                         correct=np.zeros(runs, bool), step=none, audio=(None,) * runs)
+
+
+def speak(instructions: Instructions, voices: int, draws: int, keys: np.ndarray,
+          advice: Advice, synthesizer: Synthesizer | None = None,
+          voice_names: tuple[str, ...] = ()) -> Utterance:
+    """Pick a sentence of the advised class, a voice and a noise draw for every advised run;
+    render the waveform too when a ``synthesizer`` is given (live mode)."""
+    said = advice.action >= 0
+    runs = len(said)
+    sentence = np.full(runs, -1, dtype=np.int64)
+    voice = np.full(runs, -1, dtype=np.int64)
+    draw = np.full(runs, -1, dtype=np.int64)
+    audio: list = [None] * runs
+    if said.any():
+        u = counter_rng.uniform_streams(keys, advice.step,
+                                        (STREAM_SENTENCE, STREAM_VOICE, STREAM_DRAW))
+        for run in np.flatnonzero(said):
+            options = instructions.by_class[int(advice.action[run])]
+            sentence[run] = options[min(int(u[0, run] * len(options)), len(options) - 1)]
+        voice[said] = np.minimum((u[1, said] * voices).astype(np.int64), voices - 1)
+        draw[said] = np.minimum((u[2, said] * draws).astype(np.int64), draws - 1)
+        if synthesizer is not None:
+            for run in np.flatnonzero(said):
+                audio[run] = synthesizer.render(instructions.sentences[sentence[run]],
+                                                voice_names[voice[run]])
+    return Utterance(sentence=sentence, voice=voice, draw=draw,
+                     intended=np.where(said, advice.action, -1).astype(np.int64),
+                     correct=said & advice.correct, step=advice.step.copy(), audio=tuple(audio))
+
+
+def capture(model: MicrophoneModel, keys: np.ndarray, utterance: Utterance) -> Utterance:
+    """Live mode: every waveform as the microphone hears it, with a fresh noise realisation per
+    run and step."""
+    captured = list(utterance.audio)
+    for run, samples in enumerate(utterance.audio):
+        if samples is not None:
+            seed = counter_rng.uniform(keys[run:run + 1], utterance.step[run:run + 1],
+                                       STREAM_NOISE)[0]
+            captured[run] = model.capture(samples, noise_generator("live", model.key, seed))
+    return dataclasses.replace(utterance, audio=tuple(captured))
+
+
+def _heard(utterance: Utterance, action: np.ndarray, confidence: np.ndarray,
+           failure: np.ndarray) -> HeardInstruction:
+    return HeardInstruction(action=action, confidence=confidence, failure=failure,
+                            correct=utterance.correct & (action == utterance.intended),
+                            step=utterance.step.copy())
+
+
+def hear_cached(table: ReplayTable, utterance: Utterance) -> HeardInstruction:
+    """Cached mode: look every run's utterance up in the pool's replay table."""
+    said = utterance.sentence >= 0
+    index = (np.where(said, utterance.sentence, 0), np.where(said, utterance.voice, 0),
+             np.where(said, utterance.draw, 0))
+    action = np.where(said, table.action[index], NO_ACTION).astype(np.int64)
+    confidence = np.where(said, table.confidence[index], 0.0)
+    failure = np.where(said, table.failure[index], FAILURE_NONE).astype(np.int64)
+    return _heard(utterance, action, confidence, failure)
+
+
+def hear_live(decoder: SpeechDecoder, matcher: PhoneticMatcher,
+              utterance: Utterance) -> HeardInstruction:
+    """Live mode: decode every captured waveform and match its n-best list."""
+    runs = len(utterance.sentence)
+    action = np.full(runs, NO_ACTION, dtype=np.int64)
+    confidence = np.zeros(runs)
+    failure = np.zeros(runs, dtype=np.int64)
+    for run, samples in enumerate(utterance.audio):
+        if samples is None:
+            continue
+        recognition = decoder.decode(samples)
+        if recognition.failure != FAILURE_NONE:
+            failure[run] = recognition.failure
+            continue
+        match = matcher.match(recognition.hypotheses)
+        confidence[run] = match.confidence
+        if match.rejected:
+            failure[run] = FAILURE_REJECTED
+        else:
+            action[run] = match.action
+    return _heard(utterance, action, confidence, failure)

@@ -44,6 +44,10 @@ SPONGE_SIZE = (0.07, 0.10, 0.04)
 CUP_RADIUS, CUP_HEIGHT = 0.04, 0.10
 DIFF_IK_STEP = 0.02
 EDGE_STEP = 0.01
+"""Joint-space step (rad) of the dense re-check of a final path (Drake, in C++)."""
+OMPL_STEP = 0.04
+"""Joint-space step (rad) at which OMPL checks motions while planning and simplifying;
+coarser than ``EDGE_STEP`` for speed, which the dense re-check makes safe."""
 
 
 class PlanningError(RuntimeError):
@@ -91,6 +95,7 @@ class ArmPlanner:
         self.velocity_limits = self.plant.GetVelocityUpperLimits()[:ARM_DOF]
         self._hover_cache = {}
         self.last_planning_time = 0.0
+        """Wall time (s) of the last ``plan``: OMPL, simplification and dense re-check."""
         if not ArmPlanner._ompl_seeded:
             ou.RNG.setSeed(config.planning_seed)
             ArmPlanner._ompl_seeded = True
@@ -174,7 +179,7 @@ class ArmPlanner:
             bounds.setLow(i, float(self.lower[i]))
             bounds.setHigh(i, float(self.upper[i]))
         space.setBounds(bounds)
-        space.setLongestValidSegmentFraction(EDGE_STEP * 2 / space.getMaximumExtent())
+        space.setLongestValidSegmentFraction(OMPL_STEP / space.getMaximumExtent())
         setup = og.SimpleSetup(space)
         setup.setStateValidityChecker(
             lambda state: self.is_free(np.array([state[i] for i in range(ARM_DOF)])))
@@ -190,12 +195,13 @@ class ArmPlanner:
             raise PlanningError(f"{self.config.planner} found no path within "
                                 f"{self.config.planning_timeout} s")
         setup.simplifySolution(self.config.planning_timeout)
-        self.last_planning_time = time.perf_counter() - began
         states = setup.getSolutionPath().getStates()
         path = np.array([[s[i] for i in range(ARM_DOF)] for s in states])
-        for a, b in zip(path[:-1], path[1:]):
-            if not self.checker.CheckEdgeCollisionFree(self.full_q(a), self.full_q(b)):
-                raise PlanningError("the simplified path failed the dense collision re-check")
+        dense_ok = all(self.checker.CheckEdgeCollisionFree(self.full_q(a), self.full_q(b))
+                       for a, b in zip(path[:-1], path[1:]))
+        self.last_planning_time = time.perf_counter() - began
+        if not dense_ok:
+            raise PlanningError("the simplified path failed the dense collision re-check")
         return path
 
     def time_parameterize(self, path: np.ndarray) -> PiecewisePolynomial:

@@ -114,11 +114,34 @@ def diagnose(samples: np.ndarray | None, rate: int = SAMPLE_RATE) -> int:
     return FAILURE_NONE
 
 
+def _check_wav_length(path: Path) -> None:
+    """AudioError if a RIFF/WAV file holds fewer sample bytes than its header announces (a
+    truncated download or an interrupted recording, which soundfile would read silently)."""
+    with open(path, "rb") as stream:
+        header = stream.read(12)
+        if len(header) < 12 or header[:4] != b"RIFF" or header[8:12] != b"WAVE":
+            return
+        while True:
+            chunk = stream.read(8)
+            if len(chunk) < 8:
+                return
+            size = int.from_bytes(chunk[4:8], "little")
+            if chunk[:4] == b"data":
+                held = Path(path).stat().st_size - stream.tell()
+                if size != 0xFFFFFFFF and held < size:
+                    raise AudioError(f"{path}: truncated: the header announces {size} bytes of "
+                                     f"samples, the file holds {held}; record or copy it again")
+                return
+            stream.seek(size + (size & 1), 1)
+
+
 def read_wav(path: str | Path) -> tuple[np.ndarray, int]:
     """A sound file's samples (float64, (n,) or (n, channels)) and rate; AudioError naming the
-    file if it cannot be read."""
+    file if it cannot be read or is truncated."""
     import soundfile
 
+    if Path(path).is_file():
+        _check_wav_length(Path(path))
     try:
         data, rate = soundfile.read(str(path), dtype="float64", always_2d=False)
     except (RuntimeError, OSError, ValueError) as error:

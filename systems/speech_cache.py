@@ -186,9 +186,10 @@ def verify_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence
 @dataclasses.dataclass(frozen=True)
 class ReplayTable:
     """What the robot hears for every pool entry, as arrays indexed [sentence, voice, draw]:
-    the heard class (-1 none), its confidence, the failure code and the raw n-best list;
-    ``intended[s]`` is the class sentence s asks for."""
+    the matched sentence and its class (-1 none), the confidence, the failure code and the raw
+    n-best list; ``intended[s]`` is the class sentence s asks for."""
 
+    sentence: np.ndarray
     action: np.ndarray
     confidence: np.ndarray
     failure: np.ndarray
@@ -212,6 +213,7 @@ def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequenc
     """The recognitions of a whole pool, matched; SpeechCacheError naming what is missing."""
     shape = (len(instructions.sentences), len(voices), draws)
     action = np.full(shape, -1, dtype=np.int64)
+    matched = np.full(shape, -1, dtype=np.int64)
     confidence = np.zeros(shape)
     failure = np.zeros(shape, dtype=np.int64)
     hypotheses = np.empty(shape, dtype=object)
@@ -232,6 +234,7 @@ def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequenc
             continue
         match = matcher.match(recognition.hypotheses)
         action[index] = match.action
+        matched[index] = match.sentence
         confidence[index] = match.confidence
         if match.rejected:
             failure[index] = FAILURE_REJECTED
@@ -240,5 +243,5 @@ def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequenc
             f"the speech cache {cache.path} lacks {missing} of {action.size} recognitions for "
             f"microphone {microphone_key.split('/', 1)[1]} with voices {', '.join(voices)} and "
             f"{draws} noise draws; run `apprentice build-speech-cache` with the same settings")
-    return ReplayTable(action=action, confidence=confidence, failure=failure,
+    return ReplayTable(sentence=matched, action=action, confidence=confidence, failure=failure,
                        hypotheses=hypotheses, intended=np.asarray(instructions.classes))

@@ -1,0 +1,91 @@
+"""``apprentice asr-eval``: Table II on our speech path, beside the paper's.
+
+Scores every microphone at both placements on the Table II corpus (each sentence once per
+voice), from the speech cache; utterances the cache lacks are rendered and decoded first (with
+a progress bar) and added to it. Writes ``table2.csv`` (columns microphone, placement,
+utterances, wer_raw, ser_raw, wer, ser, class_error, as fractions), ``table2_by_voice.csv``
+and the bar chart ``table2.png`` to ``--out``, and prints the table beside the paper's.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from apprentice.errors import UsageError
+
+NAME = "asr-eval"
+HELP = "Reproduce Table II: WER and SER per microphone and placement."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
+    parser.add_argument("--scenario", metavar="FILE", help="scenario YAML (default: the paper's)")
+    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
+                        help="override a hearing field, e.g. --set hearing.language_model=grammar"
+                             " or --set 'hearing.voices=[piper:joe]'")
+    parser.add_argument("--microphones", metavar="NAMES",
+                        help="comma-separated microphones (default: all five)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    from apprentice.diagrams.config import ConfigError, load_config
+    from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS
+
+    try:
+        config = load_config(args.scenario, args.set)
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+    microphones = args.microphones.split(",") if args.microphones else list(MICROPHONES)
+    unknown = [m for m in microphones if m not in MICROPHONES]
+    if unknown:
+        raise UsageError(f"--microphones: unknown microphone {unknown[0]!r}; choose from "
+                         f"{', '.join(MICROPHONES)}")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} is a file; give a folder")
+    from tqdm import tqdm
+
+    from apprentice import asr_evaluation
+    from apprentice.diagrams.speech_hearing import speech_settings
+    from apprentice.systems.microphone_model import MicrophoneModel
+    from apprentice.systems.speech_cache import SpeechCache, build_pool, pool_entries
+    from apprentice.systems.voices import Synthesizer, VoiceError
+
+    settings = speech_settings(config.hearing)
+    cache = SpeechCache.load(settings.cache_path)
+    synthesizer = Synthesizer(settings.instructions)
+    rows, by_voice = [], []
+    for microphone in microphones:
+        for placement in PLACEMENTS:
+            model = MicrophoneModel(microphone, placement)
+            entries = pool_entries(settings.instructions, settings.voices, 1)
+            bar = tqdm(entries, desc=f"{microphone} {placement}", unit="utt",
+                       disable=args.quiet, leave=False)
+            try:
+                if build_pool(cache, settings.instructions, settings.voices, model, 1,
+                              settings.decoder, synthesizer, progress=lambda e: bar,
+                              entries=entries):
+                    cache.save()
+            except VoiceError as error:
+                raise UsageError(f"hearing.voices: {error}") from None
+            scores = asr_evaluation.evaluate(settings, cache, microphone, placement)
+            rows.append({"microphone": microphone, "placement": placement,
+                         **vars(scores)})
+            for index, voice in enumerate(settings.voices):
+                scores = asr_evaluation.evaluate(settings, cache, microphone, placement,
+                                                 voices=(index,))
+                by_voice.append({"microphone": microphone, "placement": placement,
+                                 "voice": voice, **vars(scores)})
+    out.mkdir(parents=True, exist_ok=True)
+    asr_evaluation.write_table(rows, out / "table2.csv")
+    asr_evaluation.write_table(by_voice, out / "table2_by_voice.csv")
+    asr_evaluation.plot(rows, out / "table2.png",
+                        f"Table II on our offline path: pocketsphinx ({config.hearing.language_model}"
+                        f" LM), {len(settings.voices)} voice(s), emulated microphones")
+    print(asr_evaluation.format_beside_paper(rows))
+    print(f"(%; ours: {len(settings.voices)} voice(s) x {len(settings.instructions.sentences)} "
+          f"sentences per row; paper: one speaker)\nwrote {out / 'table2.csv'}, "
+          f"{out / 'table2_by_voice.csv'}, {out / 'table2.png'}")
+    return 0

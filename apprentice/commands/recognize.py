@@ -1,0 +1,79 @@
+"""``apprentice recognize FILE.wav...``: what the robot would hear in each recording.
+
+Each file is converted to 16 kHz mono, decoded (10 distinct best hypotheses) and matched
+phonetically to the instruction sentences; one JSON line per file:
+``{"file", "sentence", "class", "confidence", "hypotheses", "failure"}``. A file that cannot be
+used (unreadable, truncated, silent, clipped, white noise, NaN samples, a rate under 8 kHz)
+gives ``sentence`` and ``class`` null and ``failure`` the reason; it never stops the others.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from apprentice.errors import UsageError
+
+NAME = "recognize"
+HELP = "Recognise WAV files: one JSON line per file."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("files", nargs="+", metavar="FILE.wav", help="recordings to recognise")
+    parser.add_argument("--language-model", default="generic",
+                        choices=("generic", "grammar", "domain"),
+                        help="the recogniser's language model (default generic)")
+    parser.add_argument("--rejection-threshold", type=float, default=0.0, metavar="C",
+                        help="hear nothing under this confidence (0..1, default 0)")
+
+
+def recognize_file(path: str, decoder, matcher, instructions) -> dict:
+    """The JSON record of one file."""
+    from apprentice.systems.audio import (FAILURE_NAMES, FAILURE_NONE, FAILURE_REJECTED,
+                                          FAILURE_UNREADABLE, FAILURE_WRONG_RATE, AudioError,
+                                          read_wav, to_recognizer_format)
+    from apprentice.systems.task_model import ACTIONS
+
+    record = {"file": path, "sentence": None, "class": None, "confidence": 0.0,
+              "hypotheses": [], "failure": None}
+    try:
+        data, rate = read_wav(path)
+    except AudioError:
+        record["failure"] = FAILURE_NAMES[FAILURE_UNREADABLE]
+        return record
+    try:
+        samples = to_recognizer_format(data, rate)
+    except ValueError:
+        record["failure"] = FAILURE_NAMES[FAILURE_WRONG_RATE]
+        return record
+    recognition = decoder.decode(samples)
+    record["hypotheses"] = list(recognition.hypotheses)
+    if recognition.failure != FAILURE_NONE:
+        record["failure"] = FAILURE_NAMES[recognition.failure]
+        return record
+    match = matcher.match(recognition.hypotheses)
+    record["confidence"] = round(match.confidence, 4)
+    if match.rejected:
+        record["failure"] = FAILURE_NAMES[FAILURE_REJECTED]
+        return record
+    record["sentence"] = instructions.sentences[match.sentence]
+    record["class"] = ACTIONS[match.action]
+    return record
+
+
+def run(args: argparse.Namespace) -> int:
+    if not 0.0 <= args.rejection_threshold <= 1.0:
+        raise UsageError(f"--rejection-threshold {args.rejection_threshold} must be in [0, 1]")
+    from apprentice.systems.instructions import InstructionsError, load_instructions
+    from apprentice.systems.phonetic_matcher import PhoneticMatcher
+    from apprentice.systems.speech_decoder import SpeechDecoder
+
+    try:
+        instructions = load_instructions()
+    except InstructionsError as error:
+        raise UsageError(str(error)) from None
+    decoder = SpeechDecoder(instructions, args.language_model)
+    matcher = PhoneticMatcher(instructions, rejection_threshold=args.rejection_threshold)
+    for path in args.files:
+        print(json.dumps(recognize_file(path, decoder, matcher, instructions)), flush=True)
+    return 0

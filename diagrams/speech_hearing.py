@@ -3,15 +3,17 @@ SpeechRecognizer, built from an experiment's ``hearing`` config.
 
 ``AddSpeechHearing`` adds the three systems for one set-up (its microphone and placement) and
 returns the "advice" input and the "heard" output, the same ports the recognition channel has.
+``PlainSpeechHearing`` chains the same cores as one function, for the plain reference loop.
 ``SpeechSettings`` gathers what the config says about speech (sentences, voices, recogniser,
-matcher, cache); ``measured_sentence_accuracy`` reads S_acc for a microphone and placement
-from the speech cache, the figure to print beside the paper's I = L x C x S_acc.
+matcher, cache); ``pool_sentence_accuracy`` reads S_acc for a microphone and placement from
+the speech cache, the figure to print beside the paper's I = L x C x S_acc.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -19,11 +21,14 @@ from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
 
 from apprentice.diagrams.config import ExperimentConfig, HearingConfig, SetupConfig
 from apprentice.systems.instructions import Instructions, load_instructions
-from apprentice.systems.microphone_model import load_profiles
+from apprentice.systems.messages import Advice, HeardInstruction
+from apprentice.systems.microphone_model import load_profiles, shared_model
 from apprentice.systems.phonetic_matcher import PhoneticMatcher
 from apprentice.systems.speech_cache import (DEFAULT_CACHE, ReplayTable, SpeechCache,
                                              replay_table)
 from apprentice.systems.speech_decoder import SpeechDecoder
+from apprentice.systems.spoken_advice import capture, hear_cached, hear_live, speak
+from apprentice.systems.voices import shared_synthesizer
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,12 +73,36 @@ def load_replay_table(settings: SpeechSettings, microphone: str, placement: str)
                         settings.decoder.settings_key, settings.matcher)
 
 
-def measured_sentence_accuracy(config: ExperimentConfig, microphone: str,
-                               placement: str) -> float:
+def pool_sentence_accuracy(config: ExperimentConfig, microphone: str, placement: str) -> float:
     """S_acc measured on the speech pool of ``config.hearing`` for a microphone and placement:
     the fraction of utterances (sentence x voice x noise draw) heard as their own class."""
     return load_replay_table(speech_settings(config.hearing), microphone,
                              placement).sentence_accuracy
+
+
+def measured_sentence_accuracy(config: ExperimentConfig, setup: SetupConfig) -> float:
+    """``pool_sentence_accuracy`` of a set-up's microphone and placement."""
+    return pool_sentence_accuracy(config, setup.microphone, setup.placement)
+
+
+def PlainSpeechHearing(config: ExperimentConfig, setup: SetupConfig,
+                       run_keys: np.ndarray) -> typing.Callable[[Advice], HeardInstruction]:
+    """The speech path as one plain function of the advice (the cores of the three systems
+    chained, no Diagram), for the reference loop that checks the Diagram."""
+    settings = speech_settings(config.hearing)
+    keys = np.asarray(run_keys, dtype=np.uint64)
+    if settings.live:
+        synthesizer = shared_synthesizer(settings.instructions)
+        model = shared_model(setup.microphone, setup.placement)
+
+        def hear(advice: Advice) -> HeardInstruction:
+            utterance = speak(settings.instructions, len(settings.voices),
+                              settings.noise_draws, keys, advice, synthesizer, settings.voices)
+            return hear_live(settings.decoder, settings.matcher, capture(model, keys, utterance))
+        return hear
+    table = load_replay_table(settings, setup.microphone, setup.placement)
+    return lambda advice: hear_cached(table, speak(settings.instructions, len(settings.voices),
+                                                   settings.noise_draws, keys, advice))
 
 
 def AddSpeechHearing(builder: DiagramBuilder, config: ExperimentConfig, setup: SetupConfig,

@@ -87,50 +87,10 @@ def _qtable_values(args) -> np.ndarray:
     return q[args.qtable_run]
 
 
-def _add_robot(builder, config, meshcat):
-    if config.robot == "baxter":
-        from apprentice.diagrams.baxter_station import AddBaxterRobot
-        return AddBaxterRobot(builder, config, meshcat=meshcat)
-    from apprentice.diagrams.cleaning_diagram import SYMBOLIC_PERIOD
-    from apprentice.systems.symbolic_table import SymbolicTable
-    robot = builder.AddSystem(SymbolicTable(1, period=SYMBOLIC_PERIOD, offset=0.0))
-    return robot.GetInputPort("command"), robot.GetOutputPort("observation"), SYMBOLIC_PERIOD
-
-
-def _policy_diagram(config, values, meshcat):
-    """Robot, affordance predictor and a PolicyDriver in one Diagram."""
-    from pydrake.systems.framework import DiagramBuilder
-
-    from apprentice.systems.affordance_models import load_affordance_model
-    from apprentice.systems.affordance_predictor import AffordancePredictor
-    from apprentice.systems.policy_driver import PolicyDriver
-
-    builder = DiagramBuilder()
-    command_in, observation_out, period = _add_robot(builder, config, meshcat)
-    affordances = builder.AddSystem(AffordancePredictor(
-        load_affordance_model(config.affordance.model, config.affordance.weights)))
-    driver = builder.AddNamedSystem("policy", PolicyDriver(
-        values, config.episodes, config.max_actions_per_episode, period, period / 2))
-    builder.Connect(observation_out, affordances.GetInputPort("observation"))
-    builder.Connect(observation_out, driver.GetInputPort("observation"))
-    builder.Connect(affordances.GetOutputPort("affordances"),
-                    driver.GetInputPort("affordances"))
-    builder.Connect(driver.GetOutputPort("command"), command_in)
-    return builder.Build(), driver, period
-
-
 def _run_policy(config, values, meshcat, on_start):
-    from pydrake.systems.analysis import Simulator
+    from apprentice.diagrams.policy_diagram import MakePolicyDiagram, SimulatePolicy
 
-    diagram, driver, period = _policy_diagram(config, values, meshcat)
-    simulator = Simulator(diagram)
-    on_start(diagram)
-    simulator.Initialize()
-    context = driver.GetMyContextFromRoot(simulator.get_context())
-    while not driver.episodes(context).done:
-        simulator.AdvanceTo(simulator.get_context().get_time() + 20 * period)
-    record = driver.episodes(context)
-    return np.array([record.episode_actions]), np.array([record.episode_rewards])
+    return SimulatePolicy(MakePolicyDiagram(config, values, meshcat), on_start)
 
 
 def _run_learning(config, meshcat, on_start):

@@ -1,0 +1,64 @@
+"""``MakePolicyDiagram``: a robot driven by a fixed policy (the teacher's, or a saved Q-table's).
+
+    robot (SymbolicTable | Baxter station) --observation--> affordance predictor, policy driver
+    affordance predictor --affordances--> policy driver --command--> robot
+
+The same robot interface as ``MakeCleaningDiagram``, with a ``PolicyDriver`` in the learner's
+place; ``apprentice simulate --policy optimal|qtable`` and notebook 03 run it.
+"""
+
+import dataclasses
+import typing
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Diagram, DiagramBuilder
+
+from apprentice.diagrams.cleaning_diagram import _add_robot
+from apprentice.systems.affordance_models import load_affordance_model
+from apprentice.systems.affordance_predictor import AffordancePredictor
+from apprentice.systems.policy_driver import PolicyDriver
+
+
+@dataclasses.dataclass
+class PolicyDiagram:
+    """A built Diagram and its policy driver."""
+
+    diagram: Diagram
+    driver: PolicyDriver
+    decision_period: float
+
+
+def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram:
+    """One run of ``config.episodes`` episodes of the greedy policy over ``values`` (46 x 8)."""
+    builder = DiagramBuilder()
+    command_in, observation_out, period = _add_robot(builder, config, 1, meshcat)
+    affordances = builder.AddSystem(AffordancePredictor(
+        load_affordance_model(config.affordance.model, config.affordance.weights)))
+    driver = builder.AddNamedSystem("policy", PolicyDriver(
+        values, config.episodes, config.max_actions_per_episode, period, period / 2))
+    builder.Connect(observation_out, affordances.GetInputPort("observation"))
+    builder.Connect(observation_out, driver.GetInputPort("observation"))
+    builder.Connect(affordances.GetOutputPort("affordances"),
+                    driver.GetInputPort("affordances"))
+    builder.Connect(driver.GetOutputPort("command"), command_in)
+    diagram = builder.Build()
+    diagram.set_name("policy")
+    return PolicyDiagram(diagram=diagram, driver=driver, decision_period=period)
+
+
+def SimulatePolicy(policy: PolicyDiagram,
+                   on_start: typing.Callable[[Diagram], None] | None = None) -> tuple:
+    """Run until the driver has finished its episodes; return (actions, rewards), each (1, E).
+
+    ``on_start(diagram)`` is called before the first step (e.g. to start a recording).
+    """
+    simulator = Simulator(policy.diagram)
+    if on_start is not None:
+        on_start(policy.diagram)
+    simulator.Initialize()
+    context = policy.driver.GetMyContextFromRoot(simulator.get_context())
+    while not policy.driver.episodes(context).done:
+        simulator.AdvanceTo(simulator.get_context().get_time() + 20 * policy.decision_period)
+    record = policy.driver.episodes(context)
+    return np.array([record.episode_actions]), np.array([record.episode_rewards])

@@ -89,6 +89,7 @@ class BaxterWorld:
         return self.simulator.get_mutable_context()
 
     def _context(self, system):
+        """The (mutable) context of one of the world's systems."""
         return system.GetMyMutableContextFromRoot(self.root_context)
 
     @property
@@ -112,6 +113,10 @@ class BaxterWorld:
     def task_state(self):
         """The estimator's reading of the scene (a ``TaskState``)."""
         return self.estimator.get_output_port().Eval(self._context(self.estimator))
+
+    def wiped(self) -> dict:
+        """Which dirt cells are wiped, ``{"left": bools, "right": bools}``."""
+        return self.wiper.wiped(self._context(self.wiper))
 
     def suction_on(self, name: str) -> bool:
         return self.plant.GetConstraintActiveStatus(self._context(self.plant), self.welds[name])
@@ -139,10 +144,8 @@ class BaxterWorld:
             self.set_suction(name, False)
         q = np.concatenate([self.start_arm, LEFT_ARM_PARK])
         self.plant.SetPositions(plant_context, self.baxter, q)
-        self.plant.SetVelocities(plant_context, self.baxter, np.zeros_like(q))
         for name, xy in (("sponge", self.config.home), ("cup", self.config.left_zone)):
-            body = self.bodies[name]
-            self.plant.SetFreeBodyPose(plant_context, body,
+            self.plant.SetFreeBodyPose(plant_context, self.bodies[name],
                                        RigidTransform([xy[0], xy[1], self.config.table_top_z]))
         self.plant.SetVelocities(plant_context, np.zeros(self.plant.num_velocities()))
         self.source.set_trajectory(self._context(self.source), hold(self.start_arm, self.time))

@@ -48,3 +48,8 @@ def test_bad_input_is_a_usage_error(tmp_path, capsys):
     assert "--html" in capsys.readouterr().err
     assert main(["simulate", "--set", "baxter.planner=Dijkstra", "--no-viewer"]) == 2
     assert "baxter.planner" in capsys.readouterr().err
+    tables = tmp_path / "bad.npz"
+    np.savez(tables, rl=np.zeros((2, 3)))
+    assert main(["simulate", "--policy", "qtable", "--qtable", str(tables), "--qtable-setup",
+                 "rl", "--robot", "symbolic"]) == 2
+    assert "shape" in capsys.readouterr().err

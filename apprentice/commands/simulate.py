@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from apprentice.errors import UsageError
+from apprentice.systems.task_model import NUM_ACTIONS, NUM_STATES
 
 NAME = "simulate"
 HELP = "Run episodes on one robot (the Baxter in Meshcat, or the symbolic table)."
@@ -21,8 +22,8 @@ POLICIES = ("learn", "optimal", "qtable")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", metavar="FILE",
-                        help="scenario YAML (default: scenarios/baxter.yaml's settings are the "
-                             "built-in defaults)")
+                        help="scenario YAML, e.g. scenarios/baxter.yaml (default: the built-in "
+                             "settings, which that file spells out)")
     parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
                         dest="overrides", help="override one config field (repeatable)")
     parser.add_argument("--robot", choices=("baxter", "symbolic"), default="baxter",
@@ -30,7 +31,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--policy", choices=POLICIES, default="optimal",
                         help="learn (SARSA + teacher), optimal (the teacher's policy) or "
                              "qtable (greedy on a saved Q-table); default optimal")
-    parser.add_argument("--episodes", type=int, default=1, help="episodes to run (default 1)")
+    parser.add_argument("--episodes", type=int, default=1,
+                        help="episodes to run (default 1; replaces the scenario's)")
     parser.add_argument("--max-actions", type=int, default=None,
                         help="actions before an episode is cut short (default: the config's "
                              "max_actions_per_episode)")
@@ -48,6 +50,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", metavar="DIR", help="write episodes.csv and config.yaml here")
     parser.add_argument("--no-viewer", action="store_true",
                         help="no Meshcat (faster; --html needs the viewer)")
+    parser.add_argument("--realtime", action="store_true",
+                        help="pace the physics at real time, to watch it live (default: as "
+                             "fast as it runs)")
 
 
 def _config(args):
@@ -57,6 +62,8 @@ def _config(args):
                                         f"episodes={args.episodes}"]
     if args.seed is not None:
         overrides.append(f"seed={args.seed}")
+    if args.realtime:
+        overrides.append("baxter.realtime_rate=1.0")
     if args.max_actions is not None:
         overrides.append(f"max_actions_per_episode={args.max_actions}")
     try:
@@ -81,6 +88,10 @@ def _qtable_values(args) -> np.ndarray:
             raise UsageError(f"--qtable-setup {args.qtable_setup!r} is not in {path}; it "
                              f"holds: {', '.join(tables.files)}")
         q = tables[args.qtable_setup]
+    if q.ndim != 3 or q.shape[1:] != (NUM_STATES, NUM_ACTIONS):
+        raise UsageError(f"{path}[{args.qtable_setup!r}] has shape {q.shape}; Q-tables of "
+                         f"`apprentice reproduce` have shape (runs, {NUM_STATES}, "
+                         f"{NUM_ACTIONS})")
     if not 0 <= args.qtable_run < len(q):
         raise UsageError(f"--qtable-run {args.qtable_run} is out of range: {path} holds "
                          f"runs 0..{len(q) - 1} of {args.qtable_setup}")

@@ -45,8 +45,7 @@ def test_optimal_plan_ends_in_final(skills):
         assert _code(skills) == TRANSITIONS[state, action]
         state = int(TRANSITIONS[state, action])
     assert state == FINAL
-    wiped = skills.world.wiper.wiped(skills.world._context(skills.world.wiper))
-    assert all(cells.mean() >= 0.9 for cells in wiped.values())
+    assert all(cells.mean() >= 0.9 for cells in skills.world.wiped().values())
     # A sample of the other afforded transitions, from states met on the way.
     checked = 0
     for state, snapshot in list(snapshots.items())[::3]:

@@ -8,6 +8,7 @@ learner decides on the fresh observations, exactly as the Diagram orders its eve
 
 from __future__ import annotations
 
+import functools
 import typing
 
 import numpy as np
@@ -26,12 +27,17 @@ from apprentice.systems.task_model import START
 
 def RunReferenceLoop(config: ExperimentConfig, setup_name: str,
                      run_indices: typing.Sequence[int]) -> SarsaState:
-    """Learn the given runs of a set-up with the symbolic robot and the recognition channel."""
+    """Learn the given runs of a set-up with the symbolic robot and the set-up's hearing (the
+    recognition channel, or the speech path's cores)."""
     setup = config.setup(setup_name)
     keys = setup_run_keys(config, setup, run_indices)
     params = sarsa_parameters(config)
     teacher = advise_parameters(config, setup)
-    accuracy = channel_accuracy(config, setup)
+    if config.hearing.mode == "speech" and setup.teacher:
+        from apprentice.diagrams.speech_hearing import PlainSpeechHearing
+        hear = PlainSpeechHearing(config, setup, keys)
+    else:
+        hear = functools.partial(hear_through_channel, channel_accuracy(config, setup), keys)
     predicted_next = load_affordance_model(config.affordance.model,
                                            config.affordance.weights).predict_table()
     runs = len(keys)
@@ -43,6 +49,6 @@ def RunReferenceLoop(config: ExperimentConfig, setup_name: str,
         observation, executed = execute_commands(observation, executed, command)
         nxt = predicted_next[observation.state]
         affordances = AffordanceMask(afforded=nxt >= 0, predicted_next=nxt)
-        heard = hear_through_channel(accuracy, keys, advise(teacher, keys, observation))
+        heard = hear(advise(teacher, keys, observation))
         sarsa_decide(learner, params, observation, affordances, heard)
     return learner

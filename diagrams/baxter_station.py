@@ -220,8 +220,12 @@ def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:
     source = builder.AddNamedSystem("joint_trajectory_source",
                                     JointTrajectorySource(start_arm, LEFT_ARM_PARK))
     builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(baxter))
-    wiper = builder.AddNamedSystem("dirt_wiper", DirtWiper(config, sponge.index(), meshcat))
-    builder.Connect(plant.get_body_poses_output_port(), wiper.get_input_port())
+    table = plant.GetBodyByName("table_top")
+    wiper = builder.AddNamedSystem("dirt_wiper", DirtWiper(config, sponge.index(),
+                                                           table.index(), meshcat))
+    builder.Connect(plant.get_body_poses_output_port(), wiper.GetInputPort("body_poses"))
+    builder.Connect(plant.get_contact_results_output_port(),
+                    wiper.GetInputPort("contact_results"))
     estimator = builder.AddNamedSystem("task_state_estimator", TaskStateEstimator(
         config, tip.index(), sponge.index(), cup.index(), GRASP_HEIGHTS))
     builder.Connect(plant.get_body_poses_output_port(),

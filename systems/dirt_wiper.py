@@ -1,20 +1,24 @@
 """Dirt on the two table zones, wiped off where the sponge passes in contact.
 
 The core, ``DirtField``, is a grid of small dirt cells per zone and a rule: a cell is wiped
-when its centre lies under the sponge's bottom face while that face touches the table (it is
-within ``CONTACT_GAP`` of the table top and the sponge lies flat). ``DirtWiper`` applies the
-rule to the sponge's pose every ``PERIOD`` seconds of simulated time, reports each zone's wiped
-fraction, and shows the remaining dirt in Meshcat (recorded into the Meshcat animation too).
+when its centre lies under the sponge's bottom face while the sponge touches the table and lies
+flat on it. ``DirtWiper`` applies the rule every ``PERIOD`` seconds of simulated time, with
+"touches" read from the plant's contact results (a contact between the sponge and the table
+body), reports each zone's wiped share, and shows the remaining dirt in Meshcat (recorded into
+the Meshcat animation too).
 """
 
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.geometry import Box, Rgba
 from pydrake.math import RigidTransform
+from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
 ZONES = ("left", "right")
 CONTACT_GAP = 0.002
+"""Without contact results (the plain core): the sponge touches when its bottom is this close
+to the table top."""
 PERIOD = 0.02
 DIRT_COLOR = Rgba(0.35, 0.22, 0.08, 1.0)
 
@@ -35,11 +39,17 @@ class DirtField:
         """Every cell dirty: ``{zone: bool array, True = wiped}``."""
         return {zone: np.zeros(len(c), dtype=bool) for zone, c in self.centers.items()}
 
-    def wipe(self, wiped: dict, X_WS: RigidTransform) -> dict:
-        """The cells wiped once the sponge (model frame at its bottom centre) is at ``X_WS``."""
+    def wipe(self, wiped: dict, X_WS: RigidTransform, touching: bool | None = None) -> dict:
+        """The cells wiped once the sponge (model frame at its bottom centre) is at ``X_WS``.
+
+        ``touching``: whether the sponge is in contact with the table; None decides it from
+        the height of the sponge's bottom (within ``CONTACT_GAP`` of the table top).
+        """
         R = X_WS.rotation().matrix()
         p = X_WS.translation()
-        if R[2, 2] < 0.98 or p[2] > self.table_top_z + CONTACT_GAP:
+        if touching is None:
+            touching = p[2] <= self.table_top_z + CONTACT_GAP
+        if R[2, 2] < 0.98 or not touching:
             return wiped
         result = {}
         for zone, centers in self.centers.items():
@@ -54,15 +64,19 @@ class DirtField:
 
 
 class DirtWiper(LeafSystem):
-    """Input ``body_poses`` (the plant's); output ``wiped_fraction`` [left, right]."""
+    """Inputs ``body_poses`` and ``contact_results`` (the plant's); output ``wiped_fraction``
+    [left, right]."""
 
-    def __init__(self, config, sponge_body_index, meshcat=None):
+    def __init__(self, config, sponge_body_index, table_body_index, meshcat=None):
         super().__init__()
         self.field = DirtField(config)
         self._sponge = int(sponge_body_index)
+        self._pair = {int(sponge_body_index), int(table_body_index)}
         self._meshcat = meshcat
         self._shown = None
         self._poses = self.DeclareAbstractInputPort("body_poses", Value([RigidTransform()]))
+        self._contacts = self.DeclareAbstractInputPort("contact_results",
+                                                       Value(ContactResults()))
         self._state = self.DeclareAbstractState(Value(self.field.fresh()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
         self.DeclareVectorOutputPort("wiped_fraction", 2, self._calc_fraction,
@@ -88,9 +102,17 @@ class DirtWiper(LeafSystem):
         """All dirt back (a new episode)."""
         context.get_mutable_abstract_state(self._state).set_value(self.field.fresh())
 
+    def _sponge_touches_table(self, context) -> bool:
+        contacts = self._contacts.Eval(context)
+        for i in range(contacts.num_point_pair_contacts()):
+            info = contacts.point_pair_contact_info(i)
+            if {int(info.bodyA_index()), int(info.bodyB_index())} == self._pair:
+                return True
+        return False
+
     def _update(self, context, state) -> None:
         X_WS = self._poses.Eval(context)[self._sponge]
-        wiped = self.field.wipe(self.wiped(context), X_WS)
+        wiped = self.field.wipe(self.wiped(context), X_WS, self._sponge_touches_table(context))
         state.get_mutable_abstract_state(self._state).set_value(wiped)
 
     def _calc_fraction(self, context, output) -> None:

@@ -29,6 +29,7 @@ def test_dirt_is_wiped_only_under_a_sponge_in_contact():
     assert field.fractions(wiped).tolist() == [0.0, 0.0]
     lifted = field.wipe(wiped, _on_table(CONFIG.right_zone, lift=0.01))
     assert not lifted["right"].any()
+    assert not field.wipe(wiped, _on_table(CONFIG.right_zone), touching=False)["right"].any()
     touching = field.wipe(wiped, _on_table(CONFIG.right_zone))
     n = CONFIG.dirt_cells
     assert touching["right"].sum() == 4 and not touching["left"].any()  # the 4 centre cells

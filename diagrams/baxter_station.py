@@ -32,7 +32,8 @@ from pydrake.systems.framework import DiagramBuilder
 from apprentice.models.drake_models import BAXTER_URL, CUP_URL, SPONGE_URL, TABLE_URL, \
     register_models
 from apprentice.systems.action_executor import ActionExecutor, ActionSkills
-from apprentice.systems.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner
+from apprentice.diagrams.config import ConfigError
+from apprentice.systems.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner, PlanningError
 from apprentice.systems.dirt_wiper import DirtWiper
 from apprentice.systems.joint_trajectory_source import (JointTrajectorySource, TimedTrajectory,
                                                         hold)
@@ -264,8 +265,18 @@ def _filter_collisions(plant, scene_graph, baxter, gripper, bodies) -> None:
 
 
 def MakeBaxterStation(config, meshcat=None) -> ActionSkills:
-    """The planner, the world and the skills of a station (``config``: BaxterStationConfig)."""
+    """The planner, the world and the skills of a station (``config``: BaxterStationConfig).
+
+    Raises ConfigError naming the spot whose hover pose the arm cannot reach.
+    """
     planner = ArmPlanner(config)
+    for spot in ("home", "left_zone", "right_zone"):
+        try:
+            planner.hover_q(spot, getattr(config, spot))
+        except PlanningError as error:
+            raise ConfigError(f"baxter.{spot} = {getattr(config, spot)!r} is invalid: {error}; "
+                              "move the spot within reach (SPEC 5) or change "
+                              "baxter.hover_height") from None
     world = MakeBaxterWorld(config, planner.hover_q("home", config.home), meshcat)
     return ActionSkills(world, planner, GRASP_HEIGHTS)
 

@@ -1,0 +1,39 @@
+"""The ``baxter`` section of a scenario: the shipped scenario loads, bad values name their field,
+and a spot the arm cannot reach is refused when the station is built."""
+
+from pathlib import Path
+
+import pytest
+
+from apprentice.diagrams.baxter_station import MakeBaxterStation
+from apprentice.diagrams.config import ConfigError, ExperimentConfig, load_config
+
+SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "baxter.yaml"
+
+
+def test_shipped_scenario_matches_the_defaults():
+    config = load_config(SCENARIO)
+    assert config.robot == "baxter" and config.runs_per_task == 1
+    assert config.baxter == ExperimentConfig().baxter
+
+
+@pytest.mark.parametrize("override, field", [
+    ("baxter.time_step=0.05", "baxter.time_step"),
+    ("baxter.planner=Dijkstra", "baxter.planner"),
+    ("baxter.left_zone=[0.9, 0.0]", "baxter.left_zone"),
+    ("baxter.home=[0.5]", "baxter.home"),
+    ("baxter.clean_fraction=0.2", "baxter.clean_fraction"),
+    ("baxter.planning_seed=0", "baxter.planning_seed"),
+    ("baxter.no_such_field=1", "no_such_field"),
+])
+def test_bad_values_name_their_field(override, field):
+    with pytest.raises(ConfigError, match=field.replace(".", r"\.")):
+        load_config(overrides=[override])
+
+
+def test_unreachable_spot_is_refused_at_build():
+    config = ExperimentConfig().baxter
+    config.hover_height = 0.35
+    config.left_zone = [0.72, 0.2]
+    with pytest.raises(ConfigError, match=r"baxter\.left_zone"):
+        MakeBaxterStation(config)

@@ -107,20 +107,16 @@ class SpeechDecoder:
     def _build(self):
         from pocketsphinx import Decoder
 
-        decoder = Decoder(logfn="/dev/null", **SEARCH_OPTIONS)
-        if self.language_model == "grammar":
-            decoder.add_jsgf_string("instructions", _jsgf(self.instructions.sentences))
-            decoder.activate_search("instructions")
-        elif self.language_model == "domain":
-            from pocketsphinx import NGramModel
-
-            with tempfile.TemporaryDirectory() as folder:
-                path = Path(folder) / "domain.arpa"
-                path.write_text(_arpa_bigram(self.instructions.sentences))
-                model = NGramModel(decoder.config, decoder.logmath, str(path))
-            decoder.add_lm("domain", model)
-            decoder.activate_search("domain")
-        return decoder
+        if self.language_model == "generic":
+            return Decoder(logfn="/dev/null", **SEARCH_OPTIONS)
+        with tempfile.TemporaryDirectory() as folder:
+            if self.language_model == "grammar":
+                path = Path(folder) / "instructions.gram"
+                path.write_text(_jsgf(self.instructions.sentences))
+                return Decoder(logfn="/dev/null", lm=None, jsgf=str(path), **SEARCH_OPTIONS)
+            path = Path(folder) / "domain.arpa"
+            path.write_text(_arpa_bigram(self.instructions.sentences))
+            return Decoder(logfn="/dev/null", lm=str(path), **SEARCH_OPTIONS)
 
     def decode(self, samples: np.ndarray | None, rate: int = SAMPLE_RATE) -> Recognition:
         """The distinct n-best hypotheses of one utterance, or the reason there are none."""

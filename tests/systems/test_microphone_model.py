@@ -1,0 +1,67 @@
+import numpy as np
+import pytest
+import yaml
+
+from apprentice.diagrams.paper_numbers import MICROPHONES
+from apprentice.systems.microphone_model import (MicrophoneError, MicrophoneModel, load_profiles,
+                                                 noise_generator)
+
+
+def _tone_burst():
+    t = np.arange(16_000) / 16_000
+    return (0.5 * np.sin(2 * np.pi * 300 * t) * (t < 0.8)).astype(np.float32)
+
+
+def test_the_five_microphones_have_profiles_with_their_patterns():
+    profiles = load_profiles()
+    assert set(profiles.microphones) == set(MICROPHONES)
+    patterns = {name: p.pattern for name, p in profiles.microphones.items()}
+    assert patterns["snowflake"] == "cardioid" and patterns["digital"] == "supercardioid"
+    assert patterns["ub1"] == patterns["pro1"] == "omni"
+
+
+def test_capture_is_reproducible_per_noise_draw():
+    model = MicrophoneModel("ub1", "1m")
+    first = model.capture(_tone_burst(), noise_generator("t", 1))
+    assert np.array_equal(first, model.capture(_tone_burst(), noise_generator("t", 1)))
+    assert not np.array_equal(first, model.capture(_tone_burst(), noise_generator("t", 2)))
+    assert first.dtype == np.float32 and np.max(np.abs(first)) < 1.0
+
+
+def _snr_db(microphone, placement):
+    model = MicrophoneModel(microphone, placement)
+    noisy = model.capture(_tone_burst(), noise_generator("snr"))
+    quiet = model.capture(np.zeros(16_000, np.float32) + 1e-9, noise_generator("snr"))
+    lead = int(0.3 * 16_000)
+    signal = noisy[lead:lead + 12_000] - quiet[lead:lead + 12_000]
+    noise = quiet[lead:lead + 12_000]
+    return 10 * np.log10(np.mean(signal ** 2) / np.mean(noise ** 2))
+
+
+def test_distance_lowers_the_signal_to_noise_ratio():
+    assert _snr_db("headset", "normal") > _snr_db("headset", "1m") + 10
+
+
+def _direct_to_rest_db(microphone):
+    # The talker is on axis; reverberation and the noise source come from elsewhere.
+    model = MicrophoneModel(microphone, "1m")
+    rir = model._speech_rir
+    peak = int(np.argmax(np.abs(rir)))
+    direct = np.sum(rir[peak - 40:peak + 40] ** 2)
+    return 10 * np.log10(direct / (np.sum(rir ** 2) - direct + np.sum(model._noise_rir ** 2)))
+
+
+def test_directional_patterns_reject_the_room_better_than_omni():
+    assert _direct_to_rest_db("digital") > _direct_to_rest_db("snowflake")
+    assert _direct_to_rest_db("snowflake") > _direct_to_rest_db("ub1") + 3
+
+
+def test_a_bad_profile_names_the_field(tmp_path):
+    data = yaml.safe_load(open(load_profiles().source))
+    data["microphones"]["ub1"]["pattern"] = "shotgun"
+    path = tmp_path / "microphones.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(MicrophoneError, match="ub1.pattern = 'shotgun'"):
+        load_profiles(path)
+    with pytest.raises(MicrophoneError, match="unknown placement"):
+        MicrophoneModel("ub1", "2m")

@@ -1,0 +1,79 @@
+import numpy as np
+import pytest
+
+from apprentice.systems.instructions import load_instructions
+from apprentice.systems.microphone_model import MicrophoneModel
+from apprentice.systems.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech_cache import (PoolEntry, SpeechCache, SpeechCacheError,
+                                             build_pool, render_key, replay_table, verify_pool)
+from apprentice.systems.speech_decoder import Recognition
+from apprentice.systems.voices import Synthesizer
+
+
+class CountingDecoder:
+    """Stands in for pocketsphinx: hears the sentence it is told, counts the calls."""
+
+    settings_key = "counting"
+
+    def __init__(self, sentences):
+        self.sentences = iter(sentences)
+        self.calls = 0
+
+    def decode(self, samples):
+        self.calls += 1
+        return Recognition(hypotheses=(next(self.sentences),))
+
+
+@pytest.fixture(scope="module")
+def setting():
+    instructions = load_instructions()
+    return instructions, Synthesizer(instructions), MicrophoneModel("headset", "normal")
+
+
+def test_build_decodes_only_what_is_missing_and_survives_a_reload(tmp_path, setting):
+    instructions, synthesizer, microphone = setting
+    cache = SpeechCache(path=tmp_path / "cache.json.gz")
+    entries = [PoolEntry(0, 0, 0), PoolEntry(0, 0, 1)]
+    decoder = CountingDecoder(["get the sponge", "get a sponge"])
+    assert build_pool(cache, instructions, ["piper:joe"], microphone, 2, decoder, synthesizer,
+                      entries=entries) == 2
+    cache.save()
+    reloaded = SpeechCache.load(cache.path)
+    assert build_pool(reloaded, instructions, ["piper:joe"], microphone, 2, decoder,
+                      synthesizer, entries=entries) == 0
+    assert decoder.calls == 2
+    key = render_key(instructions.sentences[0], "piper:joe", reloaded.identities["piper:joe"],
+                     microphone.key, 1)
+    assert reloaded.lookup(key, "counting").hypotheses == ("get a sponge",)
+    assert reloaded.lookup(key, "another recogniser") is None
+
+
+def test_verify_rerenders_and_finds_nothing_stale(tmp_path, setting):
+    instructions, synthesizer, microphone = setting
+    cache = SpeechCache(path=tmp_path / "cache.json.gz")
+    entries = [PoolEntry(3, 0, 0)]
+    build_pool(cache, instructions, ["piper:joe"], microphone, 1,
+               CountingDecoder(["grasp the sponge"]), synthesizer, entries=entries)
+    assert verify_pool(cache, instructions, ["piper:joe"], microphone, entries,
+                       synthesizer) == []
+
+
+def test_replay_names_what_is_missing(tmp_path, setting):
+    instructions, _, microphone = setting
+    cache = SpeechCache(path=tmp_path / "cache.json.gz", identities={"piper:joe": "x"})
+    with pytest.raises(SpeechCacheError, match="lacks 33 of 33 recognitions"):
+        replay_table(cache, instructions, ["piper:joe"], microphone.key, 1, "counting",
+                     PhoneticMatcher(instructions))
+
+
+def test_replay_matches_every_entry(tmp_path, setting):
+    instructions, synthesizer, microphone = setting
+    cache = SpeechCache(path=tmp_path / "cache.json.gz")
+    heard = list(instructions.sentences)
+    heard[0] = "go home"  # one utterance misheard
+    build_pool(cache, instructions, ["piper:joe"], microphone, 1, CountingDecoder(heard),
+               synthesizer)
+    table = replay_table(cache, instructions, ["piper:joe"], microphone.key, 1, "counting",
+                         PhoneticMatcher(instructions))
+    assert table.sentence_accuracy == pytest.approx(32 / 33)
+    assert np.array_equal(table.sentence[1:, 0, 0], np.arange(1, 33))

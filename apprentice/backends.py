@@ -10,8 +10,8 @@ task's numbers do not depend on where it ran.
 ``LocalBackend`` gives each task a process of its own rather than a shared
 ``ProcessPoolExecutor``: when a worker dies (killed, out of memory, a crash in native code) the
 executor breaks for every pending task and cannot say which task killed it, while a process per
-task fails exactly that task and nothing else. Forking costs a few milliseconds; a task is a
-second or more.
+task fails exactly that task and nothing else. A process per task costs about 35 ms here
+(fork and config parsing, measured with a no-op task); a sweep task is a second or more.
 """
 
 from __future__ import annotations

@@ -182,9 +182,12 @@ def check_field(field: str, option_name: str) -> None:
             if not dataclasses.is_dataclass(kind):
                 raise UsageError(f"--grid {option_name}: {key!r} has no fields under it")
             schema, where = kind, key
-        elif dataclasses.is_dataclass(kind) or typing.get_origin(kind) in (list, tuple):
-            raise UsageError(f"--grid {option_name}: {field} is not a single value; sweep "
-                             f"one of its fields instead")
+        elif dataclasses.is_dataclass(kind):
+            raise UsageError(f"--grid {option_name}: {field} is a section; sweep one of its "
+                             f"fields ({', '.join(f.name for f in dataclasses.fields(kind))})")
+        elif typing.get_origin(kind) in (list, tuple):
+            raise UsageError(f"--grid {option_name}: {field} is a list, not a single value; "
+                             f"a grid sweeps one number or word per point")
 
 
 def _assign(data: dict, field: str, value) -> None:

@@ -200,6 +200,7 @@ def test_a_task_that_fails_twice_is_listed_and_a_rerun_completes_it(
     (["--grid", "mic=ub2:1m"], "ub2"),
     (["--grid", "setup.name=a,b"], "--setup"),
     (["--grid", "setups=1,2"], "not a single value"),
+    (["--grid", "learner=1,2"], "is a section"),
     (["--grid", "L=0,1", "--grid", "teacher.feedback_probability=0.5"], "both sweep"),
     ([], "--grid"),
     (["--grid", "L=0,1", "--setup", "irl_ub2"], "irl_ub2"),

@@ -34,8 +34,8 @@ from pydrake.trajectories import PiecewisePolynomial
 from apprentice.models.drake_models import BAXTER_URL, TABLE_URL, register_models
 
 ARM_DOF = 7
-LEFT_ARM_PARK = np.array([0.3, -1.0, -1.19, 1.94, 0.67, 1.03, -0.5])
-"""Left-arm joints while parked: folded up and back, out of the right arm's way."""
+LEFT_ARM_PARK = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
+"""Left-arm joints while parked: the neutral pose, its hand held out to the left of the table."""
 R_TIP_DOWN = RotationMatrix(RollPitchYaw(np.pi, 0.0, 0.0))
 """Tip orientation for every task pose: z straight down, x along the base's x."""
 IK_SEED = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])

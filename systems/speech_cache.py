@@ -97,6 +97,7 @@ class SpeechCache:
         os.close(handle)
         with gzip.GzipFile(temporary, "wb", mtime=0) as stream:
             stream.write(json.dumps(data, separators=(",", ":")).encode())
+        os.chmod(temporary, 0o644)
         os.replace(temporary, self.path)
 
     def identity(self, voice: str, synthesizer: Synthesizer | None = None) -> str:

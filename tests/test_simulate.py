@@ -28,6 +28,13 @@ def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
     assert (tmp_path / "config.yaml").read_text().count("robot: baxter") == 1
 
 
+def test_baxter_learning_episode_with_the_teacher(tmp_path):
+    assert main(["simulate", "--robot", "baxter", "--policy", "learn", "--episodes", "1",
+                 "--max-actions", "15", "--no-viewer", "--out", str(tmp_path)]) == 0
+    (row,) = _episodes(tmp_path)
+    assert row["setup"] == "irl_snowflake_1m" and 13 <= int(row["actions"]) <= 15
+
+
 def test_symbolic_learning_and_qtable_policies(tmp_path):
     assert main(["simulate", "--robot", "symbolic", "--policy", "learn", "--episodes", "3",
                  "--out", str(tmp_path / "learn")]) == 0

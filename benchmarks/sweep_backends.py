@@ -8,9 +8,9 @@ Each backend runs the same jobs (``apprentice.sweep.plan_jobs``) through the swe
 (``apprentice.backends.run_jobs``), results discarded, so only the running is timed. One local
 Ray serves every Ray pass: ``ray.init`` and a first pass that starts its worker processes (each
 imports Drake and torch once) are reported apart; then pool and Ray passes alternate, so that
-load from other programs falls on both, and the best of each counts. Overhead per task = (Ray's time - the pool's time) x CPUs / tasks: the worker-seconds a
-task costs on Ray beyond the pool. Goal (issue 5): Ray within 1.3x of the pool for tasks of one
-second or more.
+load from other programs falls on both, and the best of each counts. Overhead per task =
+(Ray's time - the pool's time) x CPUs / tasks: the worker-seconds a task costs on Ray beyond
+the pool. Goal (issue 5): Ray within 1.3x of the pool for tasks of one second or more.
 """
 
 from __future__ import annotations

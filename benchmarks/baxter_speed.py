@@ -7,7 +7,8 @@ Goals (issue 4): real-time factor with the arm and objects at least 3, OMPL plan
   factor is simulated seconds over wall seconds, once for the whole episode (planning and
   diff IK included) and once for the physics alone (the time inside the simulator).
 - planning: every ``go`` between the three spots, with nothing / the sponge / the cup held
-  (the other objects standing at their start places), ``--repeats`` times each (OMPL's RRTConnect, simplification and dense re-check included).
+  (the other objects standing at their start places), ``--repeats`` times each (OMPL's
+  RRTConnect, simplification and dense re-check included).
 
     python benchmarks/baxter_speed.py [--episodes 3] [--repeats 10] [--meshcat]
 """
@@ -37,33 +38,17 @@ def main() -> None:
     skills = MakeBaxterStation(config, meshcat)
     print(f"station built in {time.perf_counter() - began:.2f} s")
     world = skills.world
-    physics_wall = [0.0]
-    advance = world.simulator.AdvanceTo
-
-    class TimedSimulator:
-        """Counts the wall time spent inside the physics simulator."""
-
-        def __getattr__(self, name):
-            return getattr(world.simulator_inner, name)
-
-        def AdvanceTo(self, t):
-            start = time.perf_counter()
-            advance(t)
-            physics_wall[0] += time.perf_counter() - start
-
-    world.simulator_inner = world.simulator
-    world.simulator = TimedSimulator()
     for episode in range(args.episodes):
         world.reset()
-        physics_wall[0] = 0.0
+        physics_start = world.physics_wall_time
         sim_start, began = world.time, time.perf_counter()
         results = [skills.execute(action) for action in optimal_plan()]
         wall = time.perf_counter() - began
         sim = world.time - sim_start
+        physics = world.physics_wall_time - physics_start
         print(f"optimal episode {episode + 1}: {sum(results)}/13 actions succeeded, final "
               f"{world.task_state().is_final}; wall {wall:.2f} s, simulated {sim:.1f} s, "
-              f"real-time factor {sim / wall:.2f} (physics alone {sim / physics_wall[0]:.2f})")
-    world.simulator = world.simulator_inner
+              f"real-time factor {sim / wall:.2f} (physics alone {sim / physics:.2f})")
     planner = skills.planner
     spots = {name: planner.hover_q(name, getattr(config, name))
              for name in ("home", "left_zone", "right_zone")}

@@ -21,7 +21,8 @@ class BaxterStationConfig:
 
     ``time_step``: the discrete plant's step (s); SAP is stable at a few ms with our gains.
     ``table_top_z``: height of the table top. ``table_center``: (x, y) of the centre of the
-    table top (0.5 m x 1.1 m, models/scene/table.sdf). ``home``/``left_zone``/``right_zone``: (x, y) of the spots.
+    table top (0.5 m x 1.1 m, models/scene/table.sdf).
+    ``home``/``left_zone``/``right_zone``: (x, y) of the spots.
     ``zone_size``: side of a square zone's dirty patch; ``dirt_cells``: dirt cells along a side.
     ``clean_fraction``: a zone counts as clean when at least this share of its dirt is wiped.
     ``hover_height``: suction-tip height above the table top when the hand is "at" a spot.

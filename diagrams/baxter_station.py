@@ -15,6 +15,7 @@ Two levels:
 """
 
 import dataclasses
+from time import perf_counter
 
 import numpy as np
 from pydrake.geometry import (Box, CollisionFilterDeclaration, GeometrySet,
@@ -83,6 +84,8 @@ class BaxterWorld:
     simulator: Simulator
     start_arm: np.ndarray
     control_plant: MultibodyPlant
+    physics_wall_time: float = 0.0
+    """Wall-clock seconds spent advancing the physics so far (for the speed benchmark)."""
 
     # --- contexts ------------------------------------------------------------------------
     @property
@@ -130,10 +133,15 @@ class BaxterWorld:
         """Track a right-arm joint trajectory from now to its end, then ``settle`` seconds."""
         timed = TimedTrajectory(trajectory, self.time)
         self.source.set_trajectory(self._context(self.source), timed)
-        self.simulator.AdvanceTo(timed.end_time() + settle)
+        self._advance_to(timed.end_time() + settle)
 
     def wait(self, duration: float) -> None:
-        self.simulator.AdvanceTo(self.time + duration)
+        self._advance_to(self.time + duration)
+
+    def _advance_to(self, time: float) -> None:
+        began = perf_counter()
+        self.simulator.AdvanceTo(time)
+        self.physics_wall_time += perf_counter() - began
 
     def reset(self, settle: float = 0.3) -> None:
         """The start of an episode: arm at home, sponge at home, cup on the left, all dirty.

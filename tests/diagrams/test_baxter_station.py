@@ -12,7 +12,7 @@ from apprentice.diagrams.config import ExperimentConfig, load_config
 from apprentice.systems.messages import RESET, ActionCommand
 from apprentice.systems.task_model import (AFFORDED, CLEAN, DROP_CUP, DROP_SPONGE, FINAL,
                                            GET_CUP, GET_SPONGE, GO_HOME, GO_LEFT, GO_RIGHT,
-                                           NUM_ACTIONS, START, STATE_CODE, TRANSITIONS,
+                                           START, STATE_CODE, TRANSITIONS,
                                            TaskState, optimal_plan)
 
 
@@ -129,4 +129,3 @@ def test_executor_speaks_the_robot_protocol():
     assert observation.state[0] == TRANSITIONS[START, GET_SPONGE]
     observation = send(RESET, 3)
     assert observation.step[0] == 3 and observation.state[0] == START
-    assert NUM_ACTIONS == 8

@@ -91,6 +91,15 @@ def test_unreachable_goal_fails_and_leaves_the_arm(skills, monkeypatch):
     assert skills.planner.is_free(skills.world.arm_q())
 
 
+def test_planning_timeout_fails_the_go(skills, monkeypatch):
+    q_before = skills.world.arm_q()
+    monkeypatch.setattr(skills.planner.config, "planning_timeout", 1e-6)
+    assert not skills.execute(GO_LEFT)
+    assert "found no path within" in skills.last_failure
+    np.testing.assert_allclose(skills.world.arm_q(), q_before, atol=1e-3)
+    assert _code(skills) == START
+
+
 def test_reset_restores_the_start(skills):
     for action in (GET_SPONGE, GO_LEFT):
         assert skills.execute(action)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import itertools
+import textwrap
 import typing
 
 import matplotlib
@@ -48,7 +49,7 @@ def heatmap_png(rows: typing.Sequence[dict], grid: Grid, title: str) -> bytes | 
     columns = min(len(panels), 4)
     lines = -(-len(panels) // columns)
     figure, axes = plt.subplots(lines, columns, squeeze=False, constrained_layout=True,
-                                figsize=(1.1 * len(c_axis.values) * columns + 2.5,
+                                figsize=(max(6.5, 1.1 * len(c_axis.values) * columns + 2.5),
                                          0.8 * len(l_axis.values) * lines + 1.8))
     for axis in axes.flat[len(panels):]:
         axis.set_visible(False)
@@ -79,7 +80,8 @@ def heatmap_png(rows: typing.Sequence[dict], grid: Grid, title: str) -> bytes | 
                                  for other, c in zip(others, combo)), fontsize=9)
     figure.colorbar(image, ax=axes.ravel().tolist(),
                     label=f"mean actions per episode, episodes 1-{WINDOW}")
-    figure.suptitle(title, fontsize=10)
+    figure.suptitle("\n".join(textwrap.fill(line, 75) for line in title.splitlines()),
+                    fontsize=10)
     return _png(figure)
 
 

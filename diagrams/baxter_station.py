@@ -44,6 +44,7 @@ GRASP_HEIGHTS = {"sponge": 0.04, "cup": 0.10}
 """Height of each object's grasp point (the centre of its top) above its bottom."""
 OBJECTS = ("sponge", "cup")
 FLOOR_Z = -0.924
+CAMERA_POSITION, CAMERA_TARGET, CAMERA_ZOOM = [1.75, -1.55, 0.55], [0.5, -0.45, -0.12], 1.3
 # Implicit PD gains (N m / rad, N m s / rad) of s0, s1, e0, e1, w0, w1, w2.
 KP = np.array([1500.0, 1500.0, 800.0, 800.0, 200.0, 200.0, 100.0])
 KD = np.array([80.0, 80.0, 40.0, 40.0, 8.0, 8.0, 4.0])
@@ -172,8 +173,10 @@ class BaxterWorld:
 
     # --- recording --------------------------------------------------------------------------
     def start_recording(self) -> None:
+        """Record what Meshcat shows from now on (robot, objects and dirt)."""
         if self.visualizer is not None:
             self.visualizer.StartRecording()
+            self.wiper.redraw(self._context(self.wiper))
 
     def save_recording(self, path) -> None:
         """Write the Meshcat animation so far as a self-contained HTML page."""
@@ -242,6 +245,7 @@ def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:
     builder.Connect(wiper.get_output_port(), estimator.GetInputPort("wiped_fraction"))
     visualizer = None
     if meshcat is not None:
+        _frame_the_view(meshcat)
         visualizer = MeshcatVisualizer.AddToBuilder(
             builder, scene_graph, meshcat,
             MeshcatVisualizerParams(publish_period=1 / 30, role=Role.kIllustration))
@@ -257,6 +261,12 @@ def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:
     simulator.Initialize()
     world.reset()
     return world
+
+
+def _frame_the_view(meshcat) -> None:
+    """Look at the robot and the table from the front right (for live viewers and pages)."""
+    meshcat.SetCameraPose(CAMERA_POSITION, CAMERA_TARGET)
+    meshcat.SetProperty("/Cameras/default/rotated/<object>", "zoom", CAMERA_ZOOM)
 
 
 def _filter_collisions(plant, scene_graph, baxter, gripper, bodies) -> None:

@@ -43,8 +43,6 @@ def main() -> int:
     skills.world.diagram.ForcedPublish(skills.world.root_context)
     meshcat.SetProperty("/Grid", "visible", False)
     meshcat.SetProperty("/Axes", "visible", False)
-    meshcat.SetCameraPose([1.75, -1.55, 0.55], [0.5, -0.45, -0.12])
-    meshcat.SetProperty("/Cameras/default/rotated/<object>", "zoom", 1.3)
     with tempfile.TemporaryDirectory() as tmp:
         page = Path(args.html) if args.html else Path(tmp) / "baxter.html"
         page.write_text(meshcat.StaticHtml())

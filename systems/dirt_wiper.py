@@ -118,6 +118,12 @@ class DirtWiper(LeafSystem):
     def _calc_fraction(self, context, output) -> None:
         output.SetFromVector(DirtField.fractions(self.wiped(context)))
 
+    def redraw(self, context) -> None:
+        """Draw every cell now (e.g. when a Meshcat recording starts, so that the animation
+        holds the dirt's state at its first frame, not only its later changes)."""
+        self._shown = None
+        self._draw(context)
+
     def _draw(self, context) -> None:
         """Show or hide each cell whose state changed since the last drawing."""
         wiped = self.wiped(context)

@@ -32,7 +32,6 @@ class BaxterStationConfig:
     ``suction_tolerance``: how close (m) the tip must be to an object's grasp point for the
     suction to take hold. ``poll_period``: how often (s) the learner looks for a new
     observation. ``realtime_rate``: 0 runs the physics as fast as it goes, 1 in real time.
-    ``planning_seed``: OMPL's random seed (set once per process).
     """
 
     time_step: float = 0.004
@@ -52,7 +51,6 @@ class BaxterStationConfig:
     suction_tolerance: float = 0.006
     poll_period: float = 0.05
     realtime_rate: float = 0.0
-    planning_seed: int = 1
 
 
 def check_station_config(config: BaxterStationConfig, check) -> None:
@@ -87,5 +85,3 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
     check(config.poll_period > 0, "baxter.poll_period", config.poll_period, "positive")
     check(config.realtime_rate >= 0, "baxter.realtime_rate", config.realtime_rate,
           "0 (as fast as possible) or a positive rate")
-    check(config.planning_seed >= 1, "baxter.planning_seed", config.planning_seed,
-          "a positive integer (OMPL rejects 0)")

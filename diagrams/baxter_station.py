@@ -282,12 +282,13 @@ def _filter_collisions(plant, scene_graph, baxter, gripper, bodies) -> None:
                   .ExcludeBetween(gripper_set, objects))
 
 
-def MakeBaxterStation(config, meshcat=None) -> ActionSkills:
-    """The planner, the world and the skills of a station (``config``: BaxterStationConfig).
+def MakeBaxterStation(config, meshcat=None, seed: int = 0) -> ActionSkills:
+    """The planner, the world and the skills of a station (``config``: BaxterStationConfig;
+    ``seed``: the experiment's seed, for the motion planner).
 
     Raises ConfigError naming the spot whose hover pose the arm cannot reach.
     """
-    planner = ArmPlanner(config)
+    planner = ArmPlanner(config, seed)
     for spot in ("home", "left_zone", "right_zone"):
         try:
             planner.hover_q(spot, getattr(config, spot))
@@ -306,7 +307,7 @@ def AddBaxterRobot(builder, config, meshcat=None):
     executor's "command" input port, its "observation" output port and the period at which
     the learner should poll for fresh observations.
     """
-    skills = MakeBaxterStation(config.baxter, meshcat)
+    skills = MakeBaxterStation(config.baxter, meshcat, config.seed)
     executor = builder.AddNamedSystem("baxter_station",
                                       ActionExecutor(skills, config.baxter.poll_period))
     return (executor.GetInputPort("command"), executor.GetOutputPort("observation"),

@@ -27,4 +27,3 @@ baxter:
   suction_tolerance: 0.006
   poll_period: 0.05
   realtime_rate: 0.0
-  planning_seed: 1

@@ -70,7 +70,10 @@ class ArmPlanner:
 
     _ompl_seeded = False
 
-    def __init__(self, config):
+    def __init__(self, config, seed: int = 0):
+        """``config``: a BaxterStationConfig; ``seed``: the experiment's seed, which seeds
+        OMPL's random generator (OMPL has one per process, seeded once: the first planner of
+        a process decides it)."""
         self.config = config
         builder = RobotDiagramBuilder(time_step=0.0)
         plant = builder.plant()
@@ -97,7 +100,7 @@ class ArmPlanner:
         self.last_planning_time = 0.0
         """Wall time (s) of the last ``plan``: OMPL, simplification and dense re-check."""
         if not ArmPlanner._ompl_seeded:
-            ou.RNG.setSeed(config.planning_seed)
+            ou.RNG.setSeed(seed + 1)  # OMPL rejects 0
             ArmPlanner._ompl_seeded = True
         ou.setLogLevel(ou.LOG_WARN)
 

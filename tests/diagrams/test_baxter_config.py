@@ -23,7 +23,6 @@ def test_shipped_scenario_matches_the_defaults():
     ("baxter.left_zone=[0.9, 0.0]", "baxter.left_zone"),
     ("baxter.home=[0.5]", "baxter.home"),
     ("baxter.clean_fraction=0.2", "baxter.clean_fraction"),
-    ("baxter.planning_seed=0", "baxter.planning_seed"),
     ("baxter.no_such_field=1", "no_such_field"),
 ])
 def test_bad_values_name_their_field(override, field):

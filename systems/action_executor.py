@@ -50,14 +50,14 @@ class ActionSkills:
         self.config = world.config
         self.grasp_heights = dict(grasp_heights)
         self.last_failure = ""
-        self.planning_times = []
+        """Why the last action failed ("" when it succeeded)."""
 
     # --- helpers -----------------------------------------------------------------------
     def _xy(self, spot: str) -> np.ndarray:
         return np.asarray(getattr(self.config, SPOTS[spot]), dtype=float)
 
     def _standing(self) -> dict:
-        """Objects standing on the table (not held), by name: their poses."""
+        """Poses of the objects not held, by name (what a camera over the table would see)."""
         held = [n for n in self.grasp_heights if self.world.suction_on(n)]
         return {n: self.world.object_pose(n) for n in self.grasp_heights if n not in held}
 
@@ -82,7 +82,6 @@ class ActionSkills:
         self.planner.set_obstacles(self._standing())
         goal = self.planner.hover_q(SPOTS[target], self._xy(target))
         path = self.planner.plan(self.world.arm_q(), goal)
-        self.planning_times.append(self.planner.last_planning_time)
         self.world.run(self.planner.time_parameterize(path))
         return True
 

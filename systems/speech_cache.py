@@ -20,6 +20,7 @@ rejection threshold can change without decoding anything again. The file is gzip
 from __future__ import annotations
 
 import dataclasses
+import fcntl
 import gzip
 import hashlib
 import json
@@ -88,8 +89,23 @@ class SpeechCache:
                            identities=data["identities"], path=path)
 
     def save(self) -> None:
-        """Write the whole file atomically (a temporary file renamed over the old one)."""
+        """Merge with what is on disk now (another process may have added entries) and write
+        the whole file atomically (a temporary file renamed over the old one), under a lock."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        folder = os.open(self.path.parent, os.O_RDONLY)  # the lock: no lock file left behind
+        try:
+            fcntl.flock(folder, fcntl.LOCK_EX)
+            on_disk = SpeechCache.load(self.path)
+            for mine, theirs in ((self.renders, on_disk.renders),
+                                 (self.recognitions, on_disk.recognitions),
+                                 (self.identities, on_disk.identities)):
+                for key, value in theirs.items():
+                    mine.setdefault(key, value)
+            self._write()
+        finally:
+            os.close(folder)
+
+    def _write(self) -> None:
         data = {"format": FORMAT, "identities": dict(sorted(self.identities.items())),
                 "renders": dict(sorted(self.renders.items())),
                 "recognitions": dict(sorted(self.recognitions.items()))}

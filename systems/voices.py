@@ -121,11 +121,18 @@ class _Espeak:
     def __init__(self, name: str):
         import espeakng_loader
 
+        language, _, variant = name.partition("+")
+        data = Path(espeakng_loader.get_data_path())
+        known_language = any(p.name.lower() == language.lower()
+                             for p in (data / "lang").rglob("*"))
+        if not known_language or (variant and not (data / "voices" / "!v" / variant).is_file()):
+            raise VoiceError(f"espeak-ng has no voice {name!r}: give LANGUAGE or "
+                             "LANGUAGE+VARIANT, e.g. en-us+m3 or en-us+f3")
         with _Espeak._lock:
             if _Espeak._library is None:
                 _Espeak._load(espeakng_loader)
             if _Espeak._library.espeak_SetVoiceByName(name.encode()) != 0:
-                raise VoiceError(f"espeak-ng has no voice {name!r} (try en-us+m3 or en-us+f3)")
+                raise VoiceError(f"espeak-ng could not select voice {name!r}")
         self.name = name
 
     @classmethod

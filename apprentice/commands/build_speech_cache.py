@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     cache = SpeechCache.load(settings.cache_path)
     try:
         for voice in settings.voices:
-            synthesizer.identity(voice)
+            synthesizer.engine(voice)  # a voice that cannot be rendered fails here, not later
     except VoiceError as error:
         raise UsageError(f"hearing.voices: {error}") from None
     decoded = 0

@@ -1,0 +1,88 @@
+"""``apprentice recognize``, ``asr-eval``, ``build-speech-cache`` and ``reproduce`` through
+speech: outputs, bad audio, bad input."""
+
+import csv
+import json
+import shutil
+
+import numpy as np
+import pytest
+import soundfile
+
+from apprentice.cli import main
+from apprentice.systems.speech_cache import DEFAULT_CACHE
+from apprentice.systems.instructions import load_instructions
+from apprentice.systems.voices import Synthesizer
+
+
+@pytest.fixture(scope="module")
+def wavs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("wavs")
+    spoken = Synthesizer(load_instructions()).render("go to the right", "piper:joe")
+    soundfile.write(folder / "good.wav", np.stack([spoken, spoken], 1), 16_000)
+    soundfile.write(folder / "silence.wav", np.zeros(16_000), 16_000)
+    soundfile.write(folder / "noise.wav",
+                    0.1 * np.random.default_rng(0).standard_normal(32_000), 16_000)
+    soundfile.write(folder / "clipped.wav", np.clip(spoken * 30, -1, 1), 16_000)
+    soundfile.write(folder / "nan.wav", np.where(np.arange(len(spoken)) % 50, spoken, np.nan),
+                    16_000, subtype="FLOAT")
+    soundfile.write(folder / "slow.wav", spoken[::4], 4_000)
+    whole = (folder / "good.wav").read_bytes()
+    (folder / "truncated.wav").write_bytes(whole[: len(whole) // 2])
+    return folder
+
+
+def test_recognize_prints_one_json_line_per_file(wavs, capsys):
+    names = ["good", "silence", "noise", "clipped", "nan", "slow", "truncated", "missing"]
+    assert main(["recognize", *[str(wavs / f"{n}.wav") for n in names]]) == 0
+    records = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [r["file"].rsplit("/", 1)[1] for r in records] == [f"{n}.wav" for n in names]
+    good = records[0]
+    assert set(good) == {"file", "sentence", "class", "confidence", "hypotheses", "failure"}
+    assert good["class"] == "go right" and good["failure"] is None
+    assert len(good["hypotheses"]) == 10
+    reasons = {n: r["failure"] for n, r in zip(names, records)}
+    assert "silence" in reasons["silence"] and "noise" in reasons["noise"]
+    assert "clipped" in reasons["clipped"] and "NaN" in reasons["nan"]
+    assert "rate" in reasons["slow"]
+    assert "truncated" in reasons["truncated"] and "unreadable" in reasons["missing"]
+    assert all(r["class"] is None for r in records[1:])
+
+
+def test_asr_eval_writes_table_ii(tmp_path, capsys):
+    cache = tmp_path / "cache.json.gz"  # a copy: a test never writes the shipped cache
+    shutil.copy(DEFAULT_CACHE, cache)
+    assert main(["asr-eval", "--out", str(tmp_path), "--microphones", "headset", "--quiet",
+                 "--set", f"hearing.speech_cache={cache}"]) == 0
+    with open(tmp_path / "table2.csv") as stream:
+        rows = list(csv.DictReader(stream))
+    assert list(rows[0]) == ["microphone", "placement", "utterances", "wer_raw", "ser_raw",
+                             "wer", "ser", "class_error"]
+    assert [(r["microphone"], r["placement"]) for r in rows] == [("headset", "normal"),
+                                                                 ("headset", "1m")]
+    for row in rows:
+        assert float(row["ser"]) < float(row["ser_raw"])
+    assert (tmp_path / "table2.png").stat().st_size > 10_000
+    assert "paper SER" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("command, message", [
+    (["asr-eval", "--out", "x", "--microphones", "yeti"], "unknown microphone 'yeti'"),
+    (["asr-eval", "--out", "x", "--set", "hearing.noise_draws=0"], "hearing.noise_draws"),
+    (["build-speech-cache", "--set", "hearing.voices=[espeak:klingon]", "--set",
+      "hearing.speech_cache=unused.json.gz"], "klingon"),
+    (["recognize", "a.wav", "--rejection-threshold", "2"], "--rejection-threshold"),
+])
+def test_bad_input_is_one_line_and_status_2(command, message, capsys):
+    assert main(command) == 2
+    error = capsys.readouterr().err
+    assert message in error and len(error.strip().splitlines()) == 1
+
+
+def test_reproduce_through_cached_speech(tmp_path, capsys):
+    out = tmp_path / "speech"
+    assert main(["reproduce", "--runs", "3", "--episodes", "4", "--quiet", "--workers", "1",
+                 "--set", "hearing.mode=speech", "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["setups"]) == {"rl", "irl_pro1_1m", "irl_snowflake_1m"}
+    assert "12.55" in capsys.readouterr().out

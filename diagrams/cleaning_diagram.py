@@ -85,9 +85,10 @@ def _add_hearing(builder: DiagramBuilder, config: ExperimentConfig, setup: Setup
     return channel.GetInputPort("advice"), channel.GetOutputPort("heard")
 
 
-def _add_robot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshcat):
-    """Add the robot; return its "command" input, "observation" output and the decision
-    period at which the learner looks for fresh observations."""
+def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshcat):
+    """Add the robot chosen by ``config.robot`` (the symbolic table, or the Baxter station for
+    one run); return its "command" input, "observation" output and the decision period at
+    which a learner or policy looks for fresh observations."""
     if config.robot == "baxter":
         if runs != 1:
             raise ValueError(f"the Baxter station is one physical robot: it runs one run at a "
@@ -105,7 +106,7 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     run_indices = np.asarray(run_indices, dtype=np.int64)
     keys = setup_run_keys(config, setup, run_indices)
     builder = DiagramBuilder()
-    command_in, observation_out, period = _add_robot(builder, config, len(keys), meshcat)
+    command_in, observation_out, period = AddRobot(builder, config, len(keys), meshcat)
     model = load_affordance_model(config.affordance.model, config.affordance.weights)
     affordances = builder.AddSystem(AffordancePredictor(model))
     teacher = builder.AddSystem(Teacher(advise_parameters(config, setup), keys))

@@ -14,7 +14,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
-from apprentice.diagrams.cleaning_diagram import _add_robot
+from apprentice.diagrams.cleaning_diagram import AddRobot
 from apprentice.systems.affordance_models import load_affordance_model
 from apprentice.systems.affordance_predictor import AffordancePredictor
 from apprentice.systems.policy_driver import PolicyDriver
@@ -32,7 +32,7 @@ class PolicyDiagram:
 def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram:
     """One run of ``config.episodes`` episodes of the greedy policy over ``values`` (46 x 8)."""
     builder = DiagramBuilder()
-    command_in, observation_out, period = _add_robot(builder, config, 1, meshcat)
+    command_in, observation_out, period = AddRobot(builder, config, 1, meshcat)
     affordances = builder.AddSystem(AffordancePredictor(
         load_affordance_model(config.affordance.model, config.affordance.weights)))
     driver = builder.AddNamedSystem("policy", PolicyDriver(

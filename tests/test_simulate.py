@@ -48,6 +48,17 @@ def test_symbolic_learning_and_qtable_policies(tmp_path):
     assert _episodes(tmp_path / "q")[0]["actions"] == "13"
 
 
+def test_an_out_of_another_config_is_refused_before_any_work(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--out",
+                 str(out)]) == 0
+    before = (out / "episodes.csv").read_bytes()
+    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--seed", "5",
+                 "--out", str(out)]) == 2
+    assert "different config" in capsys.readouterr().err
+    assert (out / "episodes.csv").read_bytes() == before
+
+
 def test_bad_input_is_a_usage_error(tmp_path, capsys):
     assert main(["simulate", "--policy", "qtable", "--no-viewer"]) == 2
     assert "--qtable FILE" in capsys.readouterr().err

@@ -123,6 +123,11 @@ def run(args: argparse.Namespace) -> int:
     elif args.policy == "optimal":
         from apprentice.systems.policy_driver import optimal_policy
         values = optimal_policy(np.random.default_rng(config.seed))
+    if args.out:
+        # Claim the folder before any work: one holding another config's results is refused.
+        from apprentice.diagrams.config import dump_config
+        from apprentice.results import RunFolder
+        RunFolder(args.out).claim(dump_config(config))
     meshcat = None
     if args.robot == "baxter" and not args.no_viewer:
         from pydrake.geometry import Meshcat
@@ -151,13 +156,11 @@ def run(args: argparse.Namespace) -> int:
         world[0].save_recording(args.html)
         print(f"recording: {args.html}")
     if args.out:
-        from apprentice.diagrams.config import dump_config
         from apprentice.experiment import episodes_csv
         from apprentice.results import write_atomically
         out = Path(args.out)
         results = {label: {"runs": np.array([0]), "episode_actions": actions,
                            "episode_rewards": rewards}}
         write_atomically(out / "episodes.csv", episodes_csv(results))
-        write_atomically(out / "config.yaml", dump_config(config))
         print(f"results: {out / 'episodes.csv'}")
     return 0

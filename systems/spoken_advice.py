@@ -11,6 +11,7 @@ of its inputs, as Drake's output caching assumes.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -35,9 +36,10 @@ class Utterance:
     """teacher voice -> microphone -> recogniser: what is said in each run (batched).
 
     ``sentence`` indexes the instruction list (-1: nothing said); ``voice`` the voice list;
-    ``draw`` the pool's noise draw (cached mode) ; ``intended`` and ``correct`` carry the
-    advice along (ground truth for measuring, never used to recognise); ``audio`` holds one
-    16 kHz waveform per speaking run in live mode (None elsewhere and in cached mode).
+    ``draw`` the pool's noise draw (cached mode); ``intended`` and ``correct`` carry the
+    advice along (ground truth for measuring, never used to recognise); ``audio`` holds, in
+    live mode, one 16 kHz waveform per run (None where nothing is said); it is empty in cached
+    mode.
     """
 
     sentence: np.ndarray
@@ -52,35 +54,49 @@ class Utterance:
     def silent(runs: int) -> "Utterance":
         none = np.full(runs, -1, dtype=np.int64)
         return Utterance(sentence=none, voice=none, draw=none, intended=none,
-                         correct=np.zeros(runs, bool), step=none, audio=(None,) * runs)
+                         correct=np.zeros(runs, bool), step=none, audio=())
+
+
+def sentence_table(instructions: Instructions) -> tuple[np.ndarray, np.ndarray]:
+    """Per action class, its sentence indices (padded with -1) and how many there are."""
+    counts = np.array([len(options) for options in instructions.by_class], dtype=np.int64)
+    table = np.full((len(counts), counts.max()), -1, dtype=np.int64)
+    for action, options in enumerate(instructions.by_class):
+        table[action, :len(options)] = options
+    return table, counts
 
 
 def speak(instructions: Instructions, voices: int, draws: int, keys: np.ndarray,
           advice: Advice, synthesizer: Synthesizer | None = None,
           voice_names: tuple[str, ...] = ()) -> Utterance:
     """Pick a sentence of the advised class, a voice and a noise draw for every advised run;
-    render the waveform too when a ``synthesizer`` is given (live mode)."""
+    render the waveform too when a ``synthesizer`` is given (live mode, else ``audio`` is
+    empty)."""
     said = advice.action >= 0
     runs = len(said)
     sentence = np.full(runs, -1, dtype=np.int64)
     voice = np.full(runs, -1, dtype=np.int64)
     draw = np.full(runs, -1, dtype=np.int64)
-    audio: list = [None] * runs
+    audio: list = [None] * runs if synthesizer is not None else []
     if said.any():
-        u = counter_rng.uniform_streams(keys, advice.step,
+        u = counter_rng.uniform_streams(keys[said], advice.step[said],
                                         (STREAM_SENTENCE, STREAM_VOICE, STREAM_DRAW))
-        for run in np.flatnonzero(said):
-            options = instructions.by_class[int(advice.action[run])]
-            sentence[run] = options[min(int(u[0, run] * len(options)), len(options) - 1)]
-        voice[said] = np.minimum((u[1, said] * voices).astype(np.int64), voices - 1)
-        draw[said] = np.minimum((u[2, said] * draws).astype(np.int64), draws - 1)
+        table, counts = _sentence_table(instructions)
+        action = advice.action[said]
+        pick = np.minimum((u[0] * counts[action]).astype(np.int64), counts[action] - 1)
+        sentence[said] = table[action, pick]
+        voice[said] = np.minimum((u[1] * voices).astype(np.int64), voices - 1)
+        draw[said] = np.minimum((u[2] * draws).astype(np.int64), draws - 1)
         if synthesizer is not None:
             for run in np.flatnonzero(said):
                 audio[run] = synthesizer.render(instructions.sentences[sentence[run]],
                                                 voice_names[voice[run]])
     return Utterance(sentence=sentence, voice=voice, draw=draw,
-                     intended=np.where(said, advice.action, -1).astype(np.int64),
-                     correct=said & advice.correct, step=advice.step.copy(), audio=tuple(audio))
+                     intended=np.where(said, advice.action, -1),
+                     correct=said & advice.correct, step=advice.step, audio=tuple(audio))
+
+
+_sentence_table = functools.lru_cache(maxsize=8)(sentence_table)
 
 
 def capture(model: MicrophoneModel, keys: np.ndarray, utterance: Utterance) -> Utterance:
@@ -105,6 +121,10 @@ def _heard(utterance: Utterance, action: np.ndarray, confidence: np.ndarray,
 def hear_cached(table: ReplayTable, utterance: Utterance) -> HeardInstruction:
     """Cached mode: look every run's utterance up in the pool's replay table."""
     said = utterance.sentence >= 0
+    if not said.any():
+        runs = len(said)
+        return _heard(utterance, np.full(runs, NO_ACTION, dtype=np.int64), np.zeros(runs),
+                      np.zeros(runs, dtype=np.int64))
     index = (np.where(said, utterance.sentence, 0), np.where(said, utterance.voice, 0),
              np.where(said, utterance.draw, 0))
     action = np.where(said, table.action[index], NO_ACTION).astype(np.int64)

@@ -77,3 +77,28 @@ def test_replay_matches_every_entry(tmp_path, setting):
                          PhoneticMatcher(instructions))
     assert table.sentence_accuracy == pytest.approx(32 / 33)
     assert np.array_equal(table.sentence[1:, 0, 0], np.arange(1, 33))
+
+
+def test_shipped_cache_replays_flite_voices_without_flite(monkeypatch):
+    from apprentice.diagrams.config import load_config
+    from apprentice.diagrams.speech_hearing import load_replay_table, speech_settings
+    from apprentice.systems import voices
+
+    monkeypatch.setattr(voices, "flite_available", lambda: False)
+    assert voices.voice_identity("flite:slt") is None
+    settings = speech_settings(load_config(overrides=["hearing.mode=speech"]).hearing)
+    table = load_replay_table(settings, "snowflake", "1m")
+    assert table.action.shape == (33, len(settings.voices), settings.noise_draws)
+    assert (table.action >= 0).all()
+
+
+def test_a_changed_microphone_profile_misses_the_cache(setting):
+    from apprentice.diagrams.config import load_config
+    from apprentice.diagrams.speech_hearing import speech_settings
+
+    settings = speech_settings(load_config(overrides=["hearing.mode=speech"]).hearing)
+    cache = SpeechCache.load()
+    other_profiles = "0123456789abcdef/snowflake/1m"
+    with pytest.raises(SpeechCacheError, match="lacks"):
+        replay_table(cache, settings.instructions, settings.voices, other_profiles, 1,
+                     settings.decoder.settings_key, settings.matcher)

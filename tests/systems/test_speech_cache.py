@@ -92,7 +92,7 @@ def test_shipped_cache_replays_flite_voices_without_flite(monkeypatch):
     assert (table.action >= 0).all()
 
 
-def test_a_changed_microphone_profile_misses_the_cache(setting):
+def test_a_changed_microphone_profile_misses_the_cache():
     from apprentice.diagrams.config import load_config
     from apprentice.diagrams.speech_hearing import speech_settings
 

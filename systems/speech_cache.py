@@ -111,7 +111,8 @@ class SpeechCache:
                 "recognitions": dict(sorted(self.recognitions.items()))}
         handle, temporary = tempfile.mkstemp(dir=self.path.parent, suffix=".tmp")
         os.close(handle)
-        with gzip.GzipFile(temporary, "wb", mtime=0) as stream:
+        with open(temporary, "wb") as raw, gzip.GzipFile(filename="", fileobj=raw, mode="wb",
+                                                          mtime=0) as stream:
             stream.write(json.dumps(data, separators=(",", ":")).encode())
         os.chmod(temporary, 0o644)
         os.replace(temporary, self.path)

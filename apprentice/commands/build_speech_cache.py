@@ -82,14 +82,18 @@ def run(args: argparse.Namespace) -> int:
                                 entries[:: max(len(entries) // args.verify, 1)][:args.verify],
                                 synthesizer)
             print(f"{microphone_name} {placement}: {len(stale)} re-rendered entries differ")
+            if stale:
+                cache.save()
         bar = tqdm(total=len(entries), desc=f"{microphone_name} {placement}", unit="utt",
                    disable=args.quiet)
         per_sentence = len(settings.voices) * draws
         for start in range(0, len(entries), per_sentence):
             chunk = entries[start:start + per_sentence]
+            renders = len(cache.renders)
             decoded += build_pool(cache, settings.instructions, settings.voices, microphone,
                                   draws, settings.decoder, synthesizer, entries=chunk)
-            cache.save()
+            if len(cache.renders) != renders:
+                cache.save()
             bar.update(len(chunk))
         bar.close()
     print(f"decoded {decoded} utterance(s); cache: {cache.path}")

@@ -73,6 +73,28 @@ def load_replay_table(settings: SpeechSettings, microphone: str, placement: str)
                         settings.decoder.settings_key, settings.matcher)
 
 
+def check_speech_hearing(config: ExperimentConfig) -> None:
+    """Fail early, before any worker starts, if the speech path of ``config`` cannot run: a
+    pool missing from the cache (cached mode) or a voice that cannot be rendered (live mode).
+    Raises ConfigError saying what to do."""
+    from apprentice.diagrams.config import ConfigError
+    from apprentice.systems.speech_cache import SpeechCacheError
+    from apprentice.systems.voices import VoiceError
+
+    settings = speech_settings(config.hearing)
+    for setup in config.setups:
+        if not setup.teacher:
+            continue
+        try:
+            if settings.live:
+                for voice in settings.voices:
+                    shared_synthesizer(settings.instructions).engine(voice)
+            else:
+                load_replay_table(settings, setup.microphone, setup.placement)
+        except (SpeechCacheError, VoiceError) as error:
+            raise ConfigError(f"hearing ({setup.name}): {error}") from None
+
+
 def pool_sentence_accuracy(config: ExperimentConfig, microphone: str, placement: str) -> float:
     """S_acc measured on the speech pool of ``config.hearing`` for a microphone and placement:
     the fraction of utterances (sentence x voice x noise draw) heard as their own class."""

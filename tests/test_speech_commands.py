@@ -72,6 +72,8 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys):
     (["build-speech-cache", "--set", "hearing.voices=[espeak:klingon]", "--set",
       "hearing.speech_cache=unused.json.gz"], "klingon"),
     (["recognize", "a.wav", "--rejection-threshold", "2"], "--rejection-threshold"),
+    (["reproduce", "--set", "hearing.mode=speech", "--set", "hearing.noise_draws=5",
+      "--out", "never-written"], "apprentice build-speech-cache"),
 ])
 def test_bad_input_is_one_line_and_status_2(command, message, capsys):
     assert main(command) == 2

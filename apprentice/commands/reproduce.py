@@ -53,6 +53,9 @@ def resolve_config(args: argparse.Namespace):
         if getattr(args, "setups", None):
             names = [name.strip() for name in args.setups.split(",") if name.strip()]
             config.setups = [config.setup(name) for name in names]
+        if config.hearing.mode == "speech":
+            from apprentice.diagrams.speech_hearing import check_speech_hearing
+            check_speech_hearing(config)
     except ConfigError as error:
         raise UsageError(str(error)) from None
     return config

@@ -36,7 +36,7 @@ from apprentice.systems.instructions import Instructions
 from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
 from apprentice.systems.phonetic_matcher import PhoneticMatcher
 from apprentice.systems.speech_decoder import Recognition, SpeechDecoder
-from apprentice.systems.voices import Synthesizer, voice_identity
+from apprentice.systems.voices import Synthesizer, shared_synthesizer, voice_identity
 
 DEFAULT_CACHE = Path(__file__).resolve().parent.parent / "models" / "speech_cache.json.gz"
 FORMAT = 1
@@ -117,14 +117,12 @@ class SpeechCache:
         os.chmod(temporary, 0o644)
         os.replace(temporary, self.path)
 
-    def identity(self, voice: str, synthesizer: Synthesizer | None = None) -> str:
-        """The voice's identity now, or, where it cannot be told here (flite missing), the one
-        recorded when the cache was built."""
-        current = voice_identity(voice) if not voice.startswith("recordings:") else None
-        if current is None and synthesizer is not None and voice.startswith("recordings:"):
-            current = synthesizer.identity(voice)
-        if current is None:
-            current = self.identities.get(voice)
+    def identity(self, voice: str, synthesizer: Synthesizer) -> str:
+        """The voice's identity now (for recordings: their content, read again), or, where it
+        cannot be told here (flite missing), the one recorded when the cache was built."""
+        if voice.startswith("recordings:"):
+            return synthesizer.identity(voice)
+        current = voice_identity(voice) or self.identities.get(voice)
         if current is None:
             raise SpeechCacheError(f"voice {voice}: its engine is not installed here and the "
                                    f"speech cache {self.path} has never seen it")
@@ -235,6 +233,7 @@ def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequenc
     confidence = np.zeros(shape)
     failure = np.zeros(shape, dtype=np.int64)
     hypotheses = np.empty(shape, dtype=object)
+    synthesizer = synthesizer or shared_synthesizer(instructions)
     identities = [cache.identity(v, synthesizer) for v in voices]
     missing = 0
     for entry in pool_entries(instructions, voices, draws):

@@ -28,7 +28,7 @@ from apprentice.systems.speech_cache import (DEFAULT_CACHE, ReplayTable, SpeechC
                                              replay_table)
 from apprentice.systems.speech_decoder import SpeechDecoder
 from apprentice.systems.spoken_advice import capture, hear_cached, hear_live, speak
-from apprentice.systems.voices import shared_synthesizer
+from apprentice.systems.voices import check_voice, shared_synthesizer
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,7 +88,7 @@ def check_speech_hearing(config: ExperimentConfig) -> None:
         try:
             if settings.live:
                 for voice in settings.voices:
-                    shared_synthesizer(settings.instructions).engine(voice)
+                    check_voice(voice, settings.instructions)
             else:
                 load_replay_table(settings, setup.microphone, setup.placement)
         except (SpeechCacheError, VoiceError) as error:
@@ -103,8 +103,17 @@ def pool_sentence_accuracy(config: ExperimentConfig, microphone: str, placement:
 
 
 def measured_sentence_accuracy(config: ExperimentConfig, setup: SetupConfig) -> float:
-    """``pool_sentence_accuracy`` of a set-up's microphone and placement."""
-    return pool_sentence_accuracy(config, setup.microphone, setup.placement)
+    """``pool_sentence_accuracy`` of a set-up's microphone and placement. In live mode, where
+    the pool need not have been decoded, NaN if the cache lacks it (the run's own count of
+    correctly heard advice still measures I)."""
+    from apprentice.systems.speech_cache import SpeechCacheError
+
+    try:
+        return pool_sentence_accuracy(config, setup.microphone, setup.placement)
+    except SpeechCacheError:
+        if config.hearing.speech == "live":
+            return float("nan")
+        raise
 
 
 def PlainSpeechHearing(config: ExperimentConfig, setup: SetupConfig,

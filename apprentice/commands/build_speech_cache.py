@@ -63,14 +63,14 @@ def run(args: argparse.Namespace) -> int:
     from apprentice.systems.microphone_model import MicrophoneModel
     from apprentice.systems.speech_cache import (SpeechCache, build_pool, pool_entries,
                                                  verify_pool)
-    from apprentice.systems.voices import Synthesizer, VoiceError
+    from apprentice.systems.voices import Synthesizer, VoiceError, check_voice
 
     settings = speech_settings(config.hearing)
     synthesizer = Synthesizer(settings.instructions)
     cache = SpeechCache.load(settings.cache_path)
     try:
         for voice in settings.voices:
-            synthesizer.engine(voice)  # a voice that cannot be rendered fails here, not later
+            check_voice(voice, settings.instructions)
     except VoiceError as error:
         raise UsageError(f"hearing.voices: {error}") from None
     decoded = 0

@@ -129,8 +129,8 @@ def pronounce(word: str) -> tuple[str, ...]:
     letter-to-sound rules. Raises ValueError (naming the word) if neither can pronounce it."""
     key = word.lower()
     phonemes = _cmudict().get(key)
-    if phonemes is not None:
-        return tuple(phonemes.translate(_STRESS).split())
+    if phonemes is not None:  # some lines end in a comment: "... # foreign"
+        return tuple(phonemes.partition("#")[0].translate(_STRESS).split())
     return letter_to_sound(key)
 
 

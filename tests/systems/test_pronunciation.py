@@ -35,3 +35,11 @@ def test_unpronounceable_word_is_an_error_naming_it():
 
 def test_sentence_phonemes_skip_recogniser_fillers():
     assert sentence_phonemes("<sil> go home [NOISE]") == sentence_phonemes("go home")
+
+
+def test_every_cmudict_word_gives_known_phonemes():
+    # Some CMUdict lines end in a comment ("# foreign"); none may leak into a pronunciation.
+    from apprentice.systems.pronunciation import _cmudict
+
+    known = set(PHONEMES)
+    assert all(set(pronounce(word)) <= known for word in _cmudict())

@@ -67,10 +67,19 @@ def _cache(path: Path) -> SpeechCache:
 
 
 def load_replay_table(settings: SpeechSettings, microphone: str, placement: str) -> ReplayTable:
-    """The pool's recognitions for a microphone and placement (SpeechCacheError if missing)."""
-    return replay_table(_cache(settings.cache_path), settings.instructions, settings.voices,
-                        settings.microphone_key(microphone, placement), settings.noise_draws,
-                        settings.decoder.settings_key, settings.matcher)
+    """The pool's recognitions for a microphone and placement (SpeechCacheError if missing),
+    matched once per process for each distinct set of settings."""
+    key = (settings.cache_path, settings.voices, settings.noise_draws,
+           settings.decoder.settings_key, settings.matcher.distance,
+           settings.matcher.rejection_threshold, settings.microphone_key(microphone, placement))
+    if key not in _REPLAY_TABLES:
+        _REPLAY_TABLES[key] = replay_table(
+            _cache(settings.cache_path), settings.instructions, settings.voices, key[-1],
+            settings.noise_draws, settings.decoder.settings_key, settings.matcher)
+    return _REPLAY_TABLES[key]
+
+
+_REPLAY_TABLES: dict[tuple, ReplayTable] = {}
 
 
 def check_speech_hearing(config: ExperimentConfig) -> None:

@@ -163,7 +163,11 @@ def build_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence[
     """Render and decode every pool entry the cache lacks; return how many were decoded."""
     decoded = 0
     for voice in voices:
-        cache.identities[voice] = synthesizer.identity(voice)
+        try:
+            cache.identities[voice] = cache.identity(voice, synthesizer)
+        except SpeechCacheError:
+            synthesizer.engine(voice)  # raises the VoiceError that says how to install it
+            raise
     for entry in progress(entries if entries is not None
                           else pool_entries(instructions, voices, draws)):
         sentence, voice = instructions.sentences[entry.sentence], voices[entry.voice]

@@ -49,7 +49,10 @@ def test_recognize_prints_one_json_line_per_file(wavs, capsys):
     assert all(r["class"] is None for r in records[1:])
 
 
-def test_asr_eval_writes_table_ii(tmp_path, capsys):
+def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
+    from apprentice.systems import voices
+
+    monkeypatch.setattr(voices, "flite_available", lambda: False)  # as on a pip-only machine
     cache = tmp_path / "cache.json.gz"  # a copy: a test never writes the shipped cache
     shutil.copy(DEFAULT_CACHE, cache)
     assert main(["asr-eval", "--out", str(tmp_path), "--microphones", "headset", "--quiet",

@@ -36,6 +36,8 @@ microphones:
     converter_noise_dbfs: -90.0
     normal_distance_m: 0.3
   ub1:
+    # Simplification: modelled as a free-field omni at mouth height; the pressure doubling
+    # (+6 dB direct sound) of a boundary microphone lying on a table is not simulated.
     description: USB boundary microphone, omnidirectional
     pattern: omni
     low_cut_hz: 50.0

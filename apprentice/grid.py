@@ -91,7 +91,8 @@ class Grid:
         }, sort_keys=False)
 
     def points(self, base: ExperimentConfig) -> list[Point]:
-        """Every point's config: ``base`` with the point's values, validated."""
+        """Every point's config: ``base`` with the point's values, validated (and, on the
+        speech path, with its speech pool checked), so a bad point fails before any work."""
         base_data = yaml.safe_load(dump_config(base))
         points = []
         combos = itertools.product(*(range(len(axis.values)) for axis in self.axes))
@@ -104,6 +105,9 @@ class Grid:
                              for axis, choice in zip(self.axes, combo))
             try:
                 config = load_config_text(yaml.safe_dump(data))
+                if config.hearing.mode == "speech":
+                    from apprentice.diagrams.speech_hearing import check_speech_hearing
+                    check_speech_hearing(config)
             except ConfigError as error:
                 message = str(error).removeprefix("config text: ")
                 raise UsageError(f"--grid point {label}: {message}") from None

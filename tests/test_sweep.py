@@ -79,6 +79,16 @@ def test_microphone_placement_and_learner_fields(tmp_path):
     assert float(summary[0]["feedback_rate"]) > float(summary[1]["feedback_rate"])
 
 
+def test_a_point_without_its_speech_pool_fails_before_any_work(tmp_path, capsys):
+    out = tmp_path / "s"
+    assert run_sweep(out, "--grid", "hearing.noise_draws=3,7", "--set", "hearing.mode=speech",
+                     "--setup", "irl_snowflake_1m") == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1 and "hearing.noise_draws=7" in error[0]
+    assert "build-speech-cache" in error[0]
+    assert not out.exists()
+
+
 def test_same_results_whatever_the_workers(tmp_path):
     assert run_sweep(tmp_path / "one", *GRID, "--workers", "1") == 0
     assert run_sweep(tmp_path / "two", *GRID, "--workers", "2") == 0

@@ -13,8 +13,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.messages import ActionCommand, AffordanceMask, Observation
-from apprentice.systems.recognition_channel import silent_heard
+from apprentice.systems.messages import (ActionCommand, AffordanceMask, HeardInstruction,
+                                         Observation)
 from apprentice.systems.sarsa import SarsaParameters, SarsaState, sarsa_decide
 from apprentice.systems.task_model import NUM_ACTIONS, START
 
@@ -38,7 +38,7 @@ class Learner(LeafSystem):
                 afforded=np.zeros((runs, NUM_ACTIONS), bool),
                 predicted_next=np.full((runs, NUM_ACTIONS), -1))))
         self._heard = self.DeclareAbstractInputPort(
-            "heard", AbstractValue.Make(silent_heard(runs)))
+            "heard", AbstractValue.Make(HeardInstruction.silent(runs)))
         self.DeclareAbstractOutputPort(
             "command", lambda: AbstractValue.Make(ActionCommand.initial(runs)),
             self._calc_command,

@@ -79,6 +79,12 @@ class Advice:
     correct: np.ndarray
     step: np.ndarray
 
+    @staticmethod
+    def silent(runs: int) -> "Advice":
+        """Nothing said in any run (the model value of "advice" ports)."""
+        return Advice(action=_empty(runs, np.int64, NO_ACTION), correct=_empty(runs, bool, False),
+                      step=_empty(runs, np.int64, 0))
+
 
 @dataclasses.dataclass(frozen=True)
 class HeardInstruction:
@@ -97,6 +103,15 @@ class HeardInstruction:
     failure: np.ndarray
     correct: np.ndarray
     step: np.ndarray
+
+    @staticmethod
+    def silent(runs: int) -> "HeardInstruction":
+        """Nothing heard in any run (the model value of "heard" ports)."""
+        return HeardInstruction(action=_empty(runs, np.int64, NO_ACTION),
+                                confidence=_empty(runs, np.float64, 0.0),
+                                failure=_empty(runs, np.int64, 0),
+                                correct=_empty(runs, bool, False),
+                                step=_empty(runs, np.int64, -1))
 
 
 @dataclasses.dataclass(frozen=True)

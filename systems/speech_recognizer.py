@@ -12,8 +12,8 @@ from __future__ import annotations
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from apprentice.systems.messages import HeardInstruction
 from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.recognition_channel import silent_heard
 from apprentice.systems.speech_cache import ReplayTable
 from apprentice.systems.speech_decoder import SpeechDecoder
 from apprentice.systems.spoken_advice import Utterance, hear_cached, hear_live
@@ -29,7 +29,7 @@ class SpeechRecognizer(LeafSystem):
         self._captured = self.DeclareAbstractInputPort(
             "captured", AbstractValue.Make(Utterance.silent(runs)))
         self.DeclareAbstractOutputPort(
-            "heard", lambda: AbstractValue.Make(silent_heard(runs)), self._calc,
+            "heard", lambda: AbstractValue.Make(HeardInstruction.silent(runs)), self._calc,
             prerequisites_of_calc={self._captured.ticket()})
 
     @staticmethod

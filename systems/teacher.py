@@ -11,7 +11,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.advise import AdviseParameters, advise
-from apprentice.systems.messages import NO_ACTION, Advice, Observation
+from apprentice.systems.messages import Advice, Observation
 from apprentice.systems.task_model import START
 
 
@@ -26,10 +26,8 @@ class Teacher(LeafSystem):
         runs = len(self._keys)
         self._observation = self.DeclareAbstractInputPort(
             "observation", AbstractValue.Make(Observation.initial(runs, START)))
-        silence = Advice(action=np.full(runs, NO_ACTION), correct=np.zeros(runs, bool),
-                         step=np.zeros(runs, dtype=np.int64))
         self.DeclareAbstractOutputPort(
-            "advice", lambda: AbstractValue.Make(silence), self._calc_advice,
+            "advice", lambda: AbstractValue.Make(Advice.silent(runs)), self._calc_advice,
             prerequisites_of_calc={self._observation.ticket()})
 
     def _calc_advice(self, context, output) -> None:

@@ -13,7 +13,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.instructions import Instructions
-from apprentice.systems.messages import NO_ACTION, Advice
+from apprentice.systems.messages import Advice
 from apprentice.systems.spoken_advice import Utterance, speak
 from apprentice.systems.voices import shared_synthesizer
 
@@ -32,9 +32,7 @@ class TeacherVoice(LeafSystem):
         self._synthesizer = shared_synthesizer(instructions) if live else None
         runs = len(self._keys)
         self._advice = self.DeclareAbstractInputPort(
-            "advice", AbstractValue.Make(Advice(action=np.full(runs, NO_ACTION),
-                                                correct=np.zeros(runs, bool),
-                                                step=np.zeros(runs, dtype=np.int64))))
+            "advice", AbstractValue.Make(Advice.silent(runs)))
         self.DeclareAbstractOutputPort(
             "utterance", lambda: AbstractValue.Make(Utterance.silent(runs)), self._calc,
             prerequisites_of_calc={self._advice.ticket()})

@@ -1,6 +1,5 @@
 """Every tutorial notebook runs top to bottom (short horizons under APPRENTICE_TEST=1)."""
 
-import os
 from pathlib import Path
 
 import nbformat

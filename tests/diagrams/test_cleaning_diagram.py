@@ -11,9 +11,10 @@ from apprentice.reference_loop import RunReferenceLoop
 SETUPS = ("rl", "irl_pro1_1m", "irl_snowflake_1m")
 
 
+@pytest.mark.parametrize("hearing", ["channel", "speech"])
 @pytest.mark.parametrize("setup", SETUPS)
-def test_diagram_and_reference_loop_give_identical_episodes(setup):
-    config = load_config(overrides=["episodes=15", "seed=4"])
+def test_diagram_and_reference_loop_give_identical_episodes(setup, hearing):
+    config = load_config(overrides=["episodes=15", "seed=4", f"hearing.mode={hearing}"])
     runs = range(6)
     diagram = SimulateUntilDone(MakeCleaningDiagram(config, setup, runs))
     reference = RunReferenceLoop(config, setup, runs)
@@ -37,13 +38,19 @@ def test_the_wrong_advice_teacher_runs_through_the_diagram():
     assert learner.advice_followed.sum() > learner.advice_correct.sum() > 0
 
 
-def test_learning_curves_have_the_shape_of_fig_11():
-    """IRL below RL in the first ten episodes; every set-up near 13-17 actions at the end."""
-    config = load_config(overrides=["runs=40", "episodes=100"])
+@pytest.mark.parametrize("hearing, final_at_most", [("channel", 18.0), ("speech", 19.5)])
+def test_learning_curves_have_the_shape_of_fig_11(hearing, final_at_most):
+    """IRL below RL in the first ten episodes; every set-up near 13-17 actions at the end.
+
+    Through our offline speech path about half the Pro1's instructions are misheard (Table II
+    through the channel: 30 %), and an afforded wrong instruction is followed, so its final
+    episodes stay a little longer than the channel's.
+    """
+    config = load_config(overrides=["runs=40", "episodes=100", f"hearing.mode={hearing}"])
     curves = {setup: SimulateUntilDone(MakeCleaningDiagram(config, setup, range(40)))
               .episode_actions.mean(axis=0) for setup in SETUPS}
     for irl in SETUPS[1:]:
         assert curves[irl][:10].mean() < 0.75 * curves["rl"][:10].mean()
     for curve in curves.values():
-        assert 13.0 <= curve[-10:].mean() <= 18.0
+        assert 13.0 <= curve[-10:].mean() <= final_at_most
     assert curves["rl"][0] > 150          # a random afforded walk: 221 on average

@@ -55,7 +55,7 @@ class TeacherConfig:
 
 @dataclasses.dataclass
 class HearingConfig:
-    """How the teacher's instruction reaches the learner.
+    """How the teacher's instruction reaches the learner (default: the real speech path).
 
     ``channel``: a recognition channel that hears the right class with the sentence accuracy of
     the set-up's microphone (Table II) and another class at random otherwise.
@@ -67,7 +67,7 @@ class HearingConfig:
     (generic | grammar | domain); under ``rejection_threshold`` confidence nothing is heard.
     """
 
-    mode: str = "channel"
+    mode: str = "speech"
     sentence_accuracy: typing.Optional[float] = None
     speech: str = "cached"
     voices: typing.List[str] = dataclasses.field(default_factory=lambda: list(SPEECH_VOICES))

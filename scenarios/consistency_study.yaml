@@ -14,5 +14,6 @@ seed: 0
 runs_per_task: 10
 learner: {alpha: 0.3, gamma: 0.9, epsilon: 0.2}
 teacher: {feedback_probability: 0.2, consistency: 0.9, inconsistency: wrong_advice}
+hearing: {mode: channel}
 setups:
   - {name: irl_snowflake_normal, teacher: true, microphone: snowflake, placement: normal}

@@ -64,15 +64,19 @@ def _fmt(value: float | None, percent: bool = False) -> str:
 
 
 def format_table(summary: dict) -> str:
-    """The table ``reproduce`` prints: episodes 1, 10, 100, the last-ten mean, and I."""
+    """The table ``reproduce`` prints: episodes 1, 10, 100, the last-ten mean, the hearing's
+    sentence accuracy S_acc (Table II through the channel, measured on the speech path: the
+    share of utterances heard as their own class), and I beside the paper's."""
     header = (f"{'set-up':<18} {'ep 1':>7} {'ep 10':>7} {'ep 100':>7} {'last 10':>8}   "
-              f"{'I=L*C*S':>9} {'I measured':>10} {'I paper':>9}   spec reference ep 1/10/100")
+              f"{'S_acc':>8} {'I=L*C*S':>9} {'I measured':>10} {'I paper':>9}   "
+              f"spec reference ep 1/10/100")
     lines = [header, "-" * len(header)]
     for name, row in summary["setups"].items():
         reference = SPEC_REFERENCE.get(name)
         lines.append(
             f"{name:<18} {_fmt(row['episode_1']):>7} {_fmt(row['episode_10']):>7} "
             f"{_fmt(row['episode_100']):>7} {_fmt(row['last_10_mean']):>8}   "
+            f"{_fmt(row['sentence_accuracy'], True):>8} "
             f"{_fmt(row['interactive_feedback_rate_formula'], True):>9} "
             f"{_fmt(row['interactive_feedback_rate_measured'], True):>10} "
             f"{_fmt(row['interactive_feedback_rate_paper'], True):>9}   "

@@ -39,6 +39,7 @@ def main() -> None:
     args = parser.parse_args()
     config = load_config(overrides=[f"runs={args.runs}"])
     runs = range(args.runs)
+    print(f"hearing: {config.hearing.mode}; {args.runs} runs stepped together in one process")
     print(f"{'set-up':<18} {'Diagram dec/s':>14} {'plain loop dec/s':>17} {'ratio':>7}")
     for setup in ("rl", "irl_pro1_1m"):
         diagram = decisions_per_second(

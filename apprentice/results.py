@@ -87,11 +87,17 @@ class RunFolder:
                     f"--out {self.root} holds results of a different config "
                     f"({_first_difference(existing, config_text)}); use another --out, or "
                     f"delete {self.root} to start afresh")
+            self._remove_stale_temporaries()
             return
         if self.root.exists() and any(self.root.iterdir()):
             raise UsageError(f"--out {self.root} is not empty and holds no {CONFIG_FILE}; "
                              f"use an empty or new folder")
         write_atomically(config_path, config_text)
+
+    def _remove_stale_temporaries(self) -> None:
+        """Delete what a run killed in the middle of a write left: our own temporary files."""
+        for stale in self.root.rglob(".*.tmp"):
+            stale.unlink(missing_ok=True)
 
     def part_path(self, task: Task) -> Path:
         return self.root / "parts" / task.part_name

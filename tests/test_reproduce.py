@@ -60,7 +60,10 @@ def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, mo
     assert len(parts) == 2 and not (out / "episodes.csv").exists()
     kept = {path: path.stat().st_mtime_ns for path in parts}
     monkeypatch.setattr(experiment.RunFolder, "save_part", real_save)
+    stale = out / "parts" / "rl" / ".runs_0002-0003.npz.abc123.tmp"   # a write cut short
+    stale.write_bytes(b"half")
     assert reproduce(out, "--workers", "1") == 0
+    assert not stale.exists()
     assert {path: path.stat().st_mtime_ns for path in parts} == kept
     assert reproduce(tmp_path / "fresh", "--workers", "1") == 0
     assert contents(out) == contents(tmp_path / "fresh")

@@ -1,11 +1,11 @@
 """Where sweep tasks run, behind one small interface, and the driver that keeps a backend busy,
-retries a failed task once and reports every failure.
+retries a failed task once and reports every failure. ``LocalBackend`` is also the pool of
+``reproduce`` (``runner.run_tasks_locally``), so both commands run tasks locally one way.
 
 A backend takes ``Job``s (a task plus its config as YAML text: workers build their own Diagram
 from it) and hands back ``Outcome``s as tasks finish. Two exist: ``LocalBackend`` here, one
 forked process per task on this machine, and ``apprentice.ray_backend.RayBackend``. Both run
-``runner.simulate_task_from_text``, the function the process pool of ``reproduce`` runs, so a
-task's numbers do not depend on where it ran.
+``runner.simulate_task_from_text``, so a task's numbers do not depend on where it ran.
 
 ``LocalBackend`` gives each task a process of its own rather than a shared
 ``ProcessPoolExecutor``: when a worker dies (killed, out of memory, a crash in native code) the

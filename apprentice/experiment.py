@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import sys
 import typing
 from pathlib import Path
 
@@ -33,7 +34,8 @@ def run_missing_tasks(config: ExperimentConfig, folder: RunFolder, tasks: typing
             folder.save_part(task, arrays)
             bar.set_postfix_str(f"{task.setup} runs {task.runs[0]}-{task.runs[-1]}")
             bar.update(len(task.runs))
-        run_tasks_locally(config, pending, workers, on_done)
+        run_tasks_locally(config, pending, workers, on_done,
+                          on_retry=lambda line: tqdm.write(line, file=sys.stderr))
 
 
 def gather_setup(folder: RunFolder, tasks: typing.Sequence[Task],

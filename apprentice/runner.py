@@ -4,14 +4,12 @@ every finished task on disk, and assemble the results.
 A task steps ``runs_per_task`` runs of one set-up in one Diagram. Workers receive the config as
 YAML text plus the task and build their own Diagram; every random number of a run is keyed by
 (seed, set-up, run index), so results are identical whatever the number of workers or the
-batching. ``run_tasks_locally`` is the pool that ``reproduce`` (and the local sweep backend)
-use.
+batching. ``run_tasks_locally`` is the local pool of ``reproduce``; it runs on the same local
+backend as the sweeps.
 """
 
 from __future__ import annotations
 
-import concurrent.futures
-import multiprocessing
 import os
 import typing
 
@@ -76,27 +74,47 @@ def default_workers() -> int:
                else (os.cpu_count() or 1))
 
 
+class TasksFailed(RuntimeError):
+    """Some tasks failed twice (the first failure of a task is retried once); the finished
+    ones are kept, and a rerun with the same run folder tries the failed ones again."""
+
+    def __init__(self, failures):
+        self.failures = list(failures)
+        lines = [f"  {failure.job.description}: {failure.error}" for failure in self.failures]
+        super().__init__(f"{len(self.failures)} task(s) failed twice:\n" + "\n".join(lines))
+
+
 def run_tasks_locally(config: ExperimentConfig, tasks: typing.Sequence[Task], workers: int,
-                      on_done: typing.Callable[[Task, dict[str, np.ndarray]], None]) -> None:
+                      on_done: typing.Callable[[Task, dict[str, np.ndarray]], None],
+                      on_retry: typing.Callable[[str], None] = lambda line: None) -> None:
     """Run ``tasks`` on ``workers`` processes (in this process when 1), calling ``on_done``
-    in this process as each task finishes, in completion order."""
+    in this process as each task finishes, in completion order.
+
+    With several workers this is the local backend of the sweeps (``apprentice.backends``:
+    one forked process per task, so a worker that dies fails only its own task): a failed task
+    is reported through ``on_retry`` and run once more; tasks that fail twice raise
+    ``TasksFailed`` after every other task has finished.
+    """
     if not tasks:
         return
     if workers <= 1 or len(tasks) == 1:
         for task in tasks:
             on_done(task, simulate_task(config, task))
         return
+    from apprentice.backends import Job, LocalBackend, run_jobs
+
     config_text = dump_config(config)
-    context = multiprocessing.get_context("fork" if os.name == "posix" else "spawn")
-    with concurrent.futures.ProcessPoolExecutor(
-            max_workers=min(workers, len(tasks)), mp_context=context,
-            initializer=initialise_worker) as pool:
-        futures = [pool.submit(simulate_task_from_text, config_text, task) for task in tasks]
-        try:
-            for future in concurrent.futures.as_completed(futures):
-                task, arrays = future.result()
-                on_done(task, arrays)
-        except BaseException:
-            for future in futures:
-                future.cancel()
-            raise
+    jobs = [Job(key=index, config_text=config_text, task=task,
+                description=f"set-up {task.setup}, runs {task.runs[0]}-{task.runs[-1]}, "
+                            f"seed {config.seed}")
+            for index, task in enumerate(tasks)]
+
+    def on_failure(failure) -> None:
+        if failure.will_retry:
+            on_retry(f"task failed: {failure.job.description}: {failure.error}; retrying once")
+
+    with LocalBackend(min(workers, len(tasks))) as backend:
+        failures = run_jobs(backend, jobs, lambda job, arrays: on_done(job.task, arrays),
+                            on_failure)
+    if failures:
+        raise TasksFailed(failures)

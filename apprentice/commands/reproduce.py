@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 
 from apprentice.errors import UsageError
@@ -75,10 +76,16 @@ def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     workers = resolve_workers(args)
     from apprentice.experiment import reproduce
+    from apprentice.runner import TasksFailed
     from apprentice.summary import format_table
 
     started = time.perf_counter()
-    summary = reproduce(config, args.out, workers, progress=not args.quiet)
+    try:
+        summary = reproduce(config, args.out, workers, progress=not args.quiet)
+    except TasksFailed as failed:
+        print(f"apprentice reproduce: {failed}\nthe finished tasks are kept in {args.out}/; "
+              f"rerun the same command to try the failed ones again", file=sys.stderr)
+        return 1
     print(format_table(summary))
     print(f"\n{config.runs} runs x {config.episodes} episodes per set-up on {workers} "
           f"worker(s) in {time.perf_counter() - started:.1f} s; results in {args.out}/ "

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import re
 from typing import Sequence
 
 import numpy as np
@@ -73,13 +74,18 @@ class PhoneticMatcher:
 
     @functools.lru_cache(maxsize=4096)
     def hypothesis_string(self, hypothesis: str) -> str:
-        """The phoneme string of one hypothesis (unpronounceable tokens are left out)."""
+        """The phoneme string of one hypothesis (recogniser fillers such as ``<sil>`` and
+        ``[NOISE]``, alternative-pronunciation marks such as ``(2)`` and unpronounceable
+        tokens are left out)."""
         phonemes: list[str] = []
-        for word in normalise(hypothesis).split():
-            try:
-                phonemes += sentence_phonemes(word)
-            except ValueError:
-                continue
+        for token in hypothesis.split():
+            if token.startswith(("<", "[")):
+                continue  # a filler, dropped before normalise turns "<sil>" into "sil"
+            for word in normalise(re.sub(r"\(\d+\)$", "", token)).split():
+                try:
+                    phonemes += sentence_phonemes(word)
+                except ValueError:
+                    continue
         return phoneme_string(phonemes)
 
     def distances(self, hypotheses: Sequence[str]) -> np.ndarray:
@@ -88,11 +94,15 @@ class PhoneticMatcher:
         return np.asarray(cdist(strings, self._sentences, scorer=self._scorer), dtype=np.float64)
 
     def match(self, hypotheses: Sequence[str]) -> Match:
-        """The nearest sentence to any of ``hypotheses`` (best-ranked first)."""
-        hypotheses = [h for h in hypotheses if self.hypothesis_string(h)]
-        if not hypotheses:
+        """The nearest sentence to any of ``hypotheses`` (best-ranked first). ``hypothesis``
+        of the result is the winner's index in ``hypotheses`` as given; a hypothesis with no
+        pronounceable word is never the winner."""
+        hypotheses = list(hypotheses)
+        spoken = np.array([bool(self.hypothesis_string(h)) for h in hypotheses], dtype=bool)
+        if not spoken.any():
             return NO_MATCH
         table = self.distances(hypotheses)
+        table[~spoken] = np.inf
         flat = int(np.argmin(table))  # row-major: ties go to the better-ranked hypothesis
         rank, sentence = divmod(flat, table.shape[1])
         if self.distance == "normalized":

@@ -54,3 +54,16 @@ def test_alignment_lists_every_phoneme(instructions):
     rows = matcher.alignment("go light", instructions.sentences.index("go right"))
     assert ("replace", "L", "R") in rows
     assert [op for op, _, _ in rows].count("equal") == len(rows) - 1
+
+
+def test_winning_rank_counts_unpronounceable_hypotheses_too(instructions):
+    # "42" has no phonemes; the winner is still named by its place in the list as given.
+    match = PhoneticMatcher(instructions).match(["42", "go home"])
+    assert match.hypothesis == 1 and instructions.sentences[match.sentence] == "go home"
+
+
+def test_recogniser_fillers_are_not_pronounced(instructions):
+    matcher = PhoneticMatcher(instructions)
+    assert matcher.hypothesis_string("<sil> go home [NOISE]") == matcher.hypothesis_string(
+        "go home")
+    assert matcher.hypothesis_string("go(2) home") == matcher.hypothesis_string("go home")

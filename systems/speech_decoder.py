@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from apprentice.systems.audio import (FAILURE_NONE, FAILURE_NOTHING_RECOGNISED, SAMPLE_RATE,
-                                      diagnose, pcm16)
+                                      diagnose, pcm16, to_recognizer_format)
 from apprentice.systems.instructions import Instructions
 
 LANGUAGE_MODELS = ("generic", "grammar", "domain")
@@ -119,10 +119,13 @@ class SpeechDecoder:
             return Decoder(logfn="/dev/null", lm=str(path), **SEARCH_OPTIONS)
 
     def decode(self, samples: np.ndarray | None, rate: int = SAMPLE_RATE) -> Recognition:
-        """The distinct n-best hypotheses of one utterance, or the reason there are none."""
+        """The distinct n-best hypotheses of one utterance (mono float samples at ``rate``,
+        resampled to 16 kHz if need be), or the reason there are none."""
         failure = diagnose(samples, rate)
         if failure != FAILURE_NONE:
             return Recognition(hypotheses=(), failure=failure)
+        if rate != SAMPLE_RATE:
+            samples = to_recognizer_format(samples, rate)
         if self._decoder is None:
             self._decoder = self._build()
         decoder = self._decoder

@@ -51,3 +51,12 @@ def test_settings_key_changes_with_what_changes_recognition(instructions):
     keys = {SpeechDecoder(instructions, lm).settings_key for lm in ("generic", "grammar")}
     keys.add(SpeechDecoder(instructions, nbest=5).settings_key)
     assert len(keys) == 3
+
+
+def test_audio_at_another_rate_is_resampled_before_decoding(instructions, spoken):
+    from scipy.signal import resample_poly
+
+    at_22k = resample_poly(spoken.astype(np.float64), 441, 320)
+    recognition = SpeechDecoder(instructions).decode(at_22k, rate=22_050)
+    match = PhoneticMatcher(instructions).match(recognition.hypotheses)
+    assert instructions.sentences[match.sentence] == "move to the left side"

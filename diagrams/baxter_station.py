@@ -212,7 +212,7 @@ def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:
                                            plant.GetFrameByName("grasp", body.model_instance())
                                            .GetFixedPoseInBodyFrame())
              for name, body in bodies.items()}
-    for side_index, side in enumerate(("right", "left")):
+    for side in ("right", "left"):
         for j, joint in enumerate(("s0", "s1", "e0", "e1", "w0", "w1", "w2")):
             plant.GetJointActuatorByName(f"{side}_{joint}_motor").set_controller_gains(
                 PdControllerGains(p=KP[j], d=KD[j]))

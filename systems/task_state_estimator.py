@@ -16,7 +16,7 @@ from pydrake.common.value import Value
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.task_model import FINAL_STATE, STATE_CODE, TaskState
+from apprentice.systems.task_model import FINAL_STATE, TaskState
 
 HELD_DISTANCE = 0.015
 LIFTED = 0.005
@@ -54,11 +54,7 @@ def estimate_state(config, X_WT: RigidTransform, X_WSponge: RigidTransform,
 
 
 class TaskStateEstimator(LeafSystem):
-    """Inputs ``body_poses`` and ``wiped_fraction``; output ``task_state`` (a TaskState).
-
-    ``state_code`` gives the state's code (the number the learner and the affordance network
-    use).
-    """
+    """Inputs ``body_poses`` and ``wiped_fraction``; output ``task_state`` (a TaskState)."""
 
     def __init__(self, config, tip_body_index, sponge_body_index, cup_body_index,
                  grasp_heights: dict):
@@ -79,7 +75,3 @@ class TaskStateEstimator(LeafSystem):
         output.set_value(estimate_state(self._config, poses[self._tip], poses[self._sponge],
                                         poses[self._cup], self._wiped.Eval(context),
                                         self._grasp_heights))
-
-    @staticmethod
-    def state_code(state: TaskState) -> int:
-        return STATE_CODE[state]

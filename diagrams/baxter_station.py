@@ -30,8 +30,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 
-from apprentice.models.drake_models import BAXTER_URL, CUP_URL, SPONGE_URL, TABLE_URL, \
-    register_models
+from apprentice.models.drake_models import BAXTER_URL, CUP_URL, GRASP_HEIGHTS, SPONGE_URL, \
+    TABLE_URL, register_models
 from apprentice.systems.action_executor import ActionExecutor, ActionSkills
 from apprentice.diagrams.config import ConfigError
 from apprentice.systems.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner, PlanningError
@@ -40,8 +40,6 @@ from apprentice.systems.joint_trajectory_source import (JointTrajectorySource, T
                                                         hold)
 from apprentice.systems.task_state_estimator import TaskStateEstimator
 
-GRASP_HEIGHTS = {"sponge": 0.04, "cup": 0.10}
-"""Height of each object's grasp point (the centre of its top) above its bottom."""
 OBJECTS = ("sponge", "cup")
 FLOOR_Z = -0.924
 CAMERA_POSITION, CAMERA_TARGET, CAMERA_ZOOM = [1.75, -1.55, 0.55], [0.5, -0.45, -0.12], 1.3

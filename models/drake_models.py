@@ -13,6 +13,14 @@ TABLE_URL = "package://apprentice/scene/table.sdf"
 SPONGE_URL = "package://apprentice/scene/sponge.sdf"
 CUP_URL = "package://apprentice/scene/cup.sdf"
 
+SPONGE_SIZE = (0.07, 0.10, 0.04)
+"""The sponge's box (x, y, z) in m, as in ``scene/sponge.sdf``."""
+CUP_RADIUS, CUP_HEIGHT = 0.04, 0.10
+"""The cup's cylinder in m, as in ``scene/cup.sdf``."""
+GRASP_HEIGHTS = {"sponge": SPONGE_SIZE[2], "cup": CUP_HEIGHT}
+"""Height of each object's grasp point (the centre of its top, its SDF frame ``grasp``) above
+its model frame (the centre of its bottom)."""
+
 
 def register_models(parser) -> None:
     """Teach a ``pydrake.multibody.parsing.Parser`` the ``package://apprentice`` URLs."""

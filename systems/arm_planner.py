@@ -31,7 +31,8 @@ from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 from pydrake.solvers import Solve
 from pydrake.trajectories import PiecewisePolynomial
 
-from apprentice.models.drake_models import BAXTER_URL, TABLE_URL, register_models
+from apprentice.models.drake_models import (BAXTER_URL, CUP_HEIGHT, CUP_RADIUS, GRASP_HEIGHTS,
+                                            SPONGE_SIZE, TABLE_URL, register_models)
 
 ARM_DOF = 7
 LEFT_ARM_PARK = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
@@ -40,8 +41,6 @@ R_TIP_DOWN = RotationMatrix(RollPitchYaw(np.pi, 0.0, 0.0))
 """Tip orientation for every task pose: z straight down, x along the base's x."""
 IK_SEED = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
 """A right-arm posture with the tip pointing down over the table (SPEC 5's second oracle)."""
-SPONGE_SIZE = (0.07, 0.10, 0.04)
-CUP_RADIUS, CUP_HEIGHT = 0.04, 0.10
 DIFF_IK_STEP = 0.02
 EDGE_STEP = 0.01
 """Joint-space step (rad) of the dense re-check of a final path (Drake, in C++)."""
@@ -163,10 +162,9 @@ class ArmPlanner:
         """Objects standing on the table, ``{name: X_WO}`` (model frame at the bottom centre)."""
         self.checker.RemoveAllAddedCollisionShapes("objects")
         for name, X_WO in objects.items():
-            shape, X_TO = object_shape(name)
+            shape, _ = object_shape(name)
             # On the table the object stands upright: its centre is half its height up.
-            half = SPONGE_SIZE[2] / 2 if name == "sponge" else CUP_HEIGHT / 2
-            X_WC = X_WO @ RigidTransform([0, 0, half])
+            X_WC = X_WO @ RigidTransform([0, 0, GRASP_HEIGHTS[name] / 2])
             self.checker.AddCollisionShapeToFrame("objects", self.plant.world_frame(), shape,
                                                   X_WC)
 

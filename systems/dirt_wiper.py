@@ -15,6 +15,8 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
+from apprentice.models.drake_models import SPONGE_SIZE
+
 ZONES = ("left", "right")
 CONTACT_GAP = 0.002
 """Without contact results (the plain core): the sponge touches when its bottom is this close
@@ -26,7 +28,7 @@ DIRT_COLOR = Rgba(0.35, 0.22, 0.08, 1.0)
 class DirtField:
     """Cell centres of both zones and the wiping rule (plain numpy, no Drake state)."""
 
-    def __init__(self, config, sponge_half_extent=(0.035, 0.05)):
+    def __init__(self, config, sponge_half_extent=(SPONGE_SIZE[0] / 2, SPONGE_SIZE[1] / 2)):
         self.table_top_z = config.table_top_z
         self.cell = config.zone_size / config.dirt_cells
         offsets = (np.arange(config.dirt_cells) + 0.5) * self.cell - config.zone_size / 2

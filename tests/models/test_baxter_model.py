@@ -119,3 +119,26 @@ def test_matches_reference_for_random_joints(baxter, side):
         theirs = _reference_pose(chain, names)
         np.testing.assert_allclose(ours[:3, 3], theirs[:3, 3], atol=1e-6)
         np.testing.assert_allclose(ours[:3, :3], theirs[:3, :3], atol=1e-6)
+
+
+def test_object_dimensions_match_the_scene_files():
+    """The planner's object shapes, the dirt rule and the grasp heights are the SDFs'."""
+    from apprentice.models.drake_models import (CUP_HEIGHT, CUP_RADIUS, CUP_URL, GRASP_HEIGHTS,
+                                                SPONGE_SIZE, SPONGE_URL)
+
+    plant = MultibodyPlant(0.0)
+    parser = Parser(plant)
+    register_models(parser)
+    for url in (SPONGE_URL, CUP_URL):
+        parser.AddModelsFromUrl(url)
+    plant.Finalize()
+    for name in ("sponge", "cup"):
+        grasp = plant.GetFrameByName("grasp", plant.GetModelInstanceByName(name))
+        assert grasp.GetFixedPoseInBodyFrame().translation()[2] == pytest.approx(
+            GRASP_HEIGHTS[name])
+    scene = Path(__file__).resolve().parents[2] / "models" / "scene"
+    box = ET.parse(scene / "sponge.sdf").getroot().find(".//visual/geometry/box/size")
+    assert [float(v) for v in box.text.split()] == pytest.approx(list(SPONGE_SIZE))
+    cylinder = ET.parse(scene / "cup.sdf").getroot().find(".//visual/geometry/cylinder")
+    assert float(cylinder.find("radius").text) == pytest.approx(CUP_RADIUS)
+    assert float(cylinder.find("length").text) == pytest.approx(CUP_HEIGHT)

@@ -6,6 +6,7 @@ import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
 from apprentice.diagrams.config import ExperimentConfig
+from apprentice.models.drake_models import GRASP_HEIGHTS
 from apprentice.systems.arm_planner import ArmPlanner, PlanningError
 from apprentice.systems.dirt_wiper import DirtField
 from apprentice.systems.messages import RESET, Observation
@@ -15,7 +16,7 @@ from apprentice.systems.task_model import (AFFORDED, FINAL, FINAL_STATE, OPTIMAL
 from apprentice.systems.task_state_estimator import estimate_state
 
 CONFIG = ExperimentConfig().baxter
-HEIGHTS = {"sponge": 0.04, "cup": 0.10}
+HEIGHTS = GRASP_HEIGHTS
 TOP = CONFIG.table_top_z
 
 

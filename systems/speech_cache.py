@@ -36,7 +36,8 @@ from apprentice.systems.instructions import Instructions
 from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
 from apprentice.systems.phonetic_matcher import PhoneticMatcher
 from apprentice.systems.speech_decoder import Recognition, SpeechDecoder
-from apprentice.systems.voices import Synthesizer, shared_synthesizer, voice_identity
+from apprentice.systems.voices import (Synthesizer, renders_bit_exact, shared_synthesizer,
+                                      voice_identity)
 
 DEFAULT_CACHE = Path(__file__).resolve().parent.parent / "models" / "speech_cache.json.gz"
 FORMAT = 1
@@ -69,6 +70,9 @@ class SpeechCache:
     recognitions: dict = dataclasses.field(default_factory=dict)
     identities: dict = dataclasses.field(default_factory=dict)
     path: Path = DEFAULT_CACHE
+    dropped: set = dataclasses.field(default_factory=set)
+    """Render keys ``drop`` removed since the last save: the merge in ``save`` must not bring
+    them back from the file."""
 
     @staticmethod
     def load(path: str | Path = DEFAULT_CACHE) -> "SpeechCache":
@@ -89,21 +93,32 @@ class SpeechCache:
                            identities=data["identities"], path=path)
 
     def save(self) -> None:
-        """Merge with what is on disk now (another process may have added entries) and write
-        the whole file atomically (a temporary file renamed over the old one), under a lock."""
+        """Merge with what is on disk now (another process may have added entries; render
+        keys this cache dropped stay dropped) and write the whole file atomically (a temporary
+        file renamed over the old one), under a lock."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
         folder = os.open(self.path.parent, os.O_RDONLY)  # the lock: no lock file left behind
         try:
             fcntl.flock(folder, fcntl.LOCK_EX)
             on_disk = SpeechCache.load(self.path)
+            forgotten = {key for key in self.dropped if key not in self.renders}
             for mine, theirs in ((self.renders, on_disk.renders),
                                  (self.recognitions, on_disk.recognitions),
                                  (self.identities, on_disk.identities)):
                 for key, value in theirs.items():
                     mine.setdefault(key, value)
+            for key in forgotten:
+                self.renders.pop(key, None)
             self._write()
+            self.dropped.clear()
         finally:
             os.close(folder)
+
+    def drop(self, key: str) -> None:
+        """Forget the audio hash recorded for a render key (kept out of the file at the next
+        save), so the next build renders and decodes that entry again."""
+        self.renders.pop(key, None)
+        self.dropped.add(key)
 
     def _write(self) -> None:
         data = {"format": FORMAT, "identities": dict(sorted(self.identities.items())),
@@ -189,16 +204,20 @@ def verify_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence
                 microphone: MicrophoneModel, entries: Sequence[PoolEntry],
                 synthesizer: Synthesizer) -> list[PoolEntry]:
     """Re-render ``entries`` and return those whose audio no longer hashes as recorded (their
-    render key is then dropped, so the next build decodes them again)."""
+    render key is then dropped, so the next build decodes them again). Entries of voices that
+    do not render bit-exact (espeak-ng, see ``voices.renders_bit_exact``) are not checked:
+    their audio differs at every rendering, and the cache replays them by render key."""
     stale = []
     for entry in entries:
         sentence, voice = instructions.sentences[entry.sentence], voices[entry.voice]
+        if not renders_bit_exact(voice):
+            continue
         key = render_key(sentence, voice, cache.identity(voice, synthesizer), microphone.key,
                          entry.draw)
         recorded = cache.renders.get(key)
         audio = audio_hash(render_entry(synthesizer, microphone, sentence, voice, entry.draw))
         if recorded is not None and recorded != audio:
-            del cache.renders[key]
+            cache.drop(key)
             stale.append(entry)
     return stale
 

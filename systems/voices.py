@@ -55,6 +55,12 @@ def parse_voice(name: str) -> tuple[str, str]:
     return engine, rest
 
 
+def renders_bit_exact(voice: str) -> bool:
+    """Whether rendering a sentence in ``voice`` gives the same samples every time (all
+    engines but espeak-ng, whose samples vary by a few from call to call)."""
+    return parse_voice(voice)[0] != "espeak"
+
+
 def flite_available() -> bool:
     return shutil.which("flite") is not None
 
@@ -271,9 +277,9 @@ def load_recordings(folder: str | Path,
 
 
 class Synthesizer:
-    """Renders sentences in any of the named voices, remembering what it rendered.
-
-    Rendering is deterministic, so a (sentence, voice) pair is rendered once per process.
+    """Renders sentences in any of the named voices, remembering what it rendered: a
+    (sentence, voice) pair is rendered once per process (so even an espeak-ng voice, which is
+    not bit-exact from call to call, says a sentence the same way throughout a process).
     """
 
     def __init__(self, instructions: Instructions):

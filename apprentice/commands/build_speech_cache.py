@@ -5,7 +5,8 @@ and placement, what ``apprentice reproduce`` replays with ``hearing.mode=speech`
 (every sentence x voice, draw 0, for all five microphones at both placements, what ``apprentice
 asr-eval`` reads). Only entries the cache lacks are decoded, and the file is saved after every
 sentence, so a killed build resumes where it stopped. ``--verify N`` re-renders N entries per
-pool and drops those whose audio hash changed (a machine whose synthesis differs).
+pool and drops those whose audio hash changed (a machine whose synthesis differs), so they are
+decoded again; espeak-ng entries are not checked (its samples vary from call to call).
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="which pools to build (default all)")
     parser.add_argument("--verify", type=int, default=0, metavar="N",
                         help="re-render N entries per pool and re-decode any whose audio "
-                             "changed (default 0)")
+                             "changed (default 0; espeak-ng entries are not checked)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 

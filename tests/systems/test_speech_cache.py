@@ -102,3 +102,38 @@ def test_a_changed_microphone_profile_misses_the_cache():
     with pytest.raises(SpeechCacheError, match="lacks"):
         replay_table(cache, settings.instructions, settings.voices, other_profiles, 1,
                      settings.decoder.settings_key, settings.matcher)
+
+
+def test_verify_drops_a_stale_entry_and_the_next_build_decodes_it(tmp_path, setting):
+    instructions, synthesizer, microphone = setting
+    cache = SpeechCache(path=tmp_path / "cache.json.gz")
+    entries = [PoolEntry(3, 0, 0)]
+    build_pool(cache, instructions, ["piper:joe"], microphone, 1,
+               CountingDecoder(["grasp the sponge"]), synthesizer, entries=entries)
+    (key, digest), = cache.renders.items()
+    # As if built on a machine whose synthesis differs: another audio hash, decoded there.
+    cache.renders[key] = "0" * 32
+    cache.recognitions = {"counting/" + "0" * 32: cache.recognitions.pop("counting/" + digest)}
+    cache.save()
+    reloaded = SpeechCache.load(cache.path)
+    assert verify_pool(reloaded, instructions, ["piper:joe"], microphone, entries,
+                       synthesizer) == entries
+    reloaded.save()  # the merge with the file must not bring the dropped entry back
+    rebuilt = SpeechCache.load(cache.path)
+    assert key not in rebuilt.renders
+    decoder = CountingDecoder(["grasp the sponge"])
+    assert build_pool(rebuilt, instructions, ["piper:joe"], microphone, 1, decoder,
+                      synthesizer, entries=entries) == 1
+    assert rebuilt.renders[key] == digest
+
+
+def test_verify_skips_voices_that_are_not_bit_exact(tmp_path, setting):
+    instructions, synthesizer, microphone = setting
+    cache = SpeechCache(path=tmp_path / "cache.json.gz")
+    voice = "espeak:en-us+m3"
+    key = render_key(instructions.sentences[0], voice, cache.identity(voice, synthesizer),
+                     microphone.key, 0)
+    cache.renders[key] = "recorded"
+    assert verify_pool(cache, instructions, [voice], microphone, [PoolEntry(0, 0, 0)],
+                       synthesizer) == []
+    assert cache.renders[key] == "recorded"

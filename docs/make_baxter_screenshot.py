@@ -18,7 +18,7 @@ from pydrake.geometry import Meshcat
 
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.task_model import CLEAN, GET_SPONGE, GO_RIGHT
+from apprentice.systems.task_model import ACTIONS, CLEAN, GET_SPONGE, GO_RIGHT
 
 HERE = Path(__file__).resolve().parent
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
@@ -39,7 +39,10 @@ def main() -> int:
     meshcat = Meshcat()
     skills = MakeBaxterStation(ExperimentConfig().baxter, meshcat)
     for action in (GET_SPONGE, GO_RIGHT, CLEAN):
-        skills.execute(action)
+        if not skills.execute(action):
+            print(f"{ACTIONS[action]} failed ({skills.last_failure}): the scene would not be "
+                  "the one the picture shows", file=sys.stderr)
+            return 1
     skills.world.diagram.ForcedPublish(skills.world.root_context)
     meshcat.SetProperty("/Grid", "visible", False)
     meshcat.SetProperty("/Axes", "visible", False)

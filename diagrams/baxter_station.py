@@ -178,6 +178,9 @@ class BaxterWorld:
 
     def save_recording(self, path) -> None:
         """Write the Meshcat animation so far as a self-contained HTML page."""
+        if self.visualizer is None:
+            raise RuntimeError("the station was built without a Meshcat (meshcat=None): there "
+                               "is no recording to save")
         self.visualizer.StopRecording()
         self.visualizer.PublishRecording()
         with open(path, "w") as stream:

@@ -85,10 +85,16 @@ class SpeechCache:
         except (OSError, ValueError) as error:
             raise SpeechCacheError(f"speech cache {path} is unreadable ({error}); delete it "
                                    "and run `apprentice build-speech-cache`") from None
-        if data.get("format") != FORMAT:
-            raise SpeechCacheError(f"speech cache {path} has format {data.get('format')!r}, "
+        if not isinstance(data, dict) or data.get("format") != FORMAT:
+            found = data.get("format") if isinstance(data, dict) else None
+            raise SpeechCacheError(f"speech cache {path} has format {found!r}, "
                                    f"not {FORMAT}; delete it and run `apprentice "
                                    "build-speech-cache`")
+        sections = ("renders", "recognitions", "identities")
+        lacking = [name for name in sections if not isinstance(data.get(name), dict)]
+        if lacking:
+            raise SpeechCacheError(f"speech cache {path} has no {lacking[0]!r} map; delete it "
+                                   "and run `apprentice build-speech-cache`")
         return SpeechCache(renders=data["renders"], recognitions=data["recognitions"],
                            identities=data["identities"], path=path)
 

@@ -137,3 +137,17 @@ def test_verify_skips_voices_that_are_not_bit_exact(tmp_path, setting):
     assert verify_pool(cache, instructions, [voice], microphone, [PoolEntry(0, 0, 0)],
                        synthesizer) == []
     assert cache.renders[key] == "recorded"
+
+
+@pytest.mark.parametrize("content, message", [
+    (b"not gzip", "unreadable"),
+    (b"[1, 2]", "format None"),
+    (b'{"format": 1, "renders": {}}', "no 'recognitions' map"),
+])
+def test_a_damaged_cache_file_says_what_to_do(tmp_path, content, message):
+    import gzip
+
+    path = tmp_path / "cache.json.gz"
+    path.write_bytes(content if content == b"not gzip" else gzip.compress(content))
+    with pytest.raises(SpeechCacheError, match=f"{message}.*build-speech-cache"):
+        SpeechCache.load(path)

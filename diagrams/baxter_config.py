@@ -13,6 +13,11 @@ import typing
 
 PLANNERS = ("RRTConnect", "RRT", "RRTstar", "PRM", "KPIECE1", "BKPIECE1", "LBKPIECE1")
 """OMPL geometric planners the station can plan ``go`` motions with."""
+TABLE_SIZE = (0.5, 1.1)
+"""The table top's (x, y) size in m, as in ``models/scene/table.sdf``."""
+HOME_MARGIN = 0.05
+"""How far (m) the home spot must lie inside the table's edge: the sponge kept there is
+0.07 m x 0.10 m."""
 
 
 @dataclasses.dataclass
@@ -66,6 +71,14 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
               "within the arm's reach (x 0.4..0.72 m, y -0.8..0.2 m, SPEC 5)")
     check(0.05 <= config.zone_size <= 0.3, "baxter.zone_size", config.zone_size,
           "between 0.05 and 0.3 m")
+    for name, margin in (("home", HOME_MARGIN), ("left_zone", config.zone_size / 2),
+                         ("right_zone", config.zone_size / 2)):
+        spot = getattr(config, name)
+        inside = all(abs(spot[i] - config.table_center[i]) + margin <= TABLE_SIZE[i] / 2
+                     for i in range(2))
+        check(inside, f"baxter.{name}", spot,
+              f"on the table top ({TABLE_SIZE[0]} m x {TABLE_SIZE[1]} m around "
+              f"baxter.table_center = {config.table_center}), {margin:g} m inside its edge")
     check(2 <= config.dirt_cells <= 12, "baxter.dirt_cells", config.dirt_cells,
           "between 2 and 12")
     check(0.5 <= config.clean_fraction <= 1.0, "baxter.clean_fraction", config.clean_fraction,

@@ -122,7 +122,9 @@ def test_matches_reference_for_random_joints(baxter, side):
 
 
 def test_object_dimensions_match_the_scene_files():
-    """The planner's object shapes, the dirt rule and the grasp heights are the SDFs'."""
+    """The planner's object shapes, the dirt rule, the grasp heights and the table size the
+    config checks spots against are the SDFs'."""
+    from apprentice.diagrams.baxter_config import TABLE_SIZE
     from apprentice.models.drake_models import (CUP_HEIGHT, CUP_RADIUS, CUP_URL, GRASP_HEIGHTS,
                                                 SPONGE_SIZE, SPONGE_URL)
 
@@ -142,3 +144,5 @@ def test_object_dimensions_match_the_scene_files():
     cylinder = ET.parse(scene / "cup.sdf").getroot().find(".//visual/geometry/cylinder")
     assert float(cylinder.find("radius").text) == pytest.approx(CUP_RADIUS)
     assert float(cylinder.find("length").text) == pytest.approx(CUP_HEIGHT)
+    top = ET.parse(scene / "table.sdf").getroot().find(".//collision/geometry/box/size")
+    assert [float(v) for v in top.text.split()[:2]] == pytest.approx(list(TABLE_SIZE))

@@ -79,6 +79,8 @@ class Profiles:
 
 
 def _fields(cls, data: dict, where: str) -> dict:
+    if not isinstance(data, dict):
+        raise MicrophoneError(f"{where} must be a mapping of field: value")
     names = [f.name for f in dataclasses.fields(cls) if f.name != "name"]
     unknown = sorted(set(data) - set(names))
     missing = sorted(set(names) - set(data))
@@ -90,15 +92,26 @@ def _fields(cls, data: dict, where: str) -> dict:
             continue
         value = data[field.name]
         if field.type in ("float", float):
-            if not isinstance(value, (int, float)):
+            if not _is_number(value):
                 raise MicrophoneError(f"{where}.{field.name} = {value!r} must be a number")
             value = float(value)
+        elif field.type in ("int", int):
+            if not isinstance(value, int) or isinstance(value, bool):
+                raise MicrophoneError(f"{where}.{field.name} = {value!r} must be a whole number")
+        elif field.type in ("str", str):
+            if not isinstance(value, str):
+                raise MicrophoneError(f"{where}.{field.name} = {value!r} must be text")
         elif "tuple" in str(field.type):
-            if not (isinstance(value, list) and len(value) == 3):
+            if not (isinstance(value, list) and len(value) == 3
+                    and all(_is_number(v) for v in value)):
                 raise MicrophoneError(f"{where}.{field.name} = {value!r} must be [x, y, z]")
             value = tuple(float(v) for v in value)
         values[field.name] = value
     return values
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def load_profiles(path: str | Path = DEFAULT_PROFILES) -> Profiles:
@@ -111,9 +124,15 @@ def _load_profiles(path: str) -> Profiles:
     file = Path(path)
     if not file.is_file():
         raise MicrophoneError(f"microphone profile file {path!r} does not exist")
-    data = yaml.safe_load(file.read_text())
+    try:
+        data = yaml.safe_load(file.read_text())
+    except yaml.YAMLError as error:
+        raise MicrophoneError(f"{path}: not valid YAML ({error})") from None
     if not isinstance(data, dict) or set(data) != {"room", "microphones"}:
         raise MicrophoneError(f"{path}: expected the two sections room and microphones")
+    if not isinstance(data["microphones"], dict):
+        raise MicrophoneError(f"{path}: microphones must map each microphone's name to its "
+                              "profile")
     room = RoomProfile(**_fields(RoomProfile, data["room"], f"{path}: room"))
     if room.noise_colour not in NOISE_COLOURS:
         raise MicrophoneError(f"{path}: room.noise_colour = {room.noise_colour!r} must be one "

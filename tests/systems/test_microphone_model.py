@@ -65,3 +65,25 @@ def test_a_bad_profile_names_the_field(tmp_path):
         load_profiles(path)
     with pytest.raises(MicrophoneError, match="unknown placement"):
         MicrophoneModel("ub1", "2m")
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d["room"].update(max_image_order="20"), "room.max_image_order = '20'"),
+    (lambda d: d["microphones"]["pro1"].update(pattern=["omni"]), "pro1.pattern = \\['omni'\\]"),
+    (lambda d: d["room"].update(talker_m=[2.0, "a", 1.6]), "room.talker_m"),
+    (lambda d: d.update(microphones=["snowflake"]), "microphones must map"),
+])
+def test_a_mistyped_profile_value_names_the_field(tmp_path, edit, message):
+    data = yaml.safe_load(open(load_profiles().source))
+    edit(data)
+    path = tmp_path / "microphones.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(MicrophoneError, match=message):
+        load_profiles(path)
+
+
+def test_a_profile_file_that_is_not_yaml_names_the_file(tmp_path):
+    path = tmp_path / "microphones.yaml"
+    path.write_text("room: [unclosed\n")
+    with pytest.raises(MicrophoneError, match="microphones.yaml: not valid YAML"):
+        load_profiles(path)

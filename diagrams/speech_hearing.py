@@ -22,7 +22,7 @@ from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
 from apprentice.diagrams.config import ExperimentConfig, HearingConfig, SetupConfig
 from apprentice.systems.instructions import Instructions, load_instructions
 from apprentice.systems.messages import Advice, HeardInstruction
-from apprentice.systems.microphone_model import load_profiles, shared_model
+from apprentice.systems.microphone_model import microphone_key, shared_model
 from apprentice.systems.phonetic_matcher import PhoneticMatcher
 from apprentice.systems.speech_cache import (DEFAULT_CACHE, ReplayTable, SpeechCache,
                                              replay_table)
@@ -44,7 +44,7 @@ class SpeechSettings:
     live: bool
 
     def microphone_key(self, microphone: str, placement: str) -> str:
-        return f"{load_profiles().content_key}/{microphone}/{placement}"
+        return microphone_key(microphone, placement)
 
 
 def speech_settings(hearing: HearingConfig) -> SpeechSettings:

@@ -158,6 +158,13 @@ def _load_profiles(path: str) -> Profiles:
                     content_key=key.hexdigest()[:16])
 
 
+def microphone_key(microphone: str, placement: str, profiles: Profiles | None = None) -> str:
+    """What identifies a microphone at a placement in cache keys: the profile file's content
+    key, the microphone and the placement (``MicrophoneModel.key``, without simulating a
+    room)."""
+    return f"{(profiles or load_profiles()).content_key}/{microphone}/{placement}"
+
+
 def _spl_to_pa(level_db: float) -> float:
     return REFERENCE_PRESSURE_PA * 10 ** (level_db / 20)
 
@@ -198,7 +205,7 @@ class MicrophoneModel:
         self.profile: MicrophoneProfile = profiles.microphones[microphone]
         self.placement = placement
         self.room = profiles.room
-        self.key = f"{profiles.content_key}/{microphone}/{placement}"
+        self.key = microphone_key(microphone, placement, profiles)
         self._speech_rir, self._noise_rir = self._impulse_responses()
         self._filter = self._response_filter()
         self._gain = self._input_gain()

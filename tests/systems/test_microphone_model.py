@@ -4,7 +4,7 @@ import yaml
 
 from apprentice.diagrams.paper_numbers import MICROPHONES
 from apprentice.systems.microphone_model import (MicrophoneError, MicrophoneModel, load_profiles,
-                                                 noise_generator)
+                                                 microphone_key, noise_generator)
 
 
 def _tone_burst():
@@ -87,3 +87,8 @@ def test_a_profile_file_that_is_not_yaml_names_the_file(tmp_path):
     path.write_text("room: [unclosed\n")
     with pytest.raises(MicrophoneError, match="microphones.yaml: not valid YAML"):
         load_profiles(path)
+
+
+def test_the_cache_key_of_a_microphone_needs_no_room_simulation():
+    assert microphone_key("ub1", "1m") == MicrophoneModel("ub1", "1m").key
+    assert microphone_key("ub1", "1m").startswith(load_profiles().content_key)

@@ -75,6 +75,10 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
     (["build-speech-cache", "--set", "hearing.voices=[espeak:klingon]", "--set",
       "hearing.speech_cache=unused.json.gz"], "klingon"),
     (["recognize", "a.wav", "--rejection-threshold", "2"], "--rejection-threshold"),
+    (["asr-eval", "--out", "x", "--set", "hearing.speech_cache=README.md"],
+     "hearing.speech_cache: speech cache README.md is unreadable"),
+    (["build-speech-cache", "--set", "hearing.speech_cache=README.md"],
+     "hearing.speech_cache: speech cache README.md is unreadable"),
     (["reproduce", "--set", "hearing.mode=speech", "--set", "hearing.noise_draws=5",
       "--out", "never-written"], "apprentice build-speech-cache"),
 ])

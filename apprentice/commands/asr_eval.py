@@ -49,17 +49,24 @@ def run(args: argparse.Namespace) -> int:
 
     from apprentice import asr_evaluation
     from apprentice.diagrams.speech_hearing import speech_settings
-    from apprentice.systems.microphone_model import MicrophoneModel
-    from apprentice.systems.speech_cache import SpeechCache, build_pool, pool_entries
+    from apprentice.systems.microphone_model import MicrophoneError, MicrophoneModel
+    from apprentice.systems.speech_cache import (SpeechCache, SpeechCacheError, build_pool,
+                                                 pool_entries)
     from apprentice.systems.voices import Synthesizer, VoiceError
 
     settings = speech_settings(config.hearing)
-    cache = SpeechCache.load(settings.cache_path)
+    try:
+        cache = SpeechCache.load(settings.cache_path)
+    except SpeechCacheError as error:
+        raise UsageError(f"hearing.speech_cache: {error}") from None
     synthesizer = Synthesizer(settings.instructions)
     rows, by_voice = [], []
     for microphone in microphones:
         for placement in PLACEMENTS:
-            model = MicrophoneModel(microphone, placement)
+            try:
+                model = MicrophoneModel(microphone, placement)
+            except MicrophoneError as error:
+                raise UsageError(str(error)) from None
             entries = pool_entries(settings.instructions, settings.voices, 1)
             bar = tqdm(entries, desc=f"{microphone} {placement}", unit="utt",
                        disable=args.quiet, leave=False)

@@ -61,14 +61,17 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from apprentice.diagrams.speech_hearing import speech_settings
-    from apprentice.systems.microphone_model import MicrophoneModel
-    from apprentice.systems.speech_cache import (SpeechCache, build_pool, pool_entries,
-                                                 verify_pool)
+    from apprentice.systems.microphone_model import MicrophoneError, MicrophoneModel
+    from apprentice.systems.speech_cache import (SpeechCache, SpeechCacheError, build_pool,
+                                                 pool_entries, verify_pool)
     from apprentice.systems.voices import Synthesizer, VoiceError, check_voice
 
     settings = speech_settings(config.hearing)
     synthesizer = Synthesizer(settings.instructions)
-    cache = SpeechCache.load(settings.cache_path)
+    try:
+        cache = SpeechCache.load(settings.cache_path)
+    except SpeechCacheError as error:
+        raise UsageError(f"hearing.speech_cache: {error}") from None
     try:
         for voice in settings.voices:
             check_voice(voice, settings.instructions)
@@ -76,7 +79,10 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"hearing.voices: {error}") from None
     decoded = 0
     for microphone_name, placement, draws in pools(config, args.corpus):
-        microphone = MicrophoneModel(microphone_name, placement)
+        try:
+            microphone = MicrophoneModel(microphone_name, placement)
+        except MicrophoneError as error:
+            raise UsageError(str(error)) from None
         entries = pool_entries(settings.instructions, settings.voices, draws)
         if args.verify:
             stale = verify_pool(cache, settings.instructions, settings.voices, microphone,

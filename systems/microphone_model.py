@@ -181,8 +181,11 @@ def _coloured_noise(rng: np.random.Generator, n: int, colour: str) -> np.ndarray
 
 
 def _active_rms(samples: np.ndarray) -> float:
-    """RMS over the frames within 40 dB of the loudest (speech level, pauses left out)."""
+    """RMS over the frames within 40 dB of the loudest (speech level, pauses left out); 1 for
+    all-zero samples (nothing to scale: the microphone then hears the room alone)."""
     frame = 320
+    if not np.any(samples):
+        return 1.0
     usable = samples[: max(len(samples) // frame, 1) * frame]
     if len(usable) < frame:
         return float(np.sqrt(np.mean(samples ** 2)) + 1e-20)

@@ -31,7 +31,7 @@ def test_capture_is_reproducible_per_noise_draw():
 def _snr_db(microphone, placement):
     model = MicrophoneModel(microphone, placement)
     noisy = model.capture(_tone_burst(), noise_generator("snr"))
-    quiet = model.capture(np.zeros(16_000, np.float32) + 1e-9, noise_generator("snr"))
+    quiet = model.capture(np.zeros(16_000, np.float32), noise_generator("snr"))
     lead = int(0.3 * 16_000)
     signal = noisy[lead:lead + 12_000] - quiet[lead:lead + 12_000]
     noise = quiet[lead:lead + 12_000]
@@ -92,3 +92,10 @@ def test_a_profile_file_that_is_not_yaml_names_the_file(tmp_path):
 def test_the_cache_key_of_a_microphone_needs_no_room_simulation():
     assert microphone_key("ub1", "1m") == MicrophoneModel("ub1", "1m").key
     assert microphone_key("ub1", "1m").startswith(load_profiles().content_key)
+
+
+def test_silence_captures_the_room_noise_alone():
+    model = MicrophoneModel("pro1", "1m")
+    heard = model.capture(np.zeros(16_000, np.float32), noise_generator("silence"))
+    level_dbfs = 10 * np.log10(np.mean(heard.astype(np.float64) ** 2))
+    assert np.all(np.isfinite(heard)) and -90 < level_dbfs < -40

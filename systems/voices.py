@@ -37,9 +37,6 @@ from apprentice.systems.audio import AudioError, load_recording, to_recognizer_f
 from apprentice.systems.instructions import Instructions, normalise
 
 ENGINES = ("piper", "espeak", "flite", "recordings")
-DEFAULT_VOICES = ("piper:joe", "espeak:en-us+m3", "espeak:en-us+f3")
-"""The voices every pip install has (flite's need Debian's flite package)."""
-FLITE_VOICES = ("kal16", "awb", "rms", "slt")
 
 
 class VoiceError(ValueError):
@@ -63,14 +60,6 @@ def renders_bit_exact(voice: str) -> bool:
 
 def flite_available() -> bool:
     return shutil.which("flite") is not None
-
-
-def available_voices() -> list[str]:
-    """The synthetic voices this machine can render (flite's only if flite is installed)."""
-    voices = list(DEFAULT_VOICES)
-    if flite_available():
-        voices += [f"flite:{v}" for v in FLITE_VOICES]
-    return voices
 
 
 @functools.lru_cache(maxsize=None)

@@ -271,8 +271,9 @@ def _frame_the_view(meshcat) -> None:
 
 
 def _filter_collisions(plant, scene_graph, baxter, gripper, bodies) -> None:
-    """No self-contact inside the robot (the planner keeps the arm clear of itself), and none
-    between the suction gripper and the objects (a held object is welded to it)."""
+    """No self-contact inside the robot (the planner keeps the arm clear of the torso, the
+    parked arm and its own links three or more joints apart), and none between the suction
+    gripper and the objects (a held object is welded to it)."""
     robot = GeometrySet([g for body_index in plant.GetBodyIndices(baxter)
                          for g in plant.GetCollisionGeometriesForBody(plant.get_body(body_index))])
     objects = GeometrySet([g for body in bodies.values()

@@ -438,17 +438,40 @@
     <drake:ignored_collision_filter_group name="body"/>
     <drake:ignored_collision_filter_group name="shoulders"/>
   </drake:collision_filter_group>
-  <drake:collision_filter_group name="right_arm">
+  <!-- Right arm: links up to two joints apart touch by design (the spheres at the joints, the
+       cylinders ending there) and are not checked; links further apart are, so the planner
+       keeps the arm clear of itself. The wrist, hand and gripper are welded: one link here. -->
+  <drake:collision_filter_group name="right_arm_0">
     <drake:member link="right_upper_shoulder"/>
     <drake:member link="right_lower_shoulder"/>
     <drake:member link="right_upper_elbow"/>
+    <drake:ignored_collision_filter_group name="right_arm_0"/>
+  </drake:collision_filter_group>
+  <drake:collision_filter_group name="right_arm_1">
+    <drake:member link="right_lower_shoulder"/>
+    <drake:member link="right_upper_elbow"/>
     <drake:member link="right_lower_elbow"/>
+    <drake:ignored_collision_filter_group name="right_arm_1"/>
+  </drake:collision_filter_group>
+  <drake:collision_filter_group name="right_arm_2">
+    <drake:member link="right_upper_elbow"/>
+    <drake:member link="right_lower_elbow"/>
+    <drake:member link="right_upper_forearm"/>
+    <drake:ignored_collision_filter_group name="right_arm_2"/>
+  </drake:collision_filter_group>
+  <drake:collision_filter_group name="right_arm_3">
+    <drake:member link="right_lower_elbow"/>
+    <drake:member link="right_upper_forearm"/>
+    <drake:member link="right_lower_forearm"/>
+    <drake:ignored_collision_filter_group name="right_arm_3"/>
+  </drake:collision_filter_group>
+  <drake:collision_filter_group name="right_arm_4">
     <drake:member link="right_upper_forearm"/>
     <drake:member link="right_lower_forearm"/>
     <drake:member link="right_wrist"/>
     <drake:member link="right_hand"/>
     <drake:member link="right_suction_gripper"/>
-    <drake:ignored_collision_filter_group name="right_arm"/>
+    <drake:ignored_collision_filter_group name="right_arm_4"/>
   </drake:collision_filter_group>
   <drake:collision_filter_group name="left_arm">
     <drake:member link="left_upper_shoulder"/>

@@ -92,6 +92,13 @@ def test_planned_motion_is_collision_free_and_within_velocity_limits(planner):
         assert planner.is_free(q)
 
 
+def test_the_arm_folded_into_itself_is_in_collision(planner):
+    """Links of the right arm three or more joints apart are checked against each other: here
+    the wrist, hand and gripper are folded back into the upper shoulder, clear of everything
+    else."""
+    assert not planner.is_free(np.array([-0.25, 0.23, 0.25, 2.23, -0.33, 2.03, 2.98]))
+
+
 def test_planning_fails_for_a_goal_in_collision(planner):
     goal = planner.hover_q("right_zone", CONFIG.right_zone).copy()
     goal[1] += 0.3

@@ -19,9 +19,10 @@ HELP = "Recognise WAV files: one JSON line per file."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from apprentice.systems.speech_decoder import LANGUAGE_MODELS
+
     parser.add_argument("files", nargs="+", metavar="FILE.wav", help="recordings to recognise")
-    parser.add_argument("--language-model", default="generic",
-                        choices=("generic", "grammar", "domain"),
+    parser.add_argument("--language-model", default="generic", choices=LANGUAGE_MODELS,
                         help="the recogniser's language model (default generic)")
     parser.add_argument("--rejection-threshold", type=float, default=0.0, metavar="C",
                         help="hear nothing under this confidence (0..1, default 0)")

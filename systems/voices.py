@@ -240,7 +240,8 @@ def load_recordings(folder: str | Path,
     """speaker -> sentence -> 16 kHz mono samples, from ``FOLDER/manifest.csv``.
 
     Raises AudioError naming the file for a missing, unreadable, silent, clipped or too short
-    recording, and VoiceError for a manifest row whose sentence is not an instruction.
+    recording, and VoiceError naming the manifest line for a row whose sentence is not an
+    instruction, whose speaker is empty, or that repeats a sentence its speaker recorded.
     """
     manifest = Path(folder) / "manifest.csv"
     if not manifest.is_file():
@@ -248,20 +249,31 @@ def load_recordings(folder: str | Path,
                          "file,sentence,speaker")
     known = set(instructions.sentences)
     table: dict[str, dict[str, np.ndarray]] = {}
+    listed_at: dict[tuple[str, str], int] = {}
     with open(manifest, newline="") as stream:
         reader = csv.DictReader(stream)
         if reader.fieldnames is None or not {"file", "sentence", "speaker"} <= set(
                 reader.fieldnames):
             raise VoiceError(f"{manifest}: the header must be file,sentence,speaker")
-        for line, row in enumerate(reader, start=2):
+        for row in reader:
+            line = reader.line_num
             sentence = normalise(row["sentence"] or "")
             if sentence not in known:
                 raise VoiceError(f"{manifest} line {line}: {row['sentence']!r} is not one of "
                                  f"the instructions in {instructions.source}")
+            speaker = row["speaker"]
+            if not speaker:
+                raise VoiceError(f"{manifest} line {line}: no speaker; name who recorded "
+                                 f"{row['file']!r}")
+            if (speaker, sentence) in listed_at:
+                raise VoiceError(f"{manifest} line {line}: speaker {speaker!r} already "
+                                 f"recorded {sentence!r} on line {listed_at[speaker, sentence]}"
+                                 "; keep one")
+            listed_at[speaker, sentence] = line
             path = Path(folder) / (row["file"] or "")
             if not path.is_file():
                 raise AudioError(f"{path}: listed in {manifest} line {line} but missing")
-            table.setdefault(row["speaker"], {})[sentence] = load_recording(path)
+            table.setdefault(speaker, {})[sentence] = load_recording(path)
     return table
 
 

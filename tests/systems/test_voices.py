@@ -68,3 +68,18 @@ def test_incomplete_recordings_name_a_missing_sentence(tmp_path, synthesizer):
     (tmp_path / "manifest.csv").write_text("file,sentence,speaker\na.wav,go home,ann\n")
     with pytest.raises(VoiceError, match="has not recorded 32 sentence"):
         Synthesizer(synthesizer.instructions).render("go home", f"recordings:{tmp_path}:ann")
+
+
+@pytest.mark.parametrize("rows, message", [
+    ("a.wav,go home,ann\n\na.wav,Go home!,ann\n", "line 4: speaker 'ann' already recorded "
+                                                  "'go home' on line 2"),
+    ("a.wav,go home,\n", "line 2: no speaker"),
+    ("a.wav,go homeward,ann\n", "line 2: 'go homeward' is not one of the instructions"),
+])
+def test_a_bad_manifest_row_names_its_line(tmp_path, synthesizer, rows, message):
+    from apprentice.systems.voices import load_recordings
+
+    soundfile.write(tmp_path / "a.wav", synthesizer.render("go home", "espeak:en-us+m3"), 16_000)
+    (tmp_path / "manifest.csv").write_text("file,sentence,speaker\n" + rows)
+    with pytest.raises(VoiceError, match=message):
+        load_recordings(tmp_path, synthesizer.instructions)

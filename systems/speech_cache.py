@@ -10,8 +10,8 @@ recogniser's output together with the recogniser's settings. The cache file keep
 - a change to any setting that shapes the audio changes the render key; one that changes the
   recognition changes the recogniser key: a stale recognition is never replayed;
 - replaying needs no synthesis at all (flite need not even be installed), only the keys;
-- ``verify`` re-renders entries and checks their audio hashes, and a rebuild decodes only what
-  is missing.
+- ``verify`` re-renders entries of the voices that render bit-exact (all but espeak-ng) and
+  checks their audio hashes, and a rebuild decodes only what is missing.
 
 The raw n-best lists are stored, not the matched sentence, so the post-processing and the
 rejection threshold can change without decoding anything again. The file is gzip'd JSON.

@@ -87,10 +87,15 @@ def check_speech_hearing(config: ExperimentConfig) -> None:
     pool missing from the cache (cached mode) or a voice that cannot be rendered (live mode).
     Raises ConfigError saying what to do."""
     from apprentice.diagrams.config import ConfigError
+    from apprentice.systems.instructions import InstructionsError
+    from apprentice.systems.microphone_model import MicrophoneError
     from apprentice.systems.speech_cache import SpeechCacheError
     from apprentice.systems.voices import VoiceError
 
-    settings = speech_settings(config.hearing)
+    try:
+        settings = speech_settings(config.hearing)
+    except InstructionsError as error:
+        raise ConfigError(f"hearing: {error}") from None
     for setup in config.setups:
         if not setup.teacher:
             continue
@@ -100,7 +105,7 @@ def check_speech_hearing(config: ExperimentConfig) -> None:
                     check_voice(voice, settings.instructions)
             else:
                 load_replay_table(settings, setup.microphone, setup.placement)
-        except (SpeechCacheError, VoiceError) as error:
+        except (SpeechCacheError, VoiceError, MicrophoneError) as error:
             raise ConfigError(f"hearing ({setup.name}): {error}") from None
 
 

@@ -30,8 +30,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 
-from apprentice.models.drake_models import BAXTER_URL, CUP_URL, GRASP_HEIGHTS, SPONGE_URL, \
-    TABLE_URL, register_models
+from apprentice.models.drake_models import CUP_URL, GRASP_HEIGHTS, SPONGE_URL, add_baxter, \
+    add_table, register_models
 from apprentice.systems.action_executor import ActionExecutor, ActionSkills
 from apprentice.diagrams.config import ConfigError
 from apprentice.systems.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner, PlanningError
@@ -57,12 +57,6 @@ def _contact_config() -> SceneGraphConfig:
     props.static_friction = 0.8
     props.dynamic_friction = 0.6
     return config
-
-
-def _add_robot(plant, parser):
-    baxter = parser.AddModelsFromUrl(BAXTER_URL)[0]
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base", baxter))
-    return baxter
 
 
 @dataclasses.dataclass
@@ -198,10 +192,8 @@ def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:
     plant, scene_graph = AddMultibodyPlant(plant_config, _contact_config(), builder)
     parser = Parser(plant)
     register_models(parser)
-    baxter = _add_robot(plant, parser)
-    parser.AddModelsFromUrl(TABLE_URL)
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("table_top"),
-                     RigidTransform([*config.table_center, config.table_top_z]))
+    baxter = add_baxter(plant, parser)
+    add_table(plant, parser, config)
     plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform([0, 0, FLOOR_Z - 0.05]),
                                     Box(4.0, 4.0, 0.1), "floor", CoulombFriction(0.8, 0.6))
     sponge = plant.GetBodyByName("sponge", parser.AddModelsFromUrl(SPONGE_URL)[0])
@@ -223,7 +215,7 @@ def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:
     control_plant = MultibodyPlant(0.0)
     control_parser = Parser(control_plant)
     register_models(control_parser)
-    _add_robot(control_plant, control_parser)
+    add_baxter(control_plant, control_parser)
     control_plant.Finalize()
     gravity = builder.AddNamedSystem("gravity_compensation", InverseDynamics(
         control_plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation))

@@ -2,10 +2,14 @@
 
 Every model (the Baxter, the table, the sponge, the cup) is loaded by a
 ``package://apprentice/...`` URL that ``models/package.xml`` resolves; nothing is fetched from
-the network (``package://drake_models`` would be).
+the network (``package://drake_models`` would be). ``add_baxter`` and ``add_table`` place the
+robot and the table the same way in every plant that has them (the simulation, the gravity
+compensation's control plant, the planner's).
 """
 
 from pathlib import Path
+
+from pydrake.math import RigidTransform
 
 PACKAGE_XML = Path(__file__).resolve().parent / "package.xml"
 BAXTER_URL = "package://apprentice/baxter/baxter.urdf"
@@ -26,3 +30,20 @@ def register_models(parser) -> None:
     """Teach a ``pydrake.multibody.parsing.Parser`` the ``package://apprentice`` URLs."""
     if not parser.package_map().Contains("apprentice"):
         parser.package_map().AddPackageXml(str(PACKAGE_XML))
+
+
+def add_baxter(plant, parser):
+    """Add the Baxter to ``plant`` with its ``base`` (torso) frame welded at the world origin;
+    returns its model instance. ``parser`` is ``plant``'s, with ``register_models`` applied."""
+    baxter = parser.AddModelsFromUrl(BAXTER_URL)[0]
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base", baxter))
+    return baxter
+
+
+def add_table(plant, parser, config):
+    """Add the table with its top's centre at ``config.table_center``, ``config.table_top_z``
+    (``config``: a BaxterStationConfig); returns its model instance."""
+    table = parser.AddModelsFromUrl(TABLE_URL)[0]
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("table_top", table),
+                     RigidTransform([*config.table_center, config.table_top_z]))
+    return table

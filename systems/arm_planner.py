@@ -31,8 +31,8 @@ from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 from pydrake.solvers import Solve
 from pydrake.trajectories import PiecewisePolynomial
 
-from apprentice.models.drake_models import (BAXTER_URL, CUP_HEIGHT, CUP_RADIUS, GRASP_HEIGHTS,
-                                            SPONGE_SIZE, TABLE_URL, register_models)
+from apprentice.models.drake_models import (CUP_HEIGHT, CUP_RADIUS, GRASP_HEIGHTS, SPONGE_SIZE,
+                                            add_baxter, add_table, register_models)
 
 ARM_DOF = 7
 LEFT_ARM_PARK = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
@@ -78,11 +78,8 @@ class ArmPlanner:
         plant = builder.plant()
         parser = builder.parser()
         register_models(parser)
-        baxter = parser.AddModelsFromUrl(BAXTER_URL)[0]
-        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
-        parser.AddModelsFromUrl(TABLE_URL)
-        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("table_top"),
-                         RigidTransform([*config.table_center, config.table_top_z]))
+        baxter = add_baxter(plant, parser)
+        add_table(plant, parser, config)
         plant.Finalize()
         self.checker = SceneGraphCollisionChecker(
             model=builder.Build(), robot_model_instances=[baxter], edge_step_size=EDGE_STEP,

@@ -27,6 +27,7 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem
 
+from apprentice.models.drake_models import SPONGE_SIZE
 from apprentice.systems.arm_planner import PlanningError
 from apprentice.systems.messages import NO_ACTION, RESET, ActionCommand, Observation
 from apprentice.systems.task_model import (CLEAN, DROP_CUP, DROP_SPONGE, FINAL, GET_CUP,
@@ -39,6 +40,21 @@ APPROACH_GAP = 0.002
 RELEASE_GAP = 0.003
 PRESS_DEPTH = 0.003
 STANDING_RADIUS = 0.05
+
+
+def wiping_strokes(xy, zone_size: float) -> list:
+    """The sponge's path over a square zone centred at ``xy``: the (x, y) ends of strokes along
+    y, back and forth, at most a sponge's width apart in x so that together they cover the
+    zone (three strokes for an 18 cm zone), each running past the zone's edges."""
+    sponge_x = SPONGE_SIZE[0]
+    span_x = max(0.0, zone_size - sponge_x)
+    rows = int(np.ceil(span_x / sponge_x - 1e-9)) + 1
+    half_y = max(0.0, zone_size / 2 - 0.02)
+    strokes = []
+    for k, dx in enumerate(np.linspace(-span_x / 2, span_x / 2, rows)):
+        ys = (-half_y, half_y) if k % 2 == 0 else (half_y, -half_y)
+        strokes += [np.asarray(xy) + (dx, ys[0]), np.asarray(xy) + (dx, ys[1])]
+    return strokes
 
 
 class ActionSkills:
@@ -118,14 +134,8 @@ class ActionSkills:
         if state.cup == state.hand:
             return self._fail(f"the cup stands on the {state.hand} zone")
         xy = self._xy(state.hand)
-        half_x = self.config.zone_size / 2 - 0.035
-        half_y = self.config.zone_size / 2 - 0.02
         low = self.grasp_heights["sponge"] - PRESS_DEPTH
-        rows = np.linspace(-half_x, half_x, 3)
-        strokes = []
-        for k, dx in enumerate(rows):
-            ys = (-half_y, half_y) if k % 2 == 0 else (half_y, -half_y)
-            strokes += [xy + (dx, ys[0]), xy + (dx, ys[1])]
+        strokes = wiping_strokes(xy, self.config.zone_size)
         pose = self.planner.spot_pose
         targets = ([pose(strokes[0], 0.06)] + [pose(p, low) for p in strokes]
                    + [pose(strokes[-1], 0.06), pose(xy, self.config.hover_height)])

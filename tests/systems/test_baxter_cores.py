@@ -1,11 +1,14 @@
 """The plain cores of the Baxter station: dirt wiping, the task-state estimator, the arm
 planner, and the fixed-policy driver."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
 from apprentice.diagrams.config import ExperimentConfig
+from apprentice.systems.action_executor import wiping_strokes
 from apprentice.models.drake_models import GRASP_HEIGHTS
 from apprentice.systems.arm_planner import ArmPlanner, PlanningError
 from apprentice.systems.dirt_wiper import DirtField
@@ -41,6 +44,19 @@ def test_dirt_is_wiped_only_under_a_sponge_in_contact():
             xy = np.asarray(CONFIG.left_zone) + (dx, dy)
             touching = field.wipe(touching, _on_table(xy))
     assert touching["left"].all() and len(touching["left"]) == n * n
+
+
+@pytest.mark.parametrize("zone_size", [0.05, 0.12, 0.18, 0.22, 0.26, 0.3])
+@pytest.mark.parametrize("dirt_cells", [2, 4, 7, 12])
+def test_wiping_strokes_cover_the_zone(zone_size, dirt_cells):
+    config = dataclasses.replace(CONFIG, zone_size=zone_size, dirt_cells=dirt_cells)
+    field = DirtField(config)
+    wiped = field.fresh()
+    strokes = wiping_strokes(config.right_zone, zone_size)
+    for a, b in zip(strokes[:-1], strokes[1:]):
+        for s in np.linspace(0, 1, 60):
+            wiped = field.wipe(wiped, _on_table((1 - s) * a + s * b))
+    assert wiped["right"].all()
 
 
 def test_estimator_reads_the_scene():

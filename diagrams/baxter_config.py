@@ -79,6 +79,14 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
         check(inside, f"baxter.{name}", spot,
               f"on the table top ({TABLE_SIZE[0]} m x {TABLE_SIZE[1]} m around "
               f"baxter.table_center = {config.table_center}), {margin:g} m inside its edge")
+    (lx, ly), (rx, ry), (hx, hy) = config.left_zone, config.right_zone, config.home
+    check(max(abs(lx - rx), abs(ly - ry)) >= config.zone_size, "baxter.right_zone",
+          config.right_zone, f"clear of the left zone {config.left_zone} (the zones are "
+          f"baxter.zone_size = {config.zone_size} m squares and must not overlap)")
+    for name, (x, y) in (("left_zone", (lx, ly)), ("right_zone", (rx, ry))):
+        check(max(abs(hx - x), abs(hy - y)) - HOME_MARGIN >= config.zone_size / 2, "baxter.home",
+              config.home, f"clear of the {name.replace('_', ' ')} {[x, y]} (the sponge kept at "
+              "home must not stand on a zone's dirt)")
     check(2 <= config.dirt_cells <= 12, "baxter.dirt_cells", config.dirt_cells,
           "between 2 and 12")
     check(0.5 <= config.clean_fraction <= 1.0, "baxter.clean_fraction", config.clean_fraction,

@@ -29,10 +29,16 @@ def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
 
 
 def test_baxter_learning_episode_with_the_teacher(tmp_path):
+    """A teacher that always speaks, heard perfectly, guides every action after the learner's
+    own first one, so the Baxter cleans the table on a shortest path from there (13 actions,
+    or 15 after a first `go`)."""
     assert main(["simulate", "--robot", "baxter", "--policy", "learn", "--episodes", "1",
-                 "--max-actions", "15", "--no-viewer", "--out", str(tmp_path)]) == 0
+                 "--max-actions", "30", "--no-viewer", "--out", str(tmp_path),
+                 "--set", "teacher.feedback_probability=1", "--set", "teacher.consistency=1",
+                 "--set", "hearing.mode=channel", "--set", "hearing.sentence_accuracy=1"]) == 0
     (row,) = _episodes(tmp_path)
-    assert row["setup"] == "irl_snowflake_1m" and 13 <= int(row["actions"]) <= 15
+    assert row["setup"] == "irl_snowflake_1m" and row["reward"] == "1"
+    assert int(row["actions"]) in (13, 15)
 
 
 def test_symbolic_learning_and_qtable_policies(tmp_path):

@@ -44,8 +44,17 @@ class Recognition:
     failure: int = FAILURE_NONE
 
 
+DISCOUNT = 0.5
+"""The absolute discount of every seen bigram count in the ``domain`` model."""
+
+
 def _arpa_bigram(sentences: tuple[str, ...]) -> str:
-    """A bigram model of the sentences (absolute discounting 0.5, back-off to unigrams)."""
+    """A bigram model of the sentences, as ARPA text: absolute discounting (``DISCOUNT``) of
+    the seen bigrams, back-off to the unigrams. For each history h the back-off weight spreads
+    the reserved mass over the words not seen after h, in proportion to their unigram
+    probability: bow(h) = (1 - sum of P(w|h) over the seen w) / (1 - sum of P(w) over the
+    same w), so that P(.|h) sums to 1 over the vocabulary. A history seen before every word
+    (nothing left to back off to) keeps its undiscounted counts."""
     unigrams: Counter = Counter()
     bigrams: Counter = Counter()
     for sentence in sentences:
@@ -53,18 +62,33 @@ def _arpa_bigram(sentences: tuple[str, ...]) -> str:
         unigrams.update(words)
         bigrams.update(zip(words, words[1:]))
     total = sum(c for w, c in unigrams.items() if w != "<s>")
-    discount = 0.5
-    lines = ["\\data\\", f"ngram 1={len(unigrams)}", f"ngram 2={len(bigrams)}", "", "\\1-grams:"]
-    followers: Counter = Counter(a for a, _ in bigrams)
+    unigram = {w: 0.0 if w == "<s>" else c / total for w, c in unigrams.items()}
+    histories: Counter = Counter()
+    followers: dict[str, list[str]] = {}
+    for (a, b), count in bigrams.items():
+        histories[a] += count
+        followers.setdefault(a, []).append(b)
+    discount, backoff = {}, {}
+    for history, seen in followers.items():
+        unseen_mass = 1.0 - sum(unigram[w] for w in seen)
+        if unseen_mass <= 1e-12:
+            discount[history], backoff[history] = 0.0, 0.0
+            continue
+        discount[history] = DISCOUNT
+        reserved = DISCOUNT * len(seen) / histories[history]
+        backoff[history] = math.log10(reserved / unseen_mass)
+    lines = ["\\data\\", f"ngram 1={len(unigrams)}", f"ngram 2={len(bigrams)}", "",
+             "\\1-grams:"]
     for word in sorted(unigrams):
-        probability = -99.0 if word == "<s>" else math.log10(unigrams[word] / total)
-        history = unigrams[word] if word != "</s>" else 0
-        backoff = (math.log10(discount * followers[word] / history) if history and followers[word]
-                   else 0.0)
-        lines.append(f"{probability:.4f} {word} {backoff:.4f}")
+        probability = math.log10(unigram[word]) if unigram[word] > 0 else -99.0
+        if word in backoff:
+            lines.append(f"{probability:.6f} {word} {backoff[word]:.6f}")
+        else:
+            lines.append(f"{probability:.6f} {word}")
     lines += ["", "\\2-grams:"]
     for (a, b), count in sorted(bigrams.items()):
-        lines.append(f"{math.log10((count - discount) / unigrams[a]):.4f} {a} {b}")
+        probability = (count - discount[a]) / histories[a]
+        lines.append(f"{math.log10(probability):.6f} {a} {b}")
     lines += ["", "\\end\\", ""]
     return "\n".join(lines)
 
@@ -97,12 +121,25 @@ class SpeechDecoder:
                     "language_model": self.language_model, "nbest": self.nbest,
                     "sample_rate": SAMPLE_RATE, "search": SEARCH_OPTIONS}
         if self.language_model != "generic":
+            # The generated grammar or model itself, so that a change to its generator
+            # misses the cache; the generic model's settings (and keys) stay as they were.
             settings["sentences"] = list(self.instructions.sentences)
+            settings["model"] = hashlib.sha256(self.model_text().encode()).hexdigest()[:16]
         return settings
 
     @property
     def settings_key(self) -> str:
         return hashlib.sha256(json.dumps(self.settings, sort_keys=True).encode()).hexdigest()[:16]
+
+    def model_text(self) -> str | None:
+        """The generated language model: the JSGF grammar (``grammar``) or the ARPA bigram
+        model (``domain``) of the sentences; None for the generic model, which is
+        pocketsphinx's own."""
+        if self.language_model == "grammar":
+            return _jsgf(self.instructions.sentences)
+        if self.language_model == "domain":
+            return _arpa_bigram(self.instructions.sentences)
+        return None
 
     def _build(self):
         from pocketsphinx import Decoder
@@ -112,10 +149,10 @@ class SpeechDecoder:
         with tempfile.TemporaryDirectory() as folder:
             if self.language_model == "grammar":
                 path = Path(folder) / "instructions.gram"
-                path.write_text(_jsgf(self.instructions.sentences))
+                path.write_text(self.model_text())
                 return Decoder(logfn="/dev/null", lm=None, jsgf=str(path), **SEARCH_OPTIONS)
             path = Path(folder) / "domain.arpa"
-            path.write_text(_arpa_bigram(self.instructions.sentences))
+            path.write_text(self.model_text())
             return Decoder(logfn="/dev/null", lm=str(path), **SEARCH_OPTIONS)
 
     def decode(self, samples: np.ndarray | None, rate: int = SAMPLE_RATE) -> Recognition:

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from apprentice.systems import audio
+from apprentice.systems import audio, speech_decoder
 from apprentice.systems.instructions import load_instructions
 from apprentice.systems.phonetic_matcher import PhoneticMatcher
 from apprentice.systems.speech_decoder import SpeechDecoder
@@ -48,9 +48,77 @@ def test_bad_audio_is_reported_not_decoded(instructions):
 
 
 def test_settings_key_changes_with_what_changes_recognition(instructions):
-    keys = {SpeechDecoder(instructions, lm).settings_key for lm in ("generic", "grammar")}
+    keys = {SpeechDecoder(instructions, lm).settings_key
+            for lm in ("generic", "grammar", "domain")}
     keys.add(SpeechDecoder(instructions, nbest=5).settings_key)
-    assert len(keys) == 3
+    assert len(keys) == 4
+
+
+@pytest.mark.parametrize("language_model, generator",
+                         [("grammar", "_jsgf"), ("domain", "_arpa_bigram")])
+def test_settings_key_changes_with_the_generated_model(instructions, monkeypatch,
+                                                       language_model, generator):
+    generic = SpeechDecoder(instructions).settings_key
+    before = SpeechDecoder(instructions, language_model).settings_key
+    original = getattr(speech_decoder, generator)
+    monkeypatch.setattr(speech_decoder, generator,
+                        lambda sentences: original(sentences) + "\n")
+    assert SpeechDecoder(instructions, language_model).settings_key != before
+    assert SpeechDecoder(instructions).settings_key == generic
+
+
+def test_generic_settings_key_is_the_one_of_the_shipped_cache(instructions):
+    """The generic model's key does not depend on any generated model: every recognition of
+    the shipped cache (generic ones only) is still found under it."""
+    from apprentice.systems.speech_cache import SpeechCache
+
+    keys = {key.split("/", 1)[0] for key in SpeechCache.load().recognitions}
+    assert keys == {SpeechDecoder(instructions).settings_key}
+
+
+def _parse_arpa(text):
+    """Unigram log10 probabilities and back-off weights, bigram log10 probabilities."""
+    unigram, backoff, bigram, section = {}, {}, {}, None
+    for line in text.splitlines():
+        line = line.strip()
+        if not line or line.startswith("ngram ") or line in ("\\data\\", "\\end\\"):
+            continue
+        if line.endswith("-grams:"):
+            section = int(line[1])
+            continue
+        fields = line.split()
+        if section == 1:
+            unigram[fields[1]] = float(fields[0])
+            backoff[fields[1]] = float(fields[2]) if len(fields) > 2 else 0.0
+        else:
+            bigram[fields[1], fields[2]] = float(fields[0])
+    return unigram, backoff, bigram
+
+
+def _conditional(model, word, history):
+    unigram, backoff, bigram = model
+    if (history, word) in bigram:
+        return 10 ** bigram[history, word]
+    return 10 ** (backoff[history] + unigram[word])
+
+
+@pytest.mark.parametrize("sentences", [None, ("a b", "b a", "a a", "b")])
+def test_domain_model_sums_to_one_for_every_history(instructions, sentences):
+    """Back-off normalised: P(.|h) sums to 1 over the words (``<s>`` is never predicted),
+    for every history, including one seen before every word (``a`` in the small set)."""
+    text = speech_decoder._arpa_bigram(sentences or instructions.sentences)
+    model = _parse_arpa(text)
+    unigram, _, bigram = model
+    vocabulary = [w for w in unigram if w != "<s>"]
+    assert sum(10 ** unigram[w] for w in vocabulary) == pytest.approx(1, abs=1e-5)
+    histories = {h for h, _ in bigram}
+    assert len(histories) >= 3 and "<s>" in histories
+    unseen_somewhere = 0
+    for history in histories:
+        total = sum(_conditional(model, w, history) for w in vocabulary)
+        assert total == pytest.approx(1, abs=1e-5), history
+        unseen_somewhere += any((history, w) not in bigram for w in vocabulary)
+    assert unseen_somewhere >= 1
 
 
 def test_audio_at_another_rate_is_resampled_before_decoding(instructions, spoken):

@@ -19,6 +19,7 @@ from apprentice.diagrams.paper_numbers import (CONSISTENCY, FEEDBACK_PROBABILITY
                                                PLACEMENTS)
 from apprentice.systems.speech_decoder import LANGUAGE_MODELS
 from apprentice.systems.voices import ENGINES as VOICE_ENGINES
+from apprentice.systems.voices import is_voice_name
 
 
 SPEECH_VOICES = ("piper:joe", "flite:slt", "flite:rms", "flite:awb", "flite:kal16")
@@ -175,10 +176,9 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
         _check_probability("hearing.sentence_accuracy", config.hearing.sentence_accuracy)
     _check(config.hearing.speech in SPEECH_MODES, "hearing.speech", config.hearing.speech,
            f"one of {', '.join(SPEECH_MODES)}")
-    _check(len(config.hearing.voices) >= 1 and all(
-        v.partition(":")[0] in VOICE_ENGINES and v.partition(":")[2]
-        for v in config.hearing.voices), "hearing.voices", config.hearing.voices,
-        f"a non-empty list of engine:name voices, engine one of {', '.join(VOICE_ENGINES)}")
+    _check(len(config.hearing.voices) >= 1 and all(map(is_voice_name, config.hearing.voices)),
+           "hearing.voices", config.hearing.voices,
+           f"a non-empty list of engine:name voices, engine one of {', '.join(VOICE_ENGINES)}")
     _check(1 <= config.hearing.noise_draws <= 100, "hearing.noise_draws",
            config.hearing.noise_draws, "between 1 and 100")
     _check(config.hearing.language_model in LANGUAGE_MODELS, "hearing.language_model",

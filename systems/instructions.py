@@ -12,10 +12,9 @@ import dataclasses
 import functools
 from pathlib import Path
 
-import yaml
-
 from apprentice.systems.pronunciation import pronounce
 from apprentice.systems.task_model import ACTIONS
+from apprentice.systems.yaml_file import read_yaml_file
 
 DEFAULT_INSTRUCTIONS = Path(__file__).resolve().parent.parent / "models" / "instructions.yaml"
 
@@ -59,13 +58,7 @@ def load_instructions(path: str | Path = DEFAULT_INSTRUCTIONS) -> Instructions:
 
 @functools.lru_cache(maxsize=8)
 def _load_cached(path: str) -> Instructions:
-    file = Path(path)
-    if not file.is_file():
-        raise InstructionsError(f"instruction file {path!r} does not exist")
-    try:
-        data = yaml.safe_load(file.read_text())
-    except yaml.YAMLError as error:
-        raise InstructionsError(f"{path}: not valid YAML ({error})") from None
+    data = read_yaml_file(path, InstructionsError, "instruction file")
     if not isinstance(data, dict):
         raise InstructionsError(f"{path}: expected a mapping of action class -> sentences")
     unknown = [name for name in data if name not in ACTIONS]

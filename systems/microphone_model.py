@@ -19,10 +19,10 @@ import typing
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS
 from apprentice.systems.audio import SAMPLE_RATE, pcm16
+from apprentice.systems.yaml_file import read_yaml_file
 
 DEFAULT_PROFILES = Path(__file__).resolve().parent.parent / "models" / "microphones.yaml"
 
@@ -121,13 +121,7 @@ def load_profiles(path: str | Path = DEFAULT_PROFILES) -> Profiles:
 
 @functools.lru_cache(maxsize=4)
 def _load_profiles(path: str) -> Profiles:
-    file = Path(path)
-    if not file.is_file():
-        raise MicrophoneError(f"microphone profile file {path!r} does not exist")
-    try:
-        data = yaml.safe_load(file.read_text())
-    except yaml.YAMLError as error:
-        raise MicrophoneError(f"{path}: not valid YAML ({error})") from None
+    data = read_yaml_file(path, MicrophoneError, "microphone profile file")
     if not isinstance(data, dict) or set(data) != {"room", "microphones"}:
         raise MicrophoneError(f"{path}: expected the two sections room and microphones")
     if not isinstance(data["microphones"], dict):

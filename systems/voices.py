@@ -43,12 +43,18 @@ class VoiceError(ValueError):
     """A voice name is malformed, its engine is missing, or its recordings are incomplete."""
 
 
+def is_voice_name(name: str) -> bool:
+    """Whether ``name`` has the form ``engine:name`` with a known engine."""
+    engine, _, rest = name.partition(":")
+    return engine in ENGINES and bool(rest)
+
+
 def parse_voice(name: str) -> tuple[str, str]:
     """``engine:name`` -> (engine, name), or VoiceError saying what a voice name looks like."""
-    engine, _, rest = name.partition(":")
-    if engine not in ENGINES or not rest:
+    if not is_voice_name(name):
         raise VoiceError(f"voice {name!r} is not engine:name with engine one of "
                          f"{', '.join(ENGINES)} (e.g. piper:joe, espeak:en-us+m3, flite:slt)")
+    engine, _, rest = name.partition(":")
     return engine, rest
 
 

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS, TABLE_II
 from apprentice.diagrams.speech_hearing import SpeechSettings
-from apprentice.systems.speech_cache import SpeechCache, replay_table
+from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS, TABLE_II
+from apprentice.systems.speech.speech_cache import SpeechCache, replay_table
 
 COLUMNS = ("microphone", "placement", "utterances", "wer_raw", "ser_raw", "wer", "ser",
            "class_error")

@@ -5,7 +5,7 @@ retries a failed task once and reports every failure. ``LocalBackend`` is also t
 A backend takes ``Job``s (a task plus its config as YAML text: workers build their own Diagram
 from it) and hands back ``Outcome``s as tasks finish. Two exist: ``LocalBackend`` here, one
 forked process per task on this machine, and ``apprentice.ray_backend.RayBackend``. Both run
-``runner.simulate_task_from_text``, so a task's numbers do not depend on where it ran.
+``worker.simulate_task_from_text``, so a task's numbers do not depend on where it ran.
 
 ``LocalBackend`` gives each task a process of its own rather than a shared
 ``ProcessPoolExecutor``: when a worker dies (killed, out of memory, a crash in native code) the
@@ -28,7 +28,7 @@ import typing
 
 import numpy as np
 
-from apprentice import runner
+from apprentice import worker
 from apprentice.results import Task
 
 Arrays = dict[str, np.ndarray]
@@ -133,7 +133,7 @@ class LocalBackend:
         self._running: dict[multiprocessing.connection.Connection,
                             tuple[Job, multiprocessing.process.BaseProcess]] = {}
 
-    def __enter__(self) -> "LocalBackend":
+    def __enter__(self) -> LocalBackend:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -182,9 +182,9 @@ def _work_in_child(sender, config_text: str, task: Task, parent_pid: int) -> Non
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the sweep, which stops us
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     _die_with_parent(parent_pid)
-    runner.initialise_worker()
+    worker.initialise_worker()
     try:
-        _, arrays = runner.simulate_task_from_text(config_text, task)
+        _, arrays = worker.simulate_task_from_text(config_text, task)
         message = ("ok", arrays)
     except Exception as error:  # noqa: BLE001 - every error is reported to the sweep
         message = ("error", error_line(error), traceback.format_exc())

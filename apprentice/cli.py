@@ -11,7 +11,7 @@ import argparse
 import importlib
 import sys
 
-from apprentice.errors import UsageError
+from apprentice.systems.errors import ApprenticeError
 
 COMMAND_MODULES = {
     # name: (module under apprentice.commands, one-line help)
@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(_load(args._module).run(args) or 0)
-    except UsageError as error:
+    except ApprenticeError as error:
         print(f"apprentice {args.command}: error: {error}", file=sys.stderr)
         return 2
 

@@ -16,10 +16,11 @@ from tqdm import tqdm
 from apprentice.diagrams.cleaning_diagram import channel_accuracy
 from apprentice.diagrams.config import ExperimentConfig, dump_config
 from apprentice.plots import fig11_png
-from apprentice.results import RunFolder, Task, npz_bytes, write_atomically
+from apprentice.results import RunFolder, Task, npz_bytes
 from apprentice.runner import plan_tasks, run_tasks_locally
 from apprentice.summary import summarise_setup
-from apprentice.systems.affordance_models import load_affordance_model
+from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.atomic_file import write_atomically
 
 
 def run_missing_tasks(config: ExperimentConfig, folder: RunFolder, tasks: typing.Sequence[Task],

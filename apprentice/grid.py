@@ -22,9 +22,14 @@ import typing
 
 import yaml
 
-from apprentice.diagrams.config import (ConfigError, ExperimentConfig, SetupConfig,
-                                        dump_config, load_config_text)
-from apprentice.errors import UsageError
+from apprentice.diagrams.config import (
+    ConfigError,
+    ExperimentConfig,
+    SetupConfig,
+    dump_config,
+    load_config_text,
+)
+from apprentice.systems.errors import UsageError
 
 ALIASES = {
     "L": ("teacher.feedback_probability",),

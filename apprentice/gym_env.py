@@ -30,7 +30,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from apprentice.systems import task_model
+from apprentice.systems.task import task_model
 
 ENV_ID = "apprentice/CleanTable-v0"
 DEFAULT_MAX_EPISODE_STEPS = 1000

@@ -1,6 +1,6 @@
 """Sweep tasks on Ray: an existing cluster (``--address``) or a local Ray started for the run.
 
-Each task is one Ray task running ``runner.simulate_task_from_text`` (the function the local
+Each task is one Ray task running ``worker.simulate_task_from_text`` (the function the local
 pool runs) on a worker that builds its own Diagram from the config text; nothing but the
 config text, the task and the result arrays crosses the wire. Ray's own retries are switched
 off (``max_retries=0``) so that the sweep's driver retries, reports and counts failures the
@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import logging
 
-from apprentice import runner
+from apprentice import worker
 from apprentice.backends import Arrays, Job, Outcome, error_line
-from apprentice.errors import UsageError
 from apprentice.results import Task
+from apprentice.systems.errors import UsageError
 
 INSTALL_HINT = ('Ray is not installed here; install the optional extra with '
                 'pip install -e ".[ray]" (or pip install "ray[default]"), or use --backend local')
@@ -38,8 +38,8 @@ def import_ray():
 
 def _run_on_worker(config_text: str, task: Task) -> Arrays:
     """The Ray task: one task of the sweep, computed exactly as on the local pool."""
-    runner.initialise_worker()
-    return runner.simulate_task_from_text(config_text, task)[1]
+    worker.initialise_worker()
+    return worker.simulate_task_from_text(config_text, task)[1]
 
 
 class RayBackend:
@@ -65,7 +65,7 @@ class RayBackend:
                         f"({error_line(error)}); start one with `ray start --head`, or leave "
                         f"--address out for a local Ray") from None
             else:
-                ray.init(num_cpus=num_cpus or runner.default_workers(), include_dashboard=False,
+                ray.init(num_cpus=num_cpus or worker.default_workers(), include_dashboard=False,
                          object_store_memory=LOCAL_OBJECT_STORE_BYTES, **options)
         cpus = int(ray.cluster_resources().get("CPU", 1))
         self.cpus = max(1, cpus)
@@ -73,7 +73,7 @@ class RayBackend:
         self._remote = ray.remote(num_cpus=1, max_retries=0)(_run_on_worker)
         self._pending: dict = {}
 
-    def __enter__(self) -> "RayBackend":
+    def __enter__(self) -> RayBackend:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -13,16 +13,20 @@ import typing
 
 import numpy as np
 
-from apprentice.diagrams.cleaning_diagram import (advise_parameters, channel_accuracy,
-                                                  sarsa_parameters, setup_run_keys)
+from apprentice.diagrams.cleaning_diagram import (
+    advise_parameters,
+    channel_accuracy,
+    sarsa_parameters,
+    setup_run_keys,
+)
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.advise import advise
-from apprentice.systems.affordance_models import load_affordance_model
-from apprentice.systems.messages import ActionCommand, AffordanceMask, Observation
-from apprentice.systems.noisy_channel import hear_through_channel
-from apprentice.systems.sarsa import SarsaState, sarsa_decide
-from apprentice.systems.symbolic_robot import execute_commands
-from apprentice.systems.task_model import START
+from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.learning.advise import advise
+from apprentice.systems.learning.sarsa import SarsaState, sarsa_decide
+from apprentice.systems.speech.noisy_channel import hear_through_channel
+from apprentice.systems.task.messages import ActionCommand, AffordanceMask, Observation
+from apprentice.systems.task.symbolic_robot import execute_commands
+from apprentice.systems.task.task_model import START
 
 
 def RunReferenceLoop(config: ExperimentConfig, setup_name: str,

@@ -17,34 +17,16 @@ from __future__ import annotations
 
 import dataclasses
 import io
-import os
-import tempfile
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from apprentice.errors import UsageError
+from apprentice.systems.atomic_file import write_atomically
+from apprentice.systems.errors import UsageError
 
 CONFIG_FILE = "config.yaml"
-
-
-def write_atomically(path: Path, data: bytes | str) -> None:
-    """Write ``data`` to ``path`` through a temporary file and an atomic rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    payload = data.encode() if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o644)
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(payload)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:

@@ -10,19 +10,15 @@ backend as the sweeps.
 
 from __future__ import annotations
 
-import os
 import typing
 
 import numpy as np
 
-from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
-from apprentice.diagrams.config import ExperimentConfig, dump_config, load_config_text
+from apprentice import worker
+from apprentice.backends import Job, LocalBackend, run_jobs
+from apprentice.diagrams.config import ExperimentConfig, dump_config
 from apprentice.results import Task
-from apprentice.systems.sarsa import SarsaState
-
-RESULT_FIELDS = ("episode_actions", "episode_rewards", "q", "advice_heard", "advice_followed",
-                 "advice_correct", "hearing_failures", "decisions")
-"""The per-run arrays of a SarsaState that a task returns and a part file keeps."""
+from apprentice.systems.errors import ApprenticeError
 
 
 def plan_tasks(config: ExperimentConfig, setup_names: typing.Sequence[str]) -> list[Task]:
@@ -36,45 +32,7 @@ def plan_tasks(config: ExperimentConfig, setup_names: typing.Sequence[str]) -> l
     return tasks
 
 
-def simulate_task(config: ExperimentConfig, task: Task) -> dict[str, np.ndarray]:
-    """Build the Diagram for one task, run it to the end, and return its per-run arrays."""
-    learner = SimulateUntilDone(MakeCleaningDiagram(config, task.setup, task.runs))
-    return task_arrays(task, learner)
-
-
-def task_arrays(task: Task, learner: SarsaState) -> dict[str, np.ndarray]:
-    """The arrays a part file keeps for a finished task."""
-    arrays = {name: np.asarray(getattr(learner, name)) for name in RESULT_FIELDS}
-    arrays["runs"] = np.asarray(task.runs, dtype=np.int64)
-    return arrays
-
-
-def initialise_worker() -> None:
-    """Keep each worker on one thread: the pool, not torch or BLAS, uses the cores."""
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    try:
-        import torch
-        torch.set_num_threads(1)
-    except ImportError:
-        pass
-
-
-def simulate_task_from_text(config_text: str, task: Task) -> tuple[Task, dict[str, np.ndarray]]:
-    """What a worker runs: the config arrives as YAML text, the worker builds its own Diagram.
-
-    Shared by the local pool here and by the sweep backends (``apprentice.backends``,
-    ``apprentice.ray_backend``), so every backend computes a task the same way.
-    """
-    return task, simulate_task(load_config_text(config_text), task)
-
-
-def default_workers() -> int:
-    """All the cores this process may use."""
-    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-               else (os.cpu_count() or 1))
-
-
-class TasksFailed(RuntimeError):
+class TasksFailed(ApprenticeError, RuntimeError):
     """Some tasks failed twice (the first failure of a task is retried once); the finished
     ones are kept, and a rerun with the same run folder tries the failed ones again."""
 
@@ -99,9 +57,8 @@ def run_tasks_locally(config: ExperimentConfig, tasks: typing.Sequence[Task], wo
         return
     if workers <= 1 or len(tasks) == 1:
         for task in tasks:
-            on_done(task, simulate_task(config, task))
+            on_done(task, worker.simulate_task(config, task))
         return
-    from apprentice.backends import Job, LocalBackend, run_jobs
 
     config_text = dump_config(config)
     jobs = [Job(key=index, config_text=config_text, task=task,

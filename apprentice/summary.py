@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from apprentice.diagrams.config import ExperimentConfig, SetupConfig
-from apprentice.diagrams.paper_numbers import INTERACTIVE_FEEDBACK_RATE
+from apprentice.models.paper_numbers import INTERACTIVE_FEEDBACK_RATE
 
 # The paper reports Fig. 11 only as a plot; these are the reference simulation's figures of
 # SPEC 2 (actions per episode at episodes 1 / 10 / 100), printed for orientation.

@@ -34,12 +34,13 @@ from tqdm import tqdm
 
 from apprentice.backends import Backend, Failure, Job, run_jobs
 from apprentice.diagrams.config import ExperimentConfig, dump_config
-from apprentice.errors import UsageError
 from apprentice.grid import Grid, Point, format_value
-from apprentice.results import CONFIG_FILE, RunFolder, write_atomically
+from apprentice.results import CONFIG_FILE, RunFolder
 from apprentice.runner import plan_tasks
 from apprentice.sweep_plots import curves_png, heatmap_png
 from apprentice.sweep_summary import point_measures, summary_csv
+from apprentice.systems.atomic_file import write_atomically
+from apprentice.systems.errors import UsageError
 
 GRID_FILE = "grid.yaml"
 FAILURES_FILE = "failures.csv"

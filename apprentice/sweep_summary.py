@@ -23,7 +23,7 @@ import typing
 import numpy as np
 
 from apprentice.grid import format_value
-from apprentice.systems.task_model import DISTANCE_TO_FINAL, START
+from apprentice.systems.task.task_model import DISTANCE_TO_FINAL, START
 
 OPTIMUM = int(DISTANCE_TO_FINAL[START])
 """The shortest solution of the cleaning task (13 actions)."""

@@ -19,13 +19,13 @@ import time
 import numpy as np
 import torch
 
-from apprentice.systems import task_model
-from apprentice.systems.affordance_common import accuracy, all_pairs
-from apprentice.systems.affordance_dmlp import DmlpPredictor, fit_dmlp
-from apprentice.systems.affordance_models import (MODELS, accuracy_table, cross_validate,
-                                                  load_affordance_model, train_model)
-from apprentice.systems.affordance_predictor import AffordancePredictor
-from apprentice.systems.messages import Observation
+from apprentice.systems.affordance.common import accuracy, all_pairs
+from apprentice.systems.affordance.dmlp import DmlpPredictor, fit_dmlp
+from apprentice.systems.affordance.models import MODELS, load_affordance_model
+from apprentice.systems.affordance.predictor import AffordancePredictor
+from apprentice.systems.affordance.training import accuracy_table, cross_validate, train_model
+from apprentice.systems.task import task_model
+from apprentice.systems.task.messages import Observation
 
 
 def held_out_spread(name: str, seeds: int, folds: int) -> list[dict]:

@@ -20,7 +20,7 @@ import time
 
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.task_model import optimal_plan
+from apprentice.systems.task.task_model import optimal_plan
 
 
 def main() -> None:

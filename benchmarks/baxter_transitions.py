@@ -21,8 +21,16 @@ import numpy as np
 
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.task_model import (ACTIONS, AFFORDED, FINAL, NUM_ACTIONS, START,
-                                           STATE_CODE, STATES, TRANSITIONS)
+from apprentice.systems.task.task_model import (
+    ACTIONS,
+    AFFORDED,
+    FINAL,
+    NUM_ACTIONS,
+    START,
+    STATE_CODE,
+    STATES,
+    TRANSITIONS,
+)
 
 
 def main() -> int:

@@ -15,8 +15,8 @@ import random
 
 from rapidfuzz.distance import Levenshtein
 
-from apprentice.systems.phonetic_matcher import phoneme_string
-from apprentice.systems.pronunciation import _cmudict, letter_to_sound, pronounce
+from apprentice.systems.speech.phonetic_matcher import phoneme_string
+from apprentice.systems.speech.pronunciation import _cmudict, letter_to_sound, pronounce
 
 
 def main() -> None:

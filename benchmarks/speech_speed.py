@@ -26,12 +26,12 @@ import time
 import numpy as np
 
 from apprentice.diagrams.config import load_config
-from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS
 from apprentice.diagrams.speech_hearing import _cache, speech_settings
-from apprentice.systems.audio import SAMPLE_RATE
-from apprentice.systems.microphone_model import MicrophoneModel
-from apprentice.systems.speech_cache import pool_entries, render_entry
-from apprentice.systems.voices import Synthesizer
+from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS
+from apprentice.systems.speech.audio import SAMPLE_RATE
+from apprentice.systems.speech.microphone_model import MicrophoneModel
+from apprentice.systems.speech.speech_cache import pool_entries, render_entry
+from apprentice.systems.speech.voices import Synthesizer
 
 
 def decoding_rtf(settings, synthesizer, utterances: int) -> dict:

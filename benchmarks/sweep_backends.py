@@ -21,8 +21,8 @@ import time
 from apprentice.backends import LocalBackend, run_jobs
 from apprentice.diagrams.config import load_config
 from apprentice.grid import parse_grid
-from apprentice.runner import default_workers, simulate_task_from_text
 from apprentice.sweep import plan_jobs, sweep_base
+from apprentice.worker import default_workers, simulate_task_from_text
 
 
 def timed_pass(backend, jobs) -> float:

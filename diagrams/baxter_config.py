@@ -9,7 +9,6 @@ the right arm reaches with the suction tip pointing down. This file must not use
 """
 
 import dataclasses
-import typing
 
 PLANNERS = ("RRTConnect", "RRT", "RRTstar", "PRM", "KPIECE1", "BKPIECE1", "LBKPIECE1")
 """OMPL geometric planners the station can plan ``go`` motions with."""
@@ -41,10 +40,10 @@ class BaxterStationConfig:
 
     time_step: float = 0.004
     table_top_z: float = -0.14
-    table_center: typing.List[float] = dataclasses.field(default_factory=lambda: [0.70, -0.40])
-    home: typing.List[float] = dataclasses.field(default_factory=lambda: [0.50, -0.44])
-    left_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.60, -0.22])
-    right_zone: typing.List[float] = dataclasses.field(default_factory=lambda: [0.60, -0.66])
+    table_center: list[float] = dataclasses.field(default_factory=lambda: [0.70, -0.40])
+    home: list[float] = dataclasses.field(default_factory=lambda: [0.50, -0.44])
+    left_zone: list[float] = dataclasses.field(default_factory=lambda: [0.60, -0.22])
+    right_zone: list[float] = dataclasses.field(default_factory=lambda: [0.60, -0.66])
     zone_size: float = 0.18
     dirt_cells: int = 4
     clean_fraction: float = 0.9

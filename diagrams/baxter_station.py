@@ -18,27 +18,46 @@ import dataclasses
 from time import perf_counter
 
 import numpy as np
-from pydrake.geometry import (Box, CollisionFilterDeclaration, GeometrySet,
-                              MeshcatVisualizer, MeshcatVisualizerParams, Role,
-                              SceneGraphConfig)
+from pydrake.geometry import (
+    Box,
+    CollisionFilterDeclaration,
+    GeometrySet,
+    MeshcatVisualizer,
+    MeshcatVisualizerParams,
+    Role,
+    SceneGraphConfig,
+)
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import (AddMultibodyPlant, CoulombFriction, MultibodyPlant,
-                                     MultibodyPlantConfig)
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    CoulombFriction,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 
-from apprentice.models.drake_models import CUP_URL, GRASP_HEIGHTS, SPONGE_URL, add_baxter, \
-    add_table, register_models
-from apprentice.systems.action_executor import ActionExecutor, ActionSkills
 from apprentice.diagrams.config import ConfigError
-from apprentice.systems.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner, PlanningError
-from apprentice.systems.dirt_wiper import DirtWiper
-from apprentice.systems.joint_trajectory_source import (JointTrajectorySource, TimedTrajectory,
-                                                        hold)
-from apprentice.systems.task_state_estimator import TaskStateEstimator
+from apprentice.models.drake_models import (
+    CUP_URL,
+    GRASP_HEIGHTS,
+    SPONGE_URL,
+    add_baxter,
+    add_table,
+    register_models,
+)
+from apprentice.systems.baxter.action_executor import ActionExecutor, ActionSkills
+from apprentice.systems.baxter.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner, PlanningError
+from apprentice.systems.baxter.dirt_wiper import DirtWiper
+from apprentice.systems.baxter.joint_trajectory_source import (
+    JointTrajectorySource,
+    TimedTrajectory,
+    hold,
+)
+from apprentice.systems.baxter.task_state_estimator import TaskStateEstimator
 
 OBJECTS = ("sponge", "cup")
 FLOOR_Z = -0.924

@@ -19,16 +19,16 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from apprentice.diagrams.config import ExperimentConfig, SetupConfig
-from apprentice.diagrams.paper_numbers import sentence_accuracy
-from apprentice.systems import counter_rng
-from apprentice.systems.advise import AdviseParameters
-from apprentice.systems.affordance_models import load_affordance_model
-from apprentice.systems.affordance_predictor import AffordancePredictor
-from apprentice.systems.learner import Learner
-from apprentice.systems.recognition_channel import RecognitionChannel
-from apprentice.systems.sarsa import SarsaParameters, SarsaState
-from apprentice.systems.symbolic_table import SymbolicTable
-from apprentice.systems.teacher import Teacher
+from apprentice.models.paper_numbers import sentence_accuracy
+from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.predictor import AffordancePredictor
+from apprentice.systems.learning.advise import AdviseParameters
+from apprentice.systems.learning.learner import Learner
+from apprentice.systems.learning.sarsa import SarsaParameters, SarsaState
+from apprentice.systems.learning.teacher import Teacher
+from apprentice.systems.speech.recognition_channel import RecognitionChannel
+from apprentice.systems.task import counter_rng
+from apprentice.systems.task.symbolic_table import SymbolicTable
 
 SYMBOLIC_PERIOD = 1.0
 """One decision per simulated second with the symbolic robot (time has no physical meaning)."""

@@ -15,19 +15,23 @@ import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from apprentice.diagrams.baxter_config import BaxterStationConfig, check_station_config
-from apprentice.diagrams.paper_numbers import (CONSISTENCY, FEEDBACK_PROBABILITY, MICROPHONES,
-                                               PLACEMENTS)
-from apprentice.systems.speech_decoder import LANGUAGE_MODELS
-from apprentice.systems.voices import ENGINES as VOICE_ENGINES
-from apprentice.systems.voices import is_voice_name
-
+from apprentice.models.paper_numbers import (
+    CONSISTENCY,
+    FEEDBACK_PROBABILITY,
+    MICROPHONES,
+    PLACEMENTS,
+)
+from apprentice.systems.errors import ApprenticeError
+from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS
+from apprentice.systems.speech.voices import ENGINES as VOICE_ENGINES
+from apprentice.systems.speech.voices import is_voice_name
 
 SPEECH_VOICES = ("piper:joe", "flite:slt", "flite:rms", "flite:awb", "flite:kal16")
 """The teacher's default voices on the speech path (flite's need Debian's flite to render; the
 shipped speech cache replays them without it)."""
 
 
-class ConfigError(ValueError):
+class ConfigError(ApprenticeError, ValueError):
     """A config value is missing, unknown or out of range; the message names the field."""
 
 
@@ -69,9 +73,9 @@ class HearingConfig:
     """
 
     mode: str = "speech"
-    sentence_accuracy: typing.Optional[float] = None
+    sentence_accuracy: float | None = None
     speech: str = "cached"
-    voices: typing.List[str] = dataclasses.field(default_factory=lambda: list(SPEECH_VOICES))
+    voices: list[str] = dataclasses.field(default_factory=lambda: list(SPEECH_VOICES))
     noise_draws: int = 3
     language_model: str = "generic"
     rejection_threshold: float = 0.0
@@ -119,7 +123,7 @@ class ExperimentConfig:
     robot: str = "symbolic"
     max_actions_per_episode: int = 100_000
     runs_per_task: int = 50
-    setups: typing.List[SetupConfig] = dataclasses.field(default_factory=_paper_setups)
+    setups: list[SetupConfig] = dataclasses.field(default_factory=_paper_setups)
     learner: LearnerConfig = dataclasses.field(default_factory=LearnerConfig)
     teacher: TeacherConfig = dataclasses.field(default_factory=TeacherConfig)
     hearing: HearingConfig = dataclasses.field(default_factory=HearingConfig)

@@ -15,9 +15,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from apprentice.diagrams.cleaning_diagram import AddRobot
-from apprentice.systems.affordance_models import load_affordance_model
-from apprentice.systems.affordance_predictor import AffordancePredictor
-from apprentice.systems.policy_driver import PolicyDriver
+from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.predictor import AffordancePredictor
+from apprentice.systems.learning.policy_driver import PolicyDriver
 
 
 @dataclasses.dataclass

@@ -20,15 +20,19 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
 
 from apprentice.diagrams.config import ExperimentConfig, HearingConfig, SetupConfig
-from apprentice.systems.instructions import Instructions, load_instructions
-from apprentice.systems.messages import Advice, HeardInstruction
-from apprentice.systems.microphone_model import microphone_key, shared_model
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.speech_cache import (DEFAULT_CACHE, ReplayTable, SpeechCache,
-                                             replay_table)
-from apprentice.systems.speech_decoder import SpeechDecoder
-from apprentice.systems.spoken_advice import capture, hear_cached, hear_live, speak
-from apprentice.systems.voices import check_voice, shared_synthesizer
+from apprentice.systems.speech.instructions import Instructions, load_instructions
+from apprentice.systems.speech.microphone_model import microphone_key, shared_model
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech.speech_cache import (
+    DEFAULT_CACHE,
+    ReplayTable,
+    SpeechCache,
+    replay_table,
+)
+from apprentice.systems.speech.speech_decoder import SpeechDecoder
+from apprentice.systems.speech.spoken_advice import capture, hear_cached, hear_live, speak
+from apprentice.systems.speech.voices import check_voice, shared_synthesizer
+from apprentice.systems.task.messages import Advice, HeardInstruction
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,10 +91,10 @@ def check_speech_hearing(config: ExperimentConfig) -> None:
     pool missing from the cache (cached mode) or a voice that cannot be rendered (live mode).
     Raises ConfigError saying what to do."""
     from apprentice.diagrams.config import ConfigError
-    from apprentice.systems.instructions import InstructionsError
-    from apprentice.systems.microphone_model import MicrophoneError
-    from apprentice.systems.speech_cache import SpeechCacheError
-    from apprentice.systems.voices import VoiceError
+    from apprentice.systems.speech.instructions import InstructionsError
+    from apprentice.systems.speech.microphone_model import MicrophoneError
+    from apprentice.systems.speech.speech_cache import SpeechCacheError
+    from apprentice.systems.speech.voices import VoiceError
 
     try:
         settings = speech_settings(config.hearing)
@@ -120,7 +124,7 @@ def measured_sentence_accuracy(config: ExperimentConfig, setup: SetupConfig) -> 
     """``pool_sentence_accuracy`` of a set-up's microphone and placement. In live mode, where
     the pool need not have been decoded, NaN if the cache lacks it (the run's own count of
     correctly heard advice still measures I)."""
-    from apprentice.systems.speech_cache import SpeechCacheError
+    from apprentice.systems.speech.speech_cache import SpeechCacheError
 
     try:
         return pool_sentence_accuracy(config, setup.microphone, setup.placement)
@@ -154,9 +158,9 @@ def AddSpeechHearing(builder: DiagramBuilder, config: ExperimentConfig, setup: S
                      run_keys: np.ndarray) -> tuple[InputPort, OutputPort]:
     """Add TeacherVoice, Microphone and SpeechRecognizer for ``setup``'s microphone and
     placement; return the voice's "advice" input and the recogniser's "heard" output."""
-    from apprentice.systems.microphone import Microphone
-    from apprentice.systems.speech_recognizer import SpeechRecognizer
-    from apprentice.systems.teacher_voice import TeacherVoice
+    from apprentice.systems.speech.microphone import Microphone
+    from apprentice.systems.speech.speech_recognizer import SpeechRecognizer
+    from apprentice.systems.speech.teacher_voice import TeacherVoice
 
     settings = speech_settings(config.hearing)
     keys = np.asarray(run_keys, dtype=np.uint64)

@@ -18,7 +18,7 @@ from pydrake.geometry import Meshcat
 
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.task_model import ACTIONS, CLEAN, GET_SPONGE, GO_RIGHT
+from apprentice.systems.task.task_model import ACTIONS, CLEAN, GET_SPONGE, GO_RIGHT
 
 HERE = Path(__file__).resolve().parent
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",

@@ -1,8 +1,15 @@
-"""Errors the application reports to the user as one line and exit status 2."""
+"""The one base class of every error this project raises on purpose.
+
+An ``ApprenticeError`` is a problem the user can fix (a config value, a file, an output folder,
+a recording): its message names the bad field, file or value and says what to do. The CLI turns
+every ``ApprenticeError`` into that one line and exit status 2; anything else is a bug and keeps
+its traceback. This module imports nothing so that every layer can use it.
+"""
 
 
-class UsageError(Exception):
-    """Bad input from the user (a config value, a file, a set-up, an output folder).
+class ApprenticeError(Exception):
+    """Base of every error of the project that the user can fix."""
 
-    The message names the bad field, file or value and says what to do.
-    """
+
+class UsageError(ApprenticeError):
+    """Bad input from the user (a command-line option, a set-up, an output folder)."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from apprentice.errors import UsageError
+from apprentice.systems.errors import UsageError
 
 NAME = "asr-eval"
 HELP = "Reproduce Table II: WER and SER per microphone and placement."
@@ -30,13 +30,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from apprentice.diagrams.config import ConfigError, load_config
-    from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS
+    from apprentice.diagrams.config import load_config
+    from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS
 
-    try:
-        config = load_config(args.scenario, args.set)
-    except ConfigError as error:
-        raise UsageError(str(error)) from None
+    config = load_config(args.scenario, args.set)
     microphones = args.microphones.split(",") if args.microphones else list(MICROPHONES)
     unknown = [m for m in microphones if m not in MICROPHONES]
     if unknown:
@@ -49,10 +46,14 @@ def run(args: argparse.Namespace) -> int:
 
     from apprentice import asr_evaluation
     from apprentice.diagrams.speech_hearing import speech_settings
-    from apprentice.systems.microphone_model import MicrophoneError, MicrophoneModel
-    from apprentice.systems.speech_cache import (SpeechCache, SpeechCacheError, build_pool,
-                                                 pool_entries)
-    from apprentice.systems.voices import Synthesizer, VoiceError
+    from apprentice.systems.speech.microphone_model import MicrophoneError, MicrophoneModel
+    from apprentice.systems.speech.speech_cache import (
+        SpeechCache,
+        SpeechCacheError,
+        build_pool,
+        pool_entries,
+    )
+    from apprentice.systems.speech.voices import Synthesizer, VoiceError
 
     settings = speech_settings(config.hearing)
     try:

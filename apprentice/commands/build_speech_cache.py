@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import argparse
 
-from apprentice.errors import UsageError
+from apprentice.systems.errors import UsageError
 
 NAME = "build-speech-cache"
 HELP = "Render and decode the speech pools that reproduce and asr-eval replay."
@@ -34,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def pools(config, corpus: str) -> list[tuple[str, str, int]]:
     """(microphone, placement, noise draws) of every pool a corpus needs, without repeats."""
-    from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS
+    from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS
 
     wanted: dict[tuple[str, str], int] = {}
     if corpus in ("reproduce", "all"):
@@ -50,21 +50,23 @@ def pools(config, corpus: str) -> list[tuple[str, str, int]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from apprentice.diagrams.config import ConfigError, load_config
+    from apprentice.diagrams.config import load_config
 
     if args.verify < 0:
         raise UsageError(f"--verify {args.verify} must be 0 or more")
-    try:
-        config = load_config(args.scenario, args.set)
-    except ConfigError as error:
-        raise UsageError(str(error)) from None
+    config = load_config(args.scenario, args.set)
     from tqdm import tqdm
 
     from apprentice.diagrams.speech_hearing import speech_settings
-    from apprentice.systems.microphone_model import MicrophoneError, MicrophoneModel
-    from apprentice.systems.speech_cache import (SpeechCache, SpeechCacheError, build_pool,
-                                                 pool_entries, verify_pool)
-    from apprentice.systems.voices import Synthesizer, VoiceError, check_voice
+    from apprentice.systems.speech.microphone_model import MicrophoneError, MicrophoneModel
+    from apprentice.systems.speech.speech_cache import (
+        SpeechCache,
+        SpeechCacheError,
+        build_pool,
+        pool_entries,
+        verify_pool,
+    )
+    from apprentice.systems.speech.voices import Synthesizer, VoiceError, check_voice
 
     settings = speech_settings(config.hearing)
     synthesizer = Synthesizer(settings.instructions)

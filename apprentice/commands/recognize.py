@@ -12,14 +12,14 @@ from __future__ import annotations
 import argparse
 import json
 
-from apprentice.errors import UsageError
+from apprentice.systems.errors import UsageError
 
 NAME = "recognize"
 HELP = "Recognise WAV files: one JSON line per file."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from apprentice.systems.speech_decoder import LANGUAGE_MODELS
+    from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS
 
     parser.add_argument("files", nargs="+", metavar="FILE.wav", help="recordings to recognise")
     parser.add_argument("--language-model", default="generic", choices=LANGUAGE_MODELS,
@@ -30,10 +30,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def recognize_file(path: str, decoder, matcher, instructions) -> dict:
     """The JSON record of one file."""
-    from apprentice.systems.audio import (FAILURE_NAMES, FAILURE_NONE, FAILURE_REJECTED,
-                                          FAILURE_UNREADABLE, FAILURE_WRONG_RATE, AudioError,
-                                          read_wav, to_recognizer_format)
-    from apprentice.systems.task_model import ACTIONS
+    from apprentice.systems.speech.audio import (
+        FAILURE_NAMES,
+        FAILURE_NONE,
+        FAILURE_REJECTED,
+        FAILURE_UNREADABLE,
+        FAILURE_WRONG_RATE,
+        AudioError,
+        read_wav,
+        to_recognizer_format,
+    )
+    from apprentice.systems.task.task_model import ACTIONS
 
     record = {"file": path, "sentence": None, "class": None, "confidence": 0.0,
               "hypotheses": [], "failure": None}
@@ -65,14 +72,11 @@ def recognize_file(path: str, decoder, matcher, instructions) -> dict:
 def run(args: argparse.Namespace) -> int:
     if not 0.0 <= args.rejection_threshold <= 1.0:
         raise UsageError(f"--rejection-threshold {args.rejection_threshold} must be in [0, 1]")
-    from apprentice.systems.instructions import InstructionsError, load_instructions
-    from apprentice.systems.phonetic_matcher import PhoneticMatcher
-    from apprentice.systems.speech_decoder import SpeechDecoder
+    from apprentice.systems.speech.instructions import load_instructions
+    from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+    from apprentice.systems.speech.speech_decoder import SpeechDecoder
 
-    try:
-        instructions = load_instructions()
-    except InstructionsError as error:
-        raise UsageError(str(error)) from None
+    instructions = load_instructions()
     decoder = SpeechDecoder(instructions, args.language_model)
     matcher = PhoneticMatcher(instructions, rejection_threshold=args.rejection_threshold)
     for path in args.files:

@@ -6,7 +6,7 @@ import argparse
 import sys
 import time
 
-from apprentice.errors import UsageError
+from apprentice.systems.errors import UsageError
 
 NAME = "reproduce"
 HELP = "Reproduce the paper's Fig. 11 (RL against IRL) and its table."
@@ -42,28 +42,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def resolve_config(args: argparse.Namespace):
     """The validated config of an experiment command: scenario, then --set, then options."""
-    from apprentice.diagrams.config import ConfigError, load_config
+    from apprentice.diagrams.config import load_config
 
     overrides = list(args.overrides)
     for field in ("runs", "episodes", "seed"):
         value = getattr(args, field)
         if value is not None:
             overrides.append(f"{field}={value}")
-    try:
-        config = load_config(args.scenario, overrides)
-        if getattr(args, "setups", None):
-            names = [name.strip() for name in args.setups.split(",") if name.strip()]
-            config.setups = [config.setup(name) for name in names]
-        if config.hearing.mode == "speech":
-            from apprentice.diagrams.speech_hearing import check_speech_hearing
-            check_speech_hearing(config)
-    except ConfigError as error:
-        raise UsageError(str(error)) from None
+    config = load_config(args.scenario, overrides)
+    if getattr(args, "setups", None):
+        names = [name.strip() for name in args.setups.split(",") if name.strip()]
+        config.setups = [config.setup(name) for name in names]
+    if config.hearing.mode == "speech":
+        from apprentice.diagrams.speech_hearing import check_speech_hearing
+        check_speech_hearing(config)
     return config
 
 
 def resolve_workers(args: argparse.Namespace) -> int:
-    from apprentice.runner import default_workers
+    from apprentice.worker import default_workers
 
     if args.workers is None:
         return default_workers()

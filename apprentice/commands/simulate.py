@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.errors import UsageError
-from apprentice.systems.task_model import NUM_ACTIONS, NUM_STATES
+from apprentice.systems.errors import UsageError
+from apprentice.systems.task.task_model import NUM_ACTIONS, NUM_STATES
 
 NAME = "simulate"
 HELP = "Run episodes on one robot (the Baxter in Meshcat, or the symbolic table)."
@@ -56,7 +56,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _config(args):
-    from apprentice.diagrams.config import ConfigError, load_config
+    from apprentice.diagrams.config import load_config
 
     overrides = list(args.overrides) + [f"robot={args.robot}", "runs=1", "runs_per_task=1",
                                         f"episodes={args.episodes}"]
@@ -66,12 +66,9 @@ def _config(args):
         overrides.append("baxter.realtime_rate=1.0")
     if args.max_actions is not None:
         overrides.append(f"max_actions_per_episode={args.max_actions}")
-    try:
-        config = load_config(args.scenario, overrides)
-        if args.policy == "learn":
-            config.setups = [config.setup(args.setup)]
-    except ConfigError as error:
-        raise UsageError(str(error)) from None
+    config = load_config(args.scenario, overrides)
+    if args.policy == "learn":
+        config.setups = [config.setup(args.setup)]
     return config
 
 
@@ -121,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     if args.policy == "qtable":
         values = _qtable_values(args)
     elif args.policy == "optimal":
-        from apprentice.systems.policy_driver import optimal_policy
+        from apprentice.systems.learning.policy_driver import optimal_policy
         values = optimal_policy(np.random.default_rng(config.seed))
     if args.out:
         # Claim the folder before any work: one holding another config's results is refused.
@@ -157,7 +154,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"recording: {args.html}")
     if args.out:
         from apprentice.experiment import episodes_csv
-        from apprentice.results import write_atomically
+        from apprentice.systems.atomic_file import write_atomically
         out = Path(args.out)
         results = {label: {"runs": np.array([0]), "episode_actions": actions,
                            "episode_rewards": rewards}}

@@ -8,9 +8,8 @@ import functools
 import sys
 import time
 
-from apprentice.commands.reproduce import (add_experiment_arguments, resolve_config,
-                                           resolve_workers)
-from apprentice.errors import UsageError
+from apprentice.commands.reproduce import add_experiment_arguments, resolve_config, resolve_workers
+from apprentice.systems.errors import UsageError
 
 NAME = "sweep"
 HELP = "Sweep a grid of parameters (L, C, microphone, epsilon...) on the local pool or Ray."

@@ -12,8 +12,8 @@ import argparse
 import json
 import pathlib
 
-from apprentice.errors import UsageError
-from apprentice.systems import task_model
+from apprentice.systems.errors import UsageError
+from apprentice.systems.task import task_model
 
 NAME = "train-affordances"
 HELP = "Train the affordance networks and save their weights under models/."
@@ -45,10 +45,13 @@ def run(args: argparse.Namespace) -> int:
     _validate(args)
     from tqdm import tqdm
 
-    from apprentice.systems.affordance_common import accuracy, all_pairs
-    from apprentice.systems.affordance_models import (MODELS, accuracy_table, cross_validate,
-                                                      shipped_weights_folder, train_model,
-                                                      weights_file_name)
+    from apprentice.systems.affordance.common import accuracy, all_pairs
+    from apprentice.systems.affordance.models import (
+        MODELS,
+        shipped_weights_folder,
+        weights_file_name,
+    )
+    from apprentice.systems.affordance.training import accuracy_table, cross_validate, train_model
 
     out = pathlib.Path(args.out) if args.out else shipped_weights_folder()
     states, actions, targets = all_pairs()

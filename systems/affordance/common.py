@@ -19,8 +19,8 @@ import pathlib
 import numpy as np
 import torch
 
-from apprentice.errors import UsageError
-from apprentice.systems import task_model
+from apprentice.systems.errors import UsageError
+from apprentice.systems.task import task_model
 
 WEIGHTS_FORMAT = 1
 """Version of the weights file layout; bump it when the layout changes."""
@@ -112,7 +112,7 @@ class AffordanceModel(abc.ABC):
 
     @classmethod
     def from_state_dict(cls, state_dict: dict[str, torch.Tensor],
-                        metadata: dict) -> "AffordanceModel":
+                        metadata: dict) -> AffordanceModel:
         """A predictor rebuilt from saved parameters and metadata."""
         network = cls.build_network(metadata)
         network.load_state_dict(state_dict)
@@ -136,7 +136,7 @@ class AffordanceModel(abc.ABC):
         partial.replace(path)
 
     @classmethod
-    def load(cls, path: str | pathlib.Path) -> "AffordanceModel":
+    def load(cls, path: str | pathlib.Path) -> AffordanceModel:
         """Read a weights file written by ``save`` for this model, with a clear error if the file
         is missing, corrupt or holds another model."""
         path = pathlib.Path(path)

@@ -37,8 +37,8 @@ import numpy as np
 import torch
 from torch import nn
 
-from apprentice.systems import task_model
-from apprentice.systems.affordance_common import AffordanceModel
+from apprentice.systems.affordance.common import AffordanceModel
+from apprentice.systems.task import task_model
 
 HIDDEN_UNITS = (46, 8)
 """Units of the two sigmoid hidden layers (the paper's Fig. 8)."""

@@ -1,4 +1,4 @@
-"""The affordance predictors by name: training, cross-validation and loading the shipped weights.
+"""The affordance predictors by name, and loading their trained weights (shipped or given).
 
 Two predictors share one interface (``affordance_common.AffordanceModel``): ``dmlp``, the
 paper's network trained by Levenberg-Marquardt, and ``onehot``, our one-hot classifier. Trained
@@ -7,35 +7,30 @@ weights ship as ``models/affordance/<name>.pt`` (written by ``apprentice train-a
 
 from __future__ import annotations
 
-import importlib.resources
 import pathlib
-from collections.abc import Callable
 
-import numpy as np
-
-from apprentice.errors import UsageError
-from apprentice.systems.affordance_common import (AffordanceModel, accuracy, all_pairs,
-                                                  stratified_folds)
-from apprentice.systems.affordance_dmlp import DmlpPredictor, train_dmlp
-from apprentice.systems.affordance_onehot import OneHotPredictor, train_onehot
+from apprentice.models import MODELS_DIR
+from apprentice.systems.affordance.common import AffordanceModel
+from apprentice.systems.affordance.dmlp import DmlpPredictor
+from apprentice.systems.affordance.onehot import OneHotPredictor
+from apprentice.systems.errors import UsageError
 
 MODELS: dict[str, type[AffordanceModel]] = {"dmlp": DmlpPredictor, "onehot": OneHotPredictor}
-TRAINERS: dict[str, Callable[..., AffordanceModel]] = {"dmlp": train_dmlp, "onehot": train_onehot}
 
 
-def _check_name(name: str) -> None:
+def check_model_name(name: str) -> None:
     if name not in MODELS:
         raise UsageError(f"unknown affordance model {name!r}; choose one of {', '.join(MODELS)}")
 
 
 def shipped_weights_folder() -> pathlib.Path:
     """The folder of the shipped weights: ``models/affordance`` of the installed package."""
-    return pathlib.Path(str(importlib.resources.files("apprentice.models"))) / "affordance"
+    return MODELS_DIR / "affordance"
 
 
 def weights_file_name(name: str) -> str:
     """The weights file's name for a model, e.g. ``dmlp.pt``."""
-    _check_name(name)
+    check_model_name(name)
     return f"{name}.pt"
 
 
@@ -43,50 +38,7 @@ def load_affordance_model(name: str, weights_path: str = "") -> AffordanceModel:
     """The trained predictor ``name`` ("dmlp" or "onehot") from ``weights_path``, or from the
     shipped file when it is empty. A missing or damaged file raises ``AffordanceWeightsError``,
     naming the file and saying to run ``apprentice train-affordances``."""
-    _check_name(name)
+    check_model_name(name)
     path = pathlib.Path(weights_path) if weights_path else (
         shipped_weights_folder() / weights_file_name(name))
     return MODELS[name].load(path)
-
-
-def train_model(name: str, seed: int, states: np.ndarray | None = None,
-                actions: np.ndarray | None = None, targets: np.ndarray | None = None,
-                progress: Callable[[str], None] | None = None) -> AffordanceModel:
-    """Train predictor ``name`` on the given pairs (all 368 when none are given)."""
-    _check_name(name)
-    if states is None:
-        states, actions, targets = all_pairs()
-    return TRAINERS[name](states, actions, targets, seed, progress=progress)
-
-
-def cross_validate(name: str, seed: int, folds: int = 5,
-                   progress: Callable[[str], None] | None = None,
-                   fold_done: Callable[[], None] | None = None) -> dict[str, float | int]:
-    """Held-out accuracy of predictor ``name``: split the 368 pairs into ``folds`` stratified
-    folds, train on all folds but one and predict the one left out, for each fold in turn; the
-    accuracy (``affordance_common.accuracy``) is over every pair, each predicted while held out.
-    ``progress`` receives the trainers' messages; ``fold_done`` is called after each fold.
-    """
-    states, actions, targets = all_pairs()
-    predicted = np.empty_like(targets)
-    for fold, held_out in enumerate(stratified_folds(targets, folds, seed)):
-        training = np.setdiff1d(np.arange(len(targets)), held_out)
-        model = train_model(name, seed + 1 + fold, states[training], actions[training],
-                            targets[training], progress=progress)
-        predicted[held_out] = model.predict(states[held_out], actions[held_out])
-        if fold_done is not None:
-            fold_done()
-    return accuracy(predicted, targets)
-
-
-def accuracy_table(results: dict[str, dict[str, dict]]) -> str:
-    """A printable table of ``{model: {"all_pairs": accuracy, "held_out": accuracy}}``."""
-    lines = [f"{'model':8} {'pairs':9} {'correct':>9} {'exact':>8} {'afforded':>8} "
-             f"{'not aff.':>8} {'decision':>8}"]
-    for name, entry in results.items():
-        for label in ("all_pairs", "held_out"):
-            acc = entry[label]
-            cells = " ".join(f"{100.0 * acc[key]:7.2f}%"
-                             for key in ("exact", "afforded", "not_afforded", "decision"))
-            lines.append(f"{name:8} {label:9} {acc['correct']:>4}/{acc['pairs']:<4} {cells}")
-    return "\n".join(lines)

@@ -33,8 +33,8 @@ import numpy as np
 import torch
 from torch import nn
 
-from apprentice.systems import task_model
-from apprentice.systems.affordance_common import AffordanceModel
+from apprentice.systems.affordance.common import AffordanceModel
+from apprentice.systems.task import task_model
 
 HIDDEN_UNITS = 64
 FIT_PROBABILITY = 0.9

@@ -18,9 +18,9 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.affordance_common import AffordanceModel
-from apprentice.systems.messages import AffordanceMask, Observation
-from apprentice.systems.task_model import NOT_AFFORDED, NUM_ACTIONS, NUM_STATES, START
+from apprentice.systems.affordance.common import AffordanceModel
+from apprentice.systems.task.messages import AffordanceMask, Observation
+from apprentice.systems.task.task_model import NOT_AFFORDED, NUM_ACTIONS, NUM_STATES, START
 
 
 class AffordancePredictor(LeafSystem):

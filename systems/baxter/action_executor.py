@@ -28,11 +28,21 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem
 
 from apprentice.models.drake_models import SPONGE_SIZE
-from apprentice.systems.arm_planner import PlanningError
-from apprentice.systems.messages import NO_ACTION, RESET, ActionCommand, Observation
-from apprentice.systems.task_model import (CLEAN, DROP_CUP, DROP_SPONGE, FINAL, GET_CUP,
-                                           GET_SPONGE, GO_HOME, GO_LEFT, GO_RIGHT, START,
-                                           STATE_CODE)
+from apprentice.systems.baxter.arm_planner import PlanningError
+from apprentice.systems.task.messages import NO_ACTION, RESET, ActionCommand, Observation
+from apprentice.systems.task.task_model import (
+    CLEAN,
+    DROP_CUP,
+    DROP_SPONGE,
+    FINAL,
+    GET_CUP,
+    GET_SPONGE,
+    GO_HOME,
+    GO_LEFT,
+    GO_RIGHT,
+    START,
+    STATE_CODE,
+)
 
 SPOTS = {"home": "home", "left": "left_zone", "right": "right_zone"}
 OBJECT_PLACES = {"sponge": ("home",), "cup": ("left", "right")}

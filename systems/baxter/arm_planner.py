@@ -22,17 +22,27 @@ from ompl import geometric as og
 from ompl import util as ou
 from pydrake.geometry import Box, Cylinder
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
-from pydrake.multibody.inverse_kinematics import (DifferentialInverseKinematicsParameters,
-                                                  DifferentialInverseKinematicsStatus,
-                                                  DoDifferentialInverseKinematics,
-                                                  InverseKinematics)
+from pydrake.multibody.inverse_kinematics import (
+    DifferentialInverseKinematicsParameters,
+    DifferentialInverseKinematicsStatus,
+    DoDifferentialInverseKinematics,
+    InverseKinematics,
+)
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 from pydrake.solvers import Solve
 from pydrake.trajectories import PiecewisePolynomial
 
-from apprentice.models.drake_models import (CUP_HEIGHT, CUP_RADIUS, GRASP_HEIGHTS, SPONGE_SIZE,
-                                            add_baxter, add_table, register_models)
+from apprentice.models.drake_models import (
+    CUP_HEIGHT,
+    CUP_RADIUS,
+    GRASP_HEIGHTS,
+    SPONGE_SIZE,
+    add_baxter,
+    add_table,
+    register_models,
+)
+from apprentice.systems.errors import ApprenticeError
 
 ARM_DOF = 7
 LEFT_ARM_PARK = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
@@ -49,7 +59,7 @@ OMPL_STEP = 0.04
 coarser than ``EDGE_STEP`` for speed, which the dense re-check makes safe."""
 
 
-class PlanningError(RuntimeError):
+class PlanningError(ApprenticeError, RuntimeError):
     """A goal is out of reach, or no collision-free path was found in time."""
 
 

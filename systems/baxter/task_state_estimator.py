@@ -16,7 +16,7 @@ from pydrake.common.value import Value
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.task_model import FINAL_STATE, TaskState
+from apprentice.systems.task.task_model import FINAL_STATE, TaskState
 
 HELD_DISTANCE = 0.015
 LIFTED = 0.005

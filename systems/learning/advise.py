@@ -19,9 +19,9 @@ import dataclasses
 
 import numpy as np
 
-from apprentice.systems import counter_rng
-from apprentice.systems.messages import NO_ACTION, Advice, Observation
-from apprentice.systems.task_model import FINAL, OPTIMAL_ACTIONS
+from apprentice.systems.task import counter_rng
+from apprentice.systems.task.messages import NO_ACTION, Advice, Observation
+from apprentice.systems.task.task_model import FINAL, OPTIMAL_ACTIONS
 
 STREAM_FEEDBACK = 3
 STREAM_CONSISTENCY = 4

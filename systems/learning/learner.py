@@ -13,10 +13,14 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.messages import (ActionCommand, AffordanceMask, HeardInstruction,
-                                         Observation)
-from apprentice.systems.sarsa import SarsaParameters, SarsaState, sarsa_decide
-from apprentice.systems.task_model import NUM_ACTIONS, START
+from apprentice.systems.learning.sarsa import SarsaParameters, SarsaState, sarsa_decide
+from apprentice.systems.task.messages import (
+    ActionCommand,
+    AffordanceMask,
+    HeardInstruction,
+    Observation,
+)
+from apprentice.systems.task.task_model import NUM_ACTIONS, START
 
 
 class Learner(LeafSystem):

@@ -15,8 +15,8 @@ import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.messages import RESET, ActionCommand, AffordanceMask, Observation
-from apprentice.systems.task_model import NUM_ACTIONS, OPTIMAL_ACTIONS, START
+from apprentice.systems.task.messages import RESET, ActionCommand, AffordanceMask, Observation
+from apprentice.systems.task.task_model import NUM_ACTIONS, OPTIMAL_ACTIONS, START
 
 
 def optimal_policy(rng: np.random.Generator) -> np.ndarray:

@@ -27,9 +27,9 @@ import dataclasses
 
 import numpy as np
 
-from apprentice.systems import counter_rng
-from apprentice.systems.messages import RESET, AffordanceMask, HeardInstruction, Observation
-from apprentice.systems.task_model import NUM_ACTIONS, NUM_STATES
+from apprentice.systems.task import counter_rng
+from apprentice.systems.task.messages import RESET, AffordanceMask, HeardInstruction, Observation
+from apprentice.systems.task.task_model import NUM_ACTIONS, NUM_STATES
 
 # Streams of counter_rng used by the learner at each observation step.
 STREAM_EXPLORE = 0
@@ -71,7 +71,7 @@ class SarsaState:
     command_sequence: np.ndarray    # (R,) how many commands were sent
 
     @staticmethod
-    def initial(keys: np.ndarray, episodes: int) -> "SarsaState":
+    def initial(keys: np.ndarray, episodes: int) -> SarsaState:
         runs = len(keys)
         zeros = lambda dtype=np.int64: np.zeros(runs, dtype=dtype)  # noqa: E731
         return SarsaState(
@@ -92,7 +92,7 @@ class SarsaState:
         """(R,) bool: the run has finished all its episodes."""
         return self.episode >= self.episode_actions.shape[1]
 
-    def __deepcopy__(self, memo) -> "SarsaState":
+    def __deepcopy__(self, memo) -> SarsaState:
         # Drake copies abstract state for every unrestricted update; copying the arrays
         # directly is several times faster than the generic deepcopy.
         return SarsaState(*[getattr(self, name).copy() for name in _SARSA_FIELDS])

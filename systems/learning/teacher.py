@@ -10,9 +10,9 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.advise import AdviseParameters, advise
-from apprentice.systems.messages import Advice, Observation
-from apprentice.systems.task_model import START
+from apprentice.systems.learning.advise import AdviseParameters, advise
+from apprentice.systems.task.messages import Advice, Observation
+from apprentice.systems.task.task_model import START
 
 
 class Teacher(LeafSystem):

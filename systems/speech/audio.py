@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from apprentice.systems.errors import ApprenticeError
+
 SAMPLE_RATE = 16_000
 """What the recogniser's acoustic model was trained on."""
 
@@ -54,7 +56,7 @@ FAILURE_NAMES = {
 }
 
 
-class AudioError(ValueError):
+class AudioError(ApprenticeError, ValueError):
     """A recording cannot be used; the message names the file and the reason."""
 
 

@@ -12,14 +12,16 @@ import dataclasses
 import functools
 from pathlib import Path
 
-from apprentice.systems.pronunciation import pronounce
-from apprentice.systems.task_model import ACTIONS
+from apprentice.models import MODELS_DIR
+from apprentice.systems.errors import ApprenticeError
+from apprentice.systems.speech.pronunciation import pronounce
+from apprentice.systems.task.task_model import ACTIONS
 from apprentice.systems.yaml_file import read_yaml_file
 
-DEFAULT_INSTRUCTIONS = Path(__file__).resolve().parent.parent / "models" / "instructions.yaml"
+DEFAULT_INSTRUCTIONS = MODELS_DIR / "instructions.yaml"
 
 
-class InstructionsError(ValueError):
+class InstructionsError(ApprenticeError, ValueError):
     """The sentence file is missing, malformed or inconsistent; the message names what and where."""
 
 

@@ -13,8 +13,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.microphone_model import shared_model
-from apprentice.systems.spoken_advice import Utterance, capture
+from apprentice.systems.speech.microphone_model import shared_model
+from apprentice.systems.speech.spoken_advice import Utterance, capture
 
 
 class Microphone(LeafSystem):

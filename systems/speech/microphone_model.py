@@ -20,11 +20,13 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.diagrams.paper_numbers import MICROPHONES, PLACEMENTS
-from apprentice.systems.audio import SAMPLE_RATE, pcm16
+from apprentice.models import MODELS_DIR
+from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS
+from apprentice.systems.errors import ApprenticeError
+from apprentice.systems.speech.audio import SAMPLE_RATE, pcm16
 from apprentice.systems.yaml_file import read_yaml_file
 
-DEFAULT_PROFILES = Path(__file__).resolve().parent.parent / "models" / "microphones.yaml"
+DEFAULT_PROFILES = MODELS_DIR / "microphones.yaml"
 
 PATTERNS = {"omni": 1.0, "subcardioid": 0.7, "cardioid": 0.5, "supercardioid": 0.37,
             "hypercardioid": 0.25}
@@ -37,7 +39,7 @@ RENDERER_VERSION = 1
 """Bumped whenever the signal chain below changes what it produces (part of cache keys)."""
 
 
-class MicrophoneError(ValueError):
+class MicrophoneError(ApprenticeError, ValueError):
     """A profile file is malformed or names an unknown microphone or placement."""
 
 

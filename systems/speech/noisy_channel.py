@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from apprentice.systems import counter_rng
-from apprentice.systems.messages import NO_ACTION, Advice, HeardInstruction
-from apprentice.systems.task_model import NUM_ACTIONS
+from apprentice.systems.task import counter_rng
+from apprentice.systems.task.messages import NO_ACTION, Advice, HeardInstruction
+from apprentice.systems.task.task_model import NUM_ACTIONS
 
 STREAM_RECOGNISED = 7
 STREAM_CONFUSION = 8

@@ -15,14 +15,14 @@ from __future__ import annotations
 import dataclasses
 import functools
 import re
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from rapidfuzz.distance import Levenshtein
 from rapidfuzz.process import cdist
 
-from apprentice.systems.instructions import Instructions, normalise
-from apprentice.systems.pronunciation import PHONEMES, sentence_phonemes
+from apprentice.systems.speech.instructions import Instructions, normalise
+from apprentice.systems.speech.pronunciation import PHONEMES, sentence_phonemes
 
 DISTANCES = ("normalized", "plain")
 _SYMBOL = {p: chr(0x100 + i) for i, p in enumerate(PHONEMES)}

@@ -10,8 +10,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.messages import Advice, HeardInstruction
-from apprentice.systems.noisy_channel import hear_through_channel
+from apprentice.systems.speech.noisy_channel import hear_through_channel
+from apprentice.systems.task.messages import Advice, HeardInstruction
 
 
 class RecognitionChannel(LeafSystem):

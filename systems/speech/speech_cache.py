@@ -23,27 +23,34 @@ import dataclasses
 import fcntl
 import gzip
 import hashlib
+import io
 import json
 import os
-import tempfile
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from apprentice.systems.audio import FAILURE_NONE, FAILURE_REJECTED, audio_hash
-from apprentice.systems.instructions import Instructions
-from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.speech_decoder import Recognition, SpeechDecoder
-from apprentice.systems.voices import (Synthesizer, renders_bit_exact, shared_synthesizer,
-                                      voice_identity)
+from apprentice.models import MODELS_DIR
+from apprentice.systems.atomic_file import write_atomically
+from apprentice.systems.errors import ApprenticeError
+from apprentice.systems.speech.audio import FAILURE_NONE, FAILURE_REJECTED, audio_hash
+from apprentice.systems.speech.instructions import Instructions
+from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech.speech_decoder import Recognition, SpeechDecoder
+from apprentice.systems.speech.voices import (
+    Synthesizer,
+    renders_bit_exact,
+    shared_synthesizer,
+    voice_identity,
+)
 
-DEFAULT_CACHE = Path(__file__).resolve().parent.parent / "models" / "speech_cache.json.gz"
+DEFAULT_CACHE = MODELS_DIR / "speech_cache.json.gz"
 FORMAT = 1
 
 
-class SpeechCacheError(RuntimeError):
+class SpeechCacheError(ApprenticeError, RuntimeError):
     """The cache lacks recognitions the experiment needs, or its file is unreadable."""
 
 
@@ -75,7 +82,7 @@ class SpeechCache:
     them back from the file."""
 
     @staticmethod
-    def load(path: str | Path = DEFAULT_CACHE) -> "SpeechCache":
+    def load(path: str | Path = DEFAULT_CACHE) -> SpeechCache:
         path = Path(path)
         if not path.exists():
             return SpeechCache(path=path)
@@ -130,13 +137,10 @@ class SpeechCache:
         data = {"format": FORMAT, "identities": dict(sorted(self.identities.items())),
                 "renders": dict(sorted(self.renders.items())),
                 "recognitions": dict(sorted(self.recognitions.items()))}
-        handle, temporary = tempfile.mkstemp(dir=self.path.parent, suffix=".tmp")
-        os.close(handle)
-        with open(temporary, "wb") as raw, gzip.GzipFile(filename="", fileobj=raw, mode="wb",
-                                                          mtime=0) as stream:
+        raw = io.BytesIO()
+        with gzip.GzipFile(filename="", fileobj=raw, mode="wb", mtime=0) as stream:
             stream.write(json.dumps(data, separators=(",", ":")).encode())
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, self.path)
+        write_atomically(self.path, raw.getvalue())
 
     def identity(self, voice: str, synthesizer: Synthesizer) -> str:
         """The voice's identity now (for recordings: their content, read again), or, where it

@@ -23,9 +23,15 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.systems.audio import (FAILURE_NONE, FAILURE_NOTHING_RECOGNISED, SAMPLE_RATE,
-                                      diagnose, pcm16, to_recognizer_format)
-from apprentice.systems.instructions import Instructions
+from apprentice.systems.speech.audio import (
+    FAILURE_NONE,
+    FAILURE_NOTHING_RECOGNISED,
+    SAMPLE_RATE,
+    diagnose,
+    pcm16,
+    to_recognizer_format,
+)
+from apprentice.systems.speech.instructions import Instructions
 
 LANGUAGE_MODELS = ("generic", "grammar", "domain")
 NBEST = 10

@@ -12,11 +12,11 @@ from __future__ import annotations
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.messages import HeardInstruction
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.speech_cache import ReplayTable
-from apprentice.systems.speech_decoder import SpeechDecoder
-from apprentice.systems.spoken_advice import Utterance, hear_cached, hear_live
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech.speech_cache import ReplayTable
+from apprentice.systems.speech.speech_decoder import SpeechDecoder
+from apprentice.systems.speech.spoken_advice import Utterance, hear_cached, hear_live
+from apprentice.systems.task.messages import HeardInstruction
 
 
 class SpeechRecognizer(LeafSystem):
@@ -33,11 +33,11 @@ class SpeechRecognizer(LeafSystem):
             prerequisites_of_calc={self._captured.ticket()})
 
     @staticmethod
-    def live(decoder: SpeechDecoder, matcher: PhoneticMatcher, runs: int) -> "SpeechRecognizer":
+    def live(decoder: SpeechDecoder, matcher: PhoneticMatcher, runs: int) -> SpeechRecognizer:
         return SpeechRecognizer(lambda utterance: hear_live(decoder, matcher, utterance), runs)
 
     @staticmethod
-    def cached(table: ReplayTable, runs: int) -> "SpeechRecognizer":
+    def cached(table: ReplayTable, runs: int) -> SpeechRecognizer:
         return SpeechRecognizer(lambda utterance: hear_cached(table, utterance), runs)
 
     def _calc(self, context, output) -> None:

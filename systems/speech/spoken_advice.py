@@ -15,15 +15,15 @@ import functools
 
 import numpy as np
 
-from apprentice.systems import counter_rng
-from apprentice.systems.audio import FAILURE_NONE, FAILURE_REJECTED
-from apprentice.systems.instructions import Instructions
-from apprentice.systems.messages import NO_ACTION, Advice, HeardInstruction
-from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.speech_cache import ReplayTable
-from apprentice.systems.speech_decoder import SpeechDecoder
-from apprentice.systems.voices import Synthesizer
+from apprentice.systems.speech.audio import FAILURE_NONE, FAILURE_REJECTED
+from apprentice.systems.speech.instructions import Instructions
+from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech.speech_cache import ReplayTable
+from apprentice.systems.speech.speech_decoder import SpeechDecoder
+from apprentice.systems.speech.voices import Synthesizer
+from apprentice.systems.task import counter_rng
+from apprentice.systems.task.messages import NO_ACTION, Advice, HeardInstruction
 
 STREAM_SENTENCE = 16
 STREAM_VOICE = 17
@@ -51,7 +51,7 @@ class Utterance:
     audio: tuple
 
     @staticmethod
-    def silent(runs: int) -> "Utterance":
+    def silent(runs: int) -> Utterance:
         none = np.full(runs, -1, dtype=np.int64)
         return Utterance(sentence=none, voice=none, draw=none, intended=none,
                          correct=np.zeros(runs, bool), step=none, audio=())

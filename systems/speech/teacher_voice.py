@@ -12,10 +12,10 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.instructions import Instructions
-from apprentice.systems.messages import Advice
-from apprentice.systems.spoken_advice import Utterance, speak
-from apprentice.systems.voices import shared_synthesizer
+from apprentice.systems.speech.instructions import Instructions
+from apprentice.systems.speech.spoken_advice import Utterance, speak
+from apprentice.systems.speech.voices import shared_synthesizer
+from apprentice.systems.task.messages import Advice
 
 
 class TeacherVoice(LeafSystem):

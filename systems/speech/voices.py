@@ -33,13 +33,14 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.systems.audio import AudioError, load_recording, to_recognizer_format
-from apprentice.systems.instructions import Instructions, normalise
+from apprentice.systems.errors import ApprenticeError
+from apprentice.systems.speech.audio import AudioError, load_recording, to_recognizer_format
+from apprentice.systems.speech.instructions import Instructions, normalise
 
 ENGINES = ("piper", "espeak", "flite", "recordings")
 
 
-class VoiceError(ValueError):
+class VoiceError(ApprenticeError, ValueError):
     """A voice name is malformed, its engine is missing, or its recordings are incomplete."""
 
 
@@ -68,7 +69,7 @@ def flite_available() -> bool:
     return shutil.which("flite") is not None
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _flite_version() -> str:
     run = subprocess.run(["flite", "--version"], capture_output=True, text=True)
     versions = [word for word in run.stdout.split() if word.startswith("flite-")]
@@ -206,7 +207,7 @@ class _Flite:
         self.name = name
 
     def render(self, sentence: str) -> np.ndarray:
-        from apprentice.systems.audio import read_wav
+        from apprentice.systems.speech.audio import read_wav
 
         with tempfile.TemporaryDirectory() as folder:
             out = Path(folder) / "utterance.wav"

@@ -40,7 +40,7 @@ class Observation:
     step: np.ndarray
 
     @staticmethod
-    def initial(runs: int, start_state: int) -> "Observation":
+    def initial(runs: int, start_state: int) -> Observation:
         return Observation(
             state=_empty(runs, np.int64, start_state),
             reward=_empty(runs, np.float64, 0.0),
@@ -62,7 +62,7 @@ class ActionCommand:
     sequence: np.ndarray
 
     @staticmethod
-    def initial(runs: int) -> "ActionCommand":
+    def initial(runs: int) -> ActionCommand:
         return ActionCommand(action=_empty(runs, np.int64, NO_ACTION),
                              sequence=_empty(runs, np.int64, 0))
 
@@ -80,7 +80,7 @@ class Advice:
     step: np.ndarray
 
     @staticmethod
-    def silent(runs: int) -> "Advice":
+    def silent(runs: int) -> Advice:
         """Nothing said in any run (the model value of "advice" ports)."""
         return Advice(action=_empty(runs, np.int64, NO_ACTION), correct=_empty(runs, bool, False),
                       step=_empty(runs, np.int64, 0))
@@ -105,7 +105,7 @@ class HeardInstruction:
     step: np.ndarray
 
     @staticmethod
-    def silent(runs: int) -> "HeardInstruction":
+    def silent(runs: int) -> HeardInstruction:
         """Nothing heard in any run (the model value of "heard" ports)."""
         return HeardInstruction(action=_empty(runs, np.int64, NO_ACTION),
                                 confidence=_empty(runs, np.float64, 0.0),

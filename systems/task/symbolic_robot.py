@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from apprentice.systems.messages import RESET, ActionCommand, Observation
-from apprentice.systems.task_model import FINAL, NOT_AFFORDED, START, TRANSITIONS
+from apprentice.systems.task.messages import RESET, ActionCommand, Observation
+from apprentice.systems.task.task_model import FINAL, NOT_AFFORDED, START, TRANSITIONS
 
 
 def execute_commands(observation: Observation, executed: np.ndarray,

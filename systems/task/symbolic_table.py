@@ -14,9 +14,9 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.messages import ActionCommand, Observation
-from apprentice.systems.symbolic_robot import execute_commands
-from apprentice.systems.task_model import START
+from apprentice.systems.task.messages import ActionCommand, Observation
+from apprentice.systems.task.symbolic_robot import execute_commands
+from apprentice.systems.task.task_model import START
 
 
 @dataclasses.dataclass

@@ -8,7 +8,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from apprentice import gym_env
-from apprentice.systems import task_model
+from apprentice.systems.task import task_model
 
 OPTIMAL_PLAN = [task_model.action_code(name) for name in (
     "get sponge", "go right", "clean", "go home", "drop sponge", "go left", "get cup",

@@ -71,16 +71,16 @@ def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, mo
 
 
 def test_a_failing_task_is_retried_reported_and_the_rest_kept(tmp_path, capsys, monkeypatch):
-    from apprentice import runner
+    from apprentice import worker
 
-    real_simulate = runner.simulate_task
+    real_simulate = worker.simulate_task
 
     def fail_for_pro1(config, task):
         if task.setup == "irl_pro1_1m":
             raise RuntimeError("the simulated worker broke")
         return real_simulate(config, task)
 
-    monkeypatch.setattr(runner, "simulate_task", fail_for_pro1)   # inherited by forked workers
+    monkeypatch.setattr(worker, "simulate_task", fail_for_pro1)   # inherited by forked workers
     out = tmp_path / "run"
     assert reproduce(out, "--workers", "2") == 1
     error = capsys.readouterr().err
@@ -88,7 +88,7 @@ def test_a_failing_task_is_retried_reported_and_the_rest_kept(tmp_path, capsys, 
     assert "set-up irl_pro1_1m, runs 0-1" in error and "the simulated worker broke" in error
     assert len(list((out / "parts" / "rl").glob("*.npz"))) == 2
     assert not (out / "parts" / "irl_pro1_1m").exists()
-    monkeypatch.setattr(runner, "simulate_task", real_simulate)
+    monkeypatch.setattr(worker, "simulate_task", real_simulate)
     assert reproduce(out, "--workers", "2") == 0
 
 

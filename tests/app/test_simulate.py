@@ -6,7 +6,7 @@ import csv
 import numpy as np
 
 from apprentice.cli import main
-from apprentice.systems.policy_driver import optimal_policy
+from apprentice.systems.learning.policy_driver import optimal_policy
 
 
 def _episodes(folder):

@@ -10,9 +10,9 @@ import pytest
 import soundfile
 
 from apprentice.cli import main
-from apprentice.systems.speech_cache import DEFAULT_CACHE
-from apprentice.systems.instructions import load_instructions
-from apprentice.systems.voices import Synthesizer
+from apprentice.systems.speech.instructions import load_instructions
+from apprentice.systems.speech.speech_cache import DEFAULT_CACHE
+from apprentice.systems.speech.voices import Synthesizer
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def test_recognize_prints_one_json_line_per_file(wavs, capsys):
 
 
 def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
-    from apprentice.systems import voices
+    from apprentice.systems.speech import voices
 
     monkeypatch.setattr(voices, "flite_available", lambda: False)  # as on a pip-only machine
     cache = tmp_path / "cache.json.gz"  # a copy: a test never writes the shipped cache

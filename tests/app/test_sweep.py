@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from apprentice import runner, sweep
+from apprentice import sweep, worker
 from apprentice.cli import main
 from apprentice.results import RunFolder
 
@@ -147,7 +147,7 @@ def test_an_out_of_another_sweep_is_refused_untouched(tmp_path, capsys, change, 
 def failing_once_then(tmp_path, action, target_runs=(1,), times=1):
     """A simulate_task that does ``action`` for the first ``times`` attempts of the task of
     point C=1 with ``target_runs`` (counted in a file, since each attempt is a new process)."""
-    real = runner.simulate_task
+    real = worker.simulate_task
     counter = tmp_path / "attempts"
 
     def flaky(config, task):
@@ -166,7 +166,7 @@ def raise_error():
 
 def test_a_task_that_raises_is_reported_with_its_point_and_seed_and_retried(
         tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(runner, "simulate_task", failing_once_then(tmp_path, raise_error))
+    monkeypatch.setattr(worker, "simulate_task", failing_once_then(tmp_path, raise_error))
     assert run_sweep(tmp_path / "s", "--grid", "C=0.5,1", "--seed", "7") == 0
     error = capsys.readouterr().err
     assert "point 1 (C=1), set-up irl_pro1_1m, runs 1-1, seed 7" in error
@@ -176,7 +176,7 @@ def test_a_task_that_raises_is_reported_with_its_point_and_seed_and_retried(
 
 def test_a_worker_that_dies_is_reported_and_retried(tmp_path, monkeypatch, capsys):
     die = failing_once_then(tmp_path, lambda: os.kill(os.getpid(), signal.SIGKILL))
-    monkeypatch.setattr(runner, "simulate_task", die)
+    monkeypatch.setattr(worker, "simulate_task", die)
     assert run_sweep(tmp_path / "s", "--grid", "C=0.5,1", "--workers", "2") == 0
     assert "the worker process died (signal SIGKILL); retrying once" in capsys.readouterr().err
 
@@ -184,7 +184,7 @@ def test_a_worker_that_dies_is_reported_and_retried(tmp_path, monkeypatch, capsy
 def test_a_task_that_fails_twice_is_listed_and_a_rerun_completes_it(
         tmp_path, monkeypatch, capsys):
     out = tmp_path / "s"
-    monkeypatch.setattr(runner, "simulate_task",
+    monkeypatch.setattr(worker, "simulate_task",
                         failing_once_then(tmp_path, raise_error, times=2))
     assert run_sweep(out, "--grid", "C=0.5,1") == 1
     error = capsys.readouterr().err

@@ -9,11 +9,24 @@ from pydrake.systems.framework import DiagramBuilder
 
 from apprentice.diagrams.baxter_station import AddBaxterRobot, MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig, load_config
-from apprentice.systems.messages import RESET, ActionCommand
-from apprentice.systems.task_model import (AFFORDED, CLEAN, DROP_CUP, DROP_SPONGE, FINAL,
-                                           GET_CUP, GET_SPONGE, GO_HOME, GO_LEFT, GO_RIGHT,
-                                           START, STATE_CODE, TRANSITIONS,
-                                           TaskState, optimal_plan)
+from apprentice.systems.task.messages import RESET, ActionCommand
+from apprentice.systems.task.task_model import (
+    AFFORDED,
+    CLEAN,
+    DROP_CUP,
+    DROP_SPONGE,
+    FINAL,
+    GET_CUP,
+    GET_SPONGE,
+    GO_HOME,
+    GO_LEFT,
+    GO_RIGHT,
+    START,
+    STATE_CODE,
+    TRANSITIONS,
+    TaskState,
+    optimal_plan,
+)
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUn
 from apprentice.diagrams.config import load_config
 from apprentice.diagrams.speech_hearing import measured_sentence_accuracy
 from apprentice.reference_loop import RunReferenceLoop
-from apprentice.systems.speech_cache import SpeechCacheError
+from apprentice.systems.speech.speech_cache import SpeechCacheError
 
 SPEECH = ["hearing.mode=speech"]
 

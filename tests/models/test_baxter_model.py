@@ -125,8 +125,14 @@ def test_object_dimensions_match_the_scene_files():
     """The planner's object shapes, the dirt rule, the grasp heights and the table size the
     config checks spots against are the SDFs'."""
     from apprentice.diagrams.baxter_config import TABLE_SIZE
-    from apprentice.models.drake_models import (CUP_HEIGHT, CUP_RADIUS, CUP_URL, GRASP_HEIGHTS,
-                                                SPONGE_SIZE, SPONGE_URL)
+    from apprentice.models.drake_models import (
+        CUP_HEIGHT,
+        CUP_RADIUS,
+        CUP_URL,
+        GRASP_HEIGHTS,
+        SPONGE_SIZE,
+        SPONGE_URL,
+    )
 
     plant = MultibodyPlant(0.0)
     parser = Parser(plant)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import torch
 
-from apprentice.systems import affordance_dmlp as dmlp
+from apprentice.systems.affordance import dmlp as dmlp
 
 
 def test_nguyen_widrow_scales_each_unit_to_beta_and_bounds_the_biases():

@@ -7,12 +7,18 @@ import numpy as np
 import pytest
 
 from apprentice import cli
-from apprentice.errors import UsageError
-from apprentice.systems import affordance_models, task_model
-from apprentice.systems.affordance_common import (AffordanceWeightsError, accuracy, all_pairs,
-                                                  stratified_folds)
-from apprentice.systems.affordance_dmlp import train_dmlp
-from apprentice.systems.affordance_onehot import train_onehot
+from apprentice.systems.affordance import models as affordance_models
+from apprentice.systems.affordance import training as affordance_training
+from apprentice.systems.affordance.common import (
+    AffordanceWeightsError,
+    accuracy,
+    all_pairs,
+    stratified_folds,
+)
+from apprentice.systems.affordance.dmlp import train_dmlp
+from apprentice.systems.affordance.onehot import train_onehot
+from apprentice.systems.errors import UsageError
+from apprentice.systems.task import task_model
 
 
 @pytest.mark.parametrize("name", ["dmlp", "onehot"])
@@ -25,7 +31,7 @@ def test_shipped_weights_predict_all_368_pairs(name):
 
 def test_onehot_training_with_the_default_seed_fits_all_368_pairs():
     # (The DMLP's full fit takes several seconds; benchmarks/affordance_accuracy.py measures it.)
-    model = affordance_models.train_model("onehot", seed=0)
+    model = affordance_training.train_model("onehot", seed=0)
     assert model.metadata["train_correct"] == 368
     assert int((model.predict_table() == task_model.TRANSITIONS).sum()) == 368
 
@@ -96,9 +102,9 @@ def test_accuracy_splits_afforded_and_not_afforded():
 
 def test_train_affordances_command_writes_weights_and_report(tmp_path, monkeypatch, capsys):
     # Short training keeps the test fast; the full run is benchmarks/affordance_accuracy.py.
-    monkeypatch.setitem(affordance_models.TRAINERS, "dmlp",
+    monkeypatch.setitem(affordance_training.TRAINERS, "dmlp",
                         lambda *a, **k: train_dmlp(*a, **k, restarts=1, max_epochs=3))
-    monkeypatch.setitem(affordance_models.TRAINERS, "onehot",
+    monkeypatch.setitem(affordance_training.TRAINERS, "onehot",
                         lambda *a, **k: train_onehot(*a, **k, max_epochs=3))
     status = cli.main(["train-affordances", "--out", str(tmp_path), "--folds", "2", "--quiet"])
     assert status == 0

@@ -3,8 +3,8 @@
 import numpy as np
 import torch
 
-from apprentice.systems import affordance_onehot as onehot
-from apprentice.systems import task_model
+from apprentice.systems.affordance import onehot as onehot
+from apprentice.systems.task import task_model
 
 
 def test_inputs_are_one_hot_state_variables_and_action():

@@ -6,11 +6,11 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource
 
-from apprentice.systems import task_model
-from apprentice.systems.affordance_common import AffordanceModel
-from apprentice.systems.affordance_models import load_affordance_model
-from apprentice.systems.affordance_predictor import AffordancePredictor
-from apprentice.systems.messages import Observation
+from apprentice.systems.affordance.common import AffordanceModel
+from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.predictor import AffordancePredictor
+from apprentice.systems.task import task_model
+from apprentice.systems.task.messages import Observation
 
 
 class _TableModel(AffordanceModel):

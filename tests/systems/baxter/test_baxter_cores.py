@@ -8,15 +8,23 @@ import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.action_executor import wiping_strokes
 from apprentice.models.drake_models import GRASP_HEIGHTS
-from apprentice.systems.arm_planner import ArmPlanner, PlanningError
-from apprentice.systems.dirt_wiper import DirtField
-from apprentice.systems.messages import RESET, Observation
-from apprentice.systems.policy_driver import PolicyEpisodes, optimal_policy
-from apprentice.systems.task_model import (AFFORDED, FINAL, FINAL_STATE, OPTIMAL_ACTIONS,
-                                           START, STATES, TRANSITIONS, TaskState)
-from apprentice.systems.task_state_estimator import estimate_state
+from apprentice.systems.baxter.action_executor import wiping_strokes
+from apprentice.systems.baxter.arm_planner import ArmPlanner, PlanningError
+from apprentice.systems.baxter.dirt_wiper import DirtField
+from apprentice.systems.baxter.task_state_estimator import estimate_state
+from apprentice.systems.learning.policy_driver import PolicyEpisodes, optimal_policy
+from apprentice.systems.task.messages import RESET, Observation
+from apprentice.systems.task.task_model import (
+    AFFORDED,
+    FINAL,
+    FINAL_STATE,
+    OPTIMAL_ACTIONS,
+    START,
+    STATES,
+    TRANSITIONS,
+    TaskState,
+)
 
 CONFIG = ExperimentConfig().baxter
 HEIGHTS = GRASP_HEIGHTS

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from apprentice.systems import task_model as task
-from apprentice.systems.advise import AdviseParameters, advise
-from apprentice.systems.counter_rng import run_keys
-from apprentice.systems.messages import NO_ACTION, Observation
+from apprentice.systems.learning.advise import AdviseParameters, advise
+from apprentice.systems.task import task_model as task
+from apprentice.systems.task.counter_rng import run_keys
+from apprentice.systems.task.messages import NO_ACTION, Observation
 
 RUNS = 20_000
 

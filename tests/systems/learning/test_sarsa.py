@@ -3,10 +3,21 @@
 import numpy as np
 import pytest
 
-from apprentice.systems import task_model as task
-from apprentice.systems.messages import NO_ACTION, RESET, AffordanceMask, HeardInstruction, Observation
-from apprentice.systems.sarsa import SarsaParameters, SarsaState, epsilon_greedy, sarsa_decide
-from apprentice.systems.counter_rng import run_keys
+from apprentice.systems.learning.sarsa import (
+    SarsaParameters,
+    SarsaState,
+    epsilon_greedy,
+    sarsa_decide,
+)
+from apprentice.systems.task import task_model as task
+from apprentice.systems.task.counter_rng import run_keys
+from apprentice.systems.task.messages import (
+    NO_ACTION,
+    RESET,
+    AffordanceMask,
+    HeardInstruction,
+    Observation,
+)
 
 TRUE_AFFORDANCES = task.TRANSITIONS
 

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 import soundfile
 
-from apprentice.systems import audio
-from apprentice.systems.audio import AudioError, diagnose, load_recording, read_wav
+from apprentice.systems.speech import audio
+from apprentice.systems.speech.audio import AudioError, diagnose, load_recording, read_wav
 
 
 def _speechlike(seconds=1.0, rate=16_000):

@@ -1,7 +1,7 @@
 import pytest
 
-from apprentice.systems.instructions import InstructionsError, load_instructions
-from apprentice.systems.task_model import ACTIONS
+from apprentice.systems.speech.instructions import InstructionsError, load_instructions
+from apprentice.systems.task.task_model import ACTIONS
 
 PAPER_GET_SPONGE = {"get the sponge", "pick up the sponge", "take the sponge",
                     "grasp the sponge", "lift the sponge"}

@@ -2,9 +2,14 @@ import numpy as np
 import pytest
 import yaml
 
-from apprentice.diagrams.paper_numbers import MICROPHONES
-from apprentice.systems.microphone_model import (MicrophoneError, MicrophoneModel, load_profiles,
-                                                 microphone_key, noise_generator)
+from apprentice.models.paper_numbers import MICROPHONES
+from apprentice.systems.speech.microphone_model import (
+    MicrophoneError,
+    MicrophoneModel,
+    load_profiles,
+    microphone_key,
+    noise_generator,
+)
 
 
 def _tone_burst():

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from apprentice.systems.counter_rng import run_keys
-from apprentice.systems.messages import NO_ACTION, Advice
-from apprentice.systems.noisy_channel import hear_through_channel
+from apprentice.systems.speech.noisy_channel import hear_through_channel
+from apprentice.systems.task.counter_rng import run_keys
+from apprentice.systems.task.messages import NO_ACTION, Advice
 
 RUNS = 40_000
 KEYS = run_keys(0, "channel", [0]).repeat(RUNS)

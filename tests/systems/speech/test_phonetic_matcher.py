@@ -1,8 +1,8 @@
 import pytest
 
-from apprentice.systems.instructions import load_instructions
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.task_model import ACTIONS
+from apprentice.systems.speech.instructions import load_instructions
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.task.task_model import ACTIONS
 
 
 @pytest.fixture(scope="module")

@@ -1,7 +1,12 @@
 import pytest
 
-from apprentice.systems.pronunciation import (PHONEMES, letter_to_sound, pronounce,
-                                              pronunciation_source, sentence_phonemes)
+from apprentice.systems.speech.pronunciation import (
+    PHONEMES,
+    letter_to_sound,
+    pronounce,
+    pronunciation_source,
+    sentence_phonemes,
+)
 
 
 def test_cmudict_words_lose_their_stress_marks():
@@ -39,7 +44,7 @@ def test_sentence_phonemes_skip_recogniser_fillers():
 
 def test_every_cmudict_word_gives_known_phonemes():
     # Some CMUdict lines end in a comment ("# foreign"); none may leak into a pronunciation.
-    from apprentice.systems.pronunciation import _cmudict
+    from apprentice.systems.speech.pronunciation import _cmudict
 
     known = set(PHONEMES)
     assert all(set(pronounce(word)) <= known for word in _cmudict())

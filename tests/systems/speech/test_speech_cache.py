@@ -1,13 +1,20 @@
 import numpy as np
 import pytest
 
-from apprentice.systems.instructions import load_instructions
-from apprentice.systems.microphone_model import MicrophoneModel
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.speech_cache import (PoolEntry, SpeechCache, SpeechCacheError,
-                                             build_pool, render_key, replay_table, verify_pool)
-from apprentice.systems.speech_decoder import Recognition
-from apprentice.systems.voices import Synthesizer
+from apprentice.systems.speech.instructions import load_instructions
+from apprentice.systems.speech.microphone_model import MicrophoneModel
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech.speech_cache import (
+    PoolEntry,
+    SpeechCache,
+    SpeechCacheError,
+    build_pool,
+    render_key,
+    replay_table,
+    verify_pool,
+)
+from apprentice.systems.speech.speech_decoder import Recognition
+from apprentice.systems.speech.voices import Synthesizer
 
 
 class CountingDecoder:
@@ -82,7 +89,7 @@ def test_replay_matches_every_entry(tmp_path, setting):
 def test_shipped_cache_replays_flite_voices_without_flite(monkeypatch):
     from apprentice.diagrams.config import load_config
     from apprentice.diagrams.speech_hearing import load_replay_table, speech_settings
-    from apprentice.systems import voices
+    from apprentice.systems.speech import voices
 
     monkeypatch.setattr(voices, "flite_available", lambda: False)
     assert voices.voice_identity("flite:slt") is None

@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 
-from apprentice.systems import audio, speech_decoder
-from apprentice.systems.instructions import load_instructions
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.speech_decoder import SpeechDecoder
-from apprentice.systems.voices import Synthesizer
+from apprentice.systems.speech import audio, speech_decoder
+from apprentice.systems.speech.instructions import load_instructions
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech.speech_decoder import SpeechDecoder
+from apprentice.systems.speech.voices import Synthesizer
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def test_settings_key_changes_with_the_generated_model(instructions, monkeypatch
 def test_generic_settings_key_is_the_one_of_the_shipped_cache(instructions):
     """The generic model's key does not depend on any generated model: every recognition of
     the shipped cache (generic ones only) is still found under it."""
-    from apprentice.systems.speech_cache import SpeechCache
+    from apprentice.systems.speech.speech_cache import SpeechCache
 
     keys = {key.split("/", 1)[0] for key in SpeechCache.load().recognitions}
     assert keys == {SpeechDecoder(instructions).settings_key}

@@ -1,14 +1,14 @@
 import numpy as np
 import pytest
 
-from apprentice.systems import audio
-from apprentice.systems.counter_rng import run_keys
-from apprentice.systems.instructions import load_instructions
-from apprentice.systems.messages import Advice
-from apprentice.systems.phonetic_matcher import PhoneticMatcher
-from apprentice.systems.speech_cache import ReplayTable
-from apprentice.systems.speech_decoder import SpeechDecoder
-from apprentice.systems.spoken_advice import Utterance, hear_cached, hear_live, speak
+from apprentice.systems.speech import audio
+from apprentice.systems.speech.instructions import load_instructions
+from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+from apprentice.systems.speech.speech_cache import ReplayTable
+from apprentice.systems.speech.speech_decoder import SpeechDecoder
+from apprentice.systems.speech.spoken_advice import Utterance, hear_cached, hear_live, speak
+from apprentice.systems.task.counter_rng import run_keys
+from apprentice.systems.task.messages import Advice
 
 
 @pytest.fixture(scope="module")

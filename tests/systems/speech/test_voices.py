@@ -4,9 +4,14 @@ import numpy as np
 import pytest
 import soundfile
 
-from apprentice.systems.instructions import load_instructions
-from apprentice.systems.voices import (Synthesizer, VoiceError, flite_available, parse_voice,
-                                       voice_identity)
+from apprentice.systems.speech.instructions import load_instructions
+from apprentice.systems.speech.voices import (
+    Synthesizer,
+    VoiceError,
+    flite_available,
+    parse_voice,
+    voice_identity,
+)
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +82,7 @@ def test_incomplete_recordings_name_a_missing_sentence(tmp_path, synthesizer):
     ("a.wav,go homeward,ann\n", "line 2: 'go homeward' is not one of the instructions"),
 ])
 def test_a_bad_manifest_row_names_its_line(tmp_path, synthesizer, rows, message):
-    from apprentice.systems.voices import load_recordings
+    from apprentice.systems.speech.voices import load_recordings
 
     soundfile.write(tmp_path / "a.wav", synthesizer.render("go home", "espeak:en-us+m3"), 16_000)
     (tmp_path / "manifest.csv").write_text("file,sentence,speaker\n" + rows)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from apprentice.systems import counter_rng
+from apprentice.systems.task import counter_rng
 
 
 def test_uniform_range_and_moments():

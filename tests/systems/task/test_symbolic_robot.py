@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from apprentice.systems import task_model as task
-from apprentice.systems.messages import RESET, ActionCommand, Observation
-from apprentice.systems.symbolic_robot import execute_commands
+from apprentice.systems.task import task_model as task
+from apprentice.systems.task.messages import RESET, ActionCommand, Observation
+from apprentice.systems.task.symbolic_robot import execute_commands
 
 
 def test_execute_once_fail_cleanly_and_reset():

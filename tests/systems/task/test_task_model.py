@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from apprentice.systems import task_model as task
+from apprentice.systems.task import task_model as task
 
 
 def test_46_states_all_reachable_from_start():

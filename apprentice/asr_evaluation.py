@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.diagrams.speech_hearing import SpeechSettings
+from apprentice.diagrams.speech_settings import SpeechSettings
 from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS, TABLE_II
 from apprentice.systems.speech.speech_cache import SpeechCache, replay_table
 

@@ -66,7 +66,7 @@ def setup_sentence_accuracy(config: ExperimentConfig, setup_name: str) -> float:
     """S_acc of a set-up's hearing: Table II for the channel, measured for real speech."""
     setup = config.setup(setup_name)
     if config.hearing.mode == "speech" and setup.teacher:
-        from apprentice.diagrams.speech_hearing import measured_sentence_accuracy
+        from apprentice.diagrams.speech_settings import measured_sentence_accuracy
         return measured_sentence_accuracy(config, setup)
     return channel_accuracy(config, setup)
 

@@ -111,7 +111,7 @@ class Grid:
             try:
                 config = load_config_text(yaml.safe_dump(data))
                 if config.hearing.mode == "speech":
-                    from apprentice.diagrams.speech_hearing import check_speech_hearing
+                    from apprentice.diagrams.speech_settings import check_speech_hearing
                     check_speech_hearing(config)
             except ConfigError as error:
                 message = str(error).removeprefix("config text: ")

@@ -26,7 +26,7 @@ import time
 import numpy as np
 
 from apprentice.diagrams.config import load_config
-from apprentice.diagrams.speech_hearing import _cache, speech_settings
+from apprentice.diagrams.speech_settings import _cache, speech_settings
 from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS
 from apprentice.systems.speech.audio import SAMPLE_RATE
 from apprentice.systems.speech.microphone_model import MicrophoneModel

@@ -19,7 +19,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from apprentice.diagrams.config import ExperimentConfig, SetupConfig
+from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
 from apprentice.models.paper_numbers import sentence_accuracy
+from apprentice.systems.affordance.common import AffordanceModel
 from apprentice.systems.affordance.models import load_affordance_model
 from apprentice.systems.affordance.predictor import AffordancePredictor
 from apprentice.systems.learning.advise import AdviseParameters
@@ -43,6 +45,8 @@ class CleaningDiagram:
     setup: SetupConfig
     run_indices: np.ndarray
     decision_period: float
+    time_bound: float
+    """A simulated time by which every run has surely finished (a bug if not)."""
 
 
 def sarsa_parameters(config: ExperimentConfig) -> SarsaParameters:
@@ -81,7 +85,8 @@ def _add_hearing(builder: DiagramBuilder, config: ExperimentConfig, setup: Setup
     if config.hearing.mode == "speech" and setup.teacher:
         from apprentice.diagrams.speech_hearing import AddSpeechHearing
         return AddSpeechHearing(builder, config, setup, keys)
-    channel = builder.AddSystem(RecognitionChannel(channel_accuracy(config, setup), keys))
+    channel = builder.AddNamedSystem(
+        "recognition_channel", RecognitionChannel(channel_accuracy(config, setup), keys))
     return channel.GetInputPort("advice"), channel.GetOutputPort("heard")
 
 
@@ -95,24 +100,34 @@ def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshc
                              f"time, not {runs} (set runs_per_task: 1)")
         from apprentice.diagrams.baxter_station import AddBaxterRobot
         return AddBaxterRobot(builder, config, meshcat=meshcat)
-    robot = builder.AddSystem(SymbolicTable(runs, period=SYMBOLIC_PERIOD, offset=0.0))
+    robot = builder.AddNamedSystem(
+        "symbolic_table", SymbolicTable(runs, period=SYMBOLIC_PERIOD, offset=0.0))
     return robot.GetInputPort("command"), robot.GetOutputPort("observation"), SYMBOLIC_PERIOD
 
 
 def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
-                        run_indices: typing.Sequence[int], meshcat=None) -> CleaningDiagram:
-    """Build the Diagram that steps the given runs of one set-up of ``config``."""
+                        run_indices: typing.Sequence[int], meshcat=None,
+                        affordance_model: AffordanceModel | None = None) -> CleaningDiagram:
+    """Build the Diagram that steps the given runs of one set-up of ``config``.
+
+    ``affordance_model`` is the trained predictor the learner asks; give it when building many
+    Diagrams (a worker, a sweep) so the weights are read once. Without it the config's weights
+    (``affordance.model``, ``affordance.weights``) are loaded here.
+    """
     setup = config.setup(setup_name)
     run_indices = np.asarray(run_indices, dtype=np.int64)
     keys = setup_run_keys(config, setup, run_indices)
     builder = DiagramBuilder()
     command_in, observation_out, period = AddRobot(builder, config, len(keys), meshcat)
-    model = load_affordance_model(config.affordance.model, config.affordance.weights)
-    affordances = builder.AddSystem(AffordancePredictor(model))
-    teacher = builder.AddSystem(Teacher(advise_parameters(config, setup), keys))
+    if affordance_model is None:
+        affordance_model = load_affordance_model(config.affordance.model,
+                                                 config.affordance.weights)
+    affordances = builder.AddNamedSystem("affordance_predictor",
+                                         AffordancePredictor(affordance_model))
+    teacher = builder.AddNamedSystem("teacher", Teacher(advise_parameters(config, setup), keys))
     advice_in, heard_out = _add_hearing(builder, config, setup, keys)
-    learner = builder.AddSystem(Learner(sarsa_parameters(config), keys, period=period,
-                                        offset=period / 2))
+    learner = builder.AddNamedSystem(
+        "learner", Learner(sarsa_parameters(config), keys, period=period, offset=period / 2))
     builder.Connect(observation_out, affordances.GetInputPort("observation"))
     builder.Connect(observation_out, teacher.GetInputPort("observation"))
     builder.Connect(observation_out, learner.GetInputPort("observation"))
@@ -123,26 +138,18 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     diagram = builder.Build()
     diagram.set_name(f"cleaning_{setup.name}")
     return CleaningDiagram(diagram=diagram, learner=learner, setup=setup,
-                           run_indices=run_indices, decision_period=period)
+                           run_indices=run_indices, decision_period=period,
+                           time_bound=episode_time_bound(config.episodes,
+                                                         config.max_actions_per_episode, period))
 
 
-def SimulateUntilDone(cleaning: CleaningDiagram, chunk_decisions: int = 512,
-                      on_progress: typing.Callable[[SarsaState], None] | None = None
-                      ) -> SarsaState:
+def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
     """Run the Diagram until every run has finished its episodes; return the learner state.
 
-    Advances in chunks of ``chunk_decisions`` decision periods, calling ``on_progress`` with
-    the learner state after each chunk.
+    A Simulator monitor stops the run at the decision that ends the last episode.
     """
     simulator = Simulator(cleaning.diagram)
-    simulator.Initialize()
-    context = simulator.get_context()
-    learner_context = cleaning.learner.GetMyContextFromRoot(context)
-    chunk = chunk_decisions * cleaning.decision_period
-    while True:
-        state = cleaning.learner.learner_state(learner_context)
-        if on_progress is not None:
-            on_progress(state)
-        if state.done.all():
-            return state
-        simulator.AdvanceTo(context.get_time() + chunk)
+    learner = cleaning.learner
+    AdvanceUntilDone(simulator, learner, lambda context: learner.learner_state(context).done.all(),
+                     cleaning.time_bound)
+    return learner.learner_state(learner.GetMyContextFromRoot(simulator.get_context()))

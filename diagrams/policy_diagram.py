@@ -15,6 +15,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from apprentice.diagrams.cleaning_diagram import AddRobot
+from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
 from apprentice.systems.affordance.models import load_affordance_model
 from apprentice.systems.affordance.predictor import AffordancePredictor
 from apprentice.systems.learning.policy_driver import PolicyDriver
@@ -27,13 +28,15 @@ class PolicyDiagram:
     diagram: Diagram
     driver: PolicyDriver
     decision_period: float
+    time_bound: float
+    """A simulated time by which the driver has surely finished (a bug if not)."""
 
 
 def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram:
     """One run of ``config.episodes`` episodes of the greedy policy over ``values`` (46 x 8)."""
     builder = DiagramBuilder()
     command_in, observation_out, period = AddRobot(builder, config, 1, meshcat)
-    affordances = builder.AddSystem(AffordancePredictor(
+    affordances = builder.AddNamedSystem("affordance_predictor", AffordancePredictor(
         load_affordance_model(config.affordance.model, config.affordance.weights)))
     driver = builder.AddNamedSystem("policy", PolicyDriver(
         values, config.episodes, config.max_actions_per_episode, period, period / 2))
@@ -44,7 +47,9 @@ def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram
     builder.Connect(driver.GetOutputPort("command"), command_in)
     diagram = builder.Build()
     diagram.set_name("policy")
-    return PolicyDiagram(diagram=diagram, driver=driver, decision_period=period)
+    return PolicyDiagram(diagram=diagram, driver=driver, decision_period=period,
+                         time_bound=episode_time_bound(config.episodes,
+                                                       config.max_actions_per_episode, period))
 
 
 def SimulatePolicy(policy: PolicyDiagram,
@@ -56,9 +61,8 @@ def SimulatePolicy(policy: PolicyDiagram,
     simulator = Simulator(policy.diagram)
     if on_start is not None:
         on_start(policy.diagram)
-    simulator.Initialize()
-    context = policy.driver.GetMyContextFromRoot(simulator.get_context())
-    while not policy.driver.episodes(context).done:
-        simulator.AdvanceTo(simulator.get_context().get_time() + 20 * policy.decision_period)
-    record = policy.driver.episodes(context)
+    driver = policy.driver
+    AdvanceUntilDone(simulator, driver, lambda context: driver.episodes(context).done,
+                     policy.time_bound)
+    record = driver.episodes(driver.GetMyContextFromRoot(simulator.get_context()))
     return np.array([record.episode_actions]), np.array([record.episode_rewards])

@@ -1,4 +1,4 @@
-"""The project's data: robot and scene models, sentences, weights, microphones, the paper's figures."""
+"""The project's data: robot and scene models, sentences, weights, microphones, paper figures."""
 
 from pathlib import Path
 

@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from apprentice import asr_evaluation
-    from apprentice.diagrams.speech_hearing import speech_settings
+    from apprentice.diagrams.speech_settings import speech_settings
     from apprentice.systems.speech.microphone_model import MicrophoneError, MicrophoneModel
     from apprentice.systems.speech.speech_cache import (
         SpeechCache,

@@ -57,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     config = load_config(args.scenario, args.set)
     from tqdm import tqdm
 
-    from apprentice.diagrams.speech_hearing import speech_settings
+    from apprentice.diagrams.speech_settings import speech_settings
     from apprentice.systems.speech.microphone_model import MicrophoneError, MicrophoneModel
     from apprentice.systems.speech.speech_cache import (
         SpeechCache,

@@ -54,7 +54,7 @@ def resolve_config(args: argparse.Namespace):
         names = [name.strip() for name in args.setups.split(",") if name.strip()]
         config.setups = [config.setup(name) for name in names]
     if config.hearing.mode == "speech":
-        from apprentice.diagrams.speech_hearing import check_speech_hearing
+        from apprentice.diagrams.speech_settings import check_speech_hearing
         check_speech_hearing(config)
     return config
 

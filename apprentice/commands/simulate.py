@@ -106,7 +106,7 @@ def _run_learning(config, meshcat, on_start):
 
     cleaning = MakeCleaningDiagram(config, config.setups[0].name, [0], meshcat=meshcat)
     on_start(cleaning.diagram)
-    state = SimulateUntilDone(cleaning, chunk_decisions=20)
+    state = SimulateUntilDone(cleaning)
     return state.episode_actions, state.episode_rewards
 
 

@@ -31,7 +31,6 @@ class AffordancePredictor(LeafSystem):
 
     def __init__(self, model: AffordanceModel, runs: int = 1):
         super().__init__()
-        self.set_name("affordance_predictor")
         table = np.asarray(model.predict_table(), dtype=np.int64)
         if table.shape != (NUM_STATES, NUM_ACTIONS):
             raise ValueError(f"the affordance model's table has shape {table.shape}, "

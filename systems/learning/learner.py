@@ -29,7 +29,6 @@ class Learner(LeafSystem):
     def __init__(self, params: SarsaParameters, keys: np.ndarray, period: float = 1.0,
                  offset: float = 0.5):
         super().__init__()
-        self.set_name("learner")
         self._params = params
         keys = np.asarray(keys, dtype=np.uint64)
         runs = len(keys)

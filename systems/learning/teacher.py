@@ -20,7 +20,6 @@ class Teacher(LeafSystem):
 
     def __init__(self, params: AdviseParameters, keys: np.ndarray):
         super().__init__()
-        self.set_name("teacher")
         self._params = params
         self._keys = np.asarray(keys, dtype=np.uint64)
         runs = len(self._keys)

@@ -22,7 +22,6 @@ class Microphone(LeafSystem):
 
     def __init__(self, microphone: str, placement: str, keys: np.ndarray, live: bool):
         super().__init__()
-        self.set_name(f"microphone_{microphone}_{placement}")
         self._keys = np.asarray(keys, dtype=np.uint64)
         self._model = shared_model(microphone, placement) if live else None
         runs = len(self._keys)

@@ -19,7 +19,6 @@ class RecognitionChannel(LeafSystem):
 
     def __init__(self, sentence_accuracy: float, keys: np.ndarray):
         super().__init__()
-        self.set_name("recognition_channel")
         self._accuracy = float(sentence_accuracy)
         self._keys = np.asarray(keys, dtype=np.uint64)
         runs = len(self._keys)

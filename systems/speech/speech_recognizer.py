@@ -24,7 +24,6 @@ class SpeechRecognizer(LeafSystem):
 
     def __init__(self, hear, runs: int):
         super().__init__()
-        self.set_name("speech_recognizer")
         self._hear = hear
         self._captured = self.DeclareAbstractInputPort(
             "captured", AbstractValue.Make(Utterance.silent(runs)))

@@ -24,7 +24,6 @@ class TeacherVoice(LeafSystem):
     def __init__(self, instructions: Instructions, voices: tuple[str, ...], noise_draws: int,
                  keys: np.ndarray, live: bool):
         super().__init__()
-        self.set_name("teacher_voice")
         self._instructions = instructions
         self._voices = tuple(voices)
         self._draws = int(noise_draws)

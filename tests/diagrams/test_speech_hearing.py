@@ -6,7 +6,7 @@ import pytest
 
 from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import load_config
-from apprentice.diagrams.speech_hearing import measured_sentence_accuracy
+from apprentice.diagrams.speech_settings import measured_sentence_accuracy
 from apprentice.reference_loop import RunReferenceLoop
 from apprentice.systems.speech.speech_cache import SpeechCacheError
 

@@ -88,7 +88,7 @@ def test_replay_matches_every_entry(tmp_path, setting):
 
 def test_shipped_cache_replays_flite_voices_without_flite(monkeypatch):
     from apprentice.diagrams.config import load_config
-    from apprentice.diagrams.speech_hearing import load_replay_table, speech_settings
+    from apprentice.diagrams.speech_settings import load_replay_table, speech_settings
     from apprentice.systems.speech import voices
 
     monkeypatch.setattr(voices, "flite_available", lambda: False)
@@ -101,7 +101,7 @@ def test_shipped_cache_replays_flite_voices_without_flite(monkeypatch):
 
 def test_a_changed_microphone_profile_misses_the_cache():
     from apprentice.diagrams.config import load_config
-    from apprentice.diagrams.speech_hearing import speech_settings
+    from apprentice.diagrams.speech_settings import speech_settings
 
     settings = speech_settings(load_config(overrides=["hearing.mode=speech"]).hearing)
     cache = SpeechCache.load()

@@ -1,0 +1,52 @@
+"""Running a Diagram until its decision-maker says every run is done, by a Simulator monitor.
+
+The monitor is Drake's own way to stop a simulation on a condition: it is called after every
+step, and returning ``EventStatus.ReachedTermination`` makes ``AdvanceTo`` return at once, so
+no run overshoots its last episode and no caller polls in chunks.
+"""
+
+from __future__ import annotations
+
+import typing
+
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Context, EventStatus, System
+
+
+class SimulationDidNotFinish(RuntimeError):
+    """The time bound passed before the runs finished: a bug (the bound covers every action)."""
+
+
+def AdvanceUntilDone(simulator: Simulator, system: System,
+                     done: typing.Callable[[Context], bool], time_bound: float,
+                     on_step: typing.Callable[[Context], None] | None = None) -> None:
+    """Advance ``simulator`` until ``done(context of system)`` holds, at most to ``time_bound``.
+
+    ``on_step`` (if given) sees ``system``'s context after every step, e.g. to show progress.
+    """
+    def monitor(root_context: Context) -> EventStatus:
+        context = system.GetMyContextFromRoot(root_context)
+        if on_step is not None:
+            on_step(context)
+        if done(context):
+            return EventStatus.ReachedTermination(system, "every run has finished its episodes")
+        return EventStatus.DidNothing()
+
+    simulator.set_monitor(monitor)
+    try:
+        simulator.Initialize()
+        if done(system.GetMyContextFromRoot(simulator.get_context())):
+            return
+        simulator.AdvanceTo(time_bound)
+    finally:
+        simulator.clear_monitor()
+    if not done(system.GetMyContextFromRoot(simulator.get_context())):
+        raise SimulationDidNotFinish(
+            f"{system.get_name()} had not finished at t = {time_bound:g} s")
+
+
+def episode_time_bound(episodes: int, max_actions: int, action_time: float) -> float:
+    """A time by which every run has surely finished, when no action takes longer than
+    ``action_time`` (one decision period for the symbolic robot)."""
+    return (episodes * (max_actions + 1) + 2) * action_time
+

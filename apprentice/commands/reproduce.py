@@ -6,6 +6,7 @@ import argparse
 import sys
 import time
 
+from apprentice.graphviz import add_graphviz_argument
 from apprentice.systems.errors import UsageError
 
 NAME = "reproduce"
@@ -38,6 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"run folder (default {DEFAULT_OUT}); rerun with the same folder "
                              "to finish a killed run")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_graphviz_argument(parser)
 
 
 def resolve_config(args: argparse.Namespace):
@@ -69,9 +71,23 @@ def resolve_workers(args: argparse.Namespace) -> int:
     return args.workers
 
 
+def write_setup_graphs(config, path: str) -> None:
+    """``--graphviz``: the learning Diagram of each set-up (one run), as Drake draws it."""
+    from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram
+    from apprentice.graphviz import setup_graph_path, write_graphviz
+
+    for setup in config.setups:
+        cleaning = MakeCleaningDiagram(config, setup.name, [0])
+        written = write_graphviz(cleaning.diagram,
+                                 setup_graph_path(path, setup.name, len(config.setups)))
+        print(f"Diagram of {setup.name}: {written}")
+
+
 def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     workers = resolve_workers(args)
+    if args.graphviz:
+        write_setup_graphs(config, args.graphviz)
     from apprentice.experiment import reproduce
     from apprentice.runner import TasksFailed
     from apprentice.summary import format_table

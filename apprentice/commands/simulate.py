@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from apprentice.graphviz import add_graphviz_argument
 from apprentice.systems.errors import UsageError
 from apprentice.systems.task.task_model import NUM_ACTIONS, NUM_STATES
 
@@ -48,6 +49,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="which run's Q-table (default 0)")
     parser.add_argument("--html", metavar="FILE", help="save the Meshcat recording here")
     parser.add_argument("--out", metavar="DIR", help="write episodes.csv and config.yaml here")
+    add_graphviz_argument(parser)
     parser.add_argument("--no-viewer", action="store_true",
                         help="no Meshcat (faster; --html needs the viewer)")
     parser.add_argument("--realtime", action="store_true",
@@ -133,6 +135,9 @@ def run(args: argparse.Namespace) -> int:
     world = []
 
     def on_start(diagram):
+        if args.graphviz:
+            from apprentice.graphviz import write_graphviz
+            print(f"Diagram: {write_graphviz(diagram, args.graphviz)}")
         if config.robot == "baxter":
             world.append(diagram.GetSubsystemByName("baxter_station").skills.world)
             if args.html:

@@ -22,6 +22,7 @@ from apprentice.models.paper_numbers import (
     PLACEMENTS,
 )
 from apprentice.systems.errors import ApprenticeError
+from apprentice.systems.learning.advise import READINGS
 from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS
 from apprentice.systems.speech.voices import ENGINES as VOICE_ENGINES
 from apprentice.systems.speech.voices import is_voice_name
@@ -143,7 +144,6 @@ ROBOTS = ("symbolic", "baxter")
 HEARING_MODES = ("channel", "speech")
 SPEECH_MODES = ("cached", "live")
 AFFORDANCE_MODELS = ("dmlp", "onehot")
-INCONSISTENCY_READINGS = ("silent", "wrong_advice")
 
 
 def _check(condition: bool, field: str, value, requirement: str) -> None:
@@ -172,8 +172,8 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
     _check_probability("learner.epsilon", config.learner.epsilon)
     _check_probability("teacher.feedback_probability", config.teacher.feedback_probability)
     _check_probability("teacher.consistency", config.teacher.consistency)
-    _check(config.teacher.inconsistency in INCONSISTENCY_READINGS, "teacher.inconsistency",
-           config.teacher.inconsistency, f"one of {', '.join(INCONSISTENCY_READINGS)}")
+    _check(config.teacher.inconsistency in READINGS, "teacher.inconsistency",
+           config.teacher.inconsistency, f"one of {', '.join(READINGS)}")
     _check(config.hearing.mode in HEARING_MODES, "hearing.mode", config.hearing.mode,
            f"one of {', '.join(HEARING_MODES)}")
     if config.hearing.sentence_accuracy is not None:

@@ -27,7 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "settings, which that file spells out)")
     parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
                         dest="overrides", help="override one config field (repeatable)")
-    parser.add_argument("--robot", choices=("baxter", "symbolic"), default="baxter",
+    from apprentice.diagrams.config import ROBOTS
+
+    parser.add_argument("--robot", choices=ROBOTS, default="baxter",
                         help="the robot (default baxter)")
     parser.add_argument("--policy", choices=POLICIES, default="optimal",
                         help="learn (SARSA + teacher), optimal (the teacher's policy) or "

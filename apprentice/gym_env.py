@@ -78,8 +78,10 @@ class CleanTableEnv(gymnasium.Env):
 
     def __init__(self, render_mode: str | None = None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise CleanTableError(f"render_mode={render_mode!r} is not supported; "
-                                  f"use 'ansi' or None")
+            raise CleanTableError(
+                f"render_mode={render_mode!r} is not supported; use 'ansi' or None (Stable-"
+                f"Baselines3's make_vec_env asks for 'rgb_array' unless given "
+                f"env_kwargs={{'render_mode': None}})")
         self.render_mode = render_mode
         self.observation_space = spaces.Discrete(task_model.NUM_STATES)
         self.action_space = spaces.Discrete(task_model.NUM_ACTIONS)

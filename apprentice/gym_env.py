@@ -17,7 +17,9 @@ on average), so ``gymnasium.make`` wraps the env in Gymnasium's ``TimeLimit``, t
 ``env.spec.max_episode_steps`` see it, and ``gymnasium.make(ENV_ID, max_episode_steps=N)`` sets
 any other limit (``-1``: none). The env itself has no hidden cap: ``CleanTableEnv()`` made
 directly never truncates. ``truncated`` (the limit) is kept apart from ``terminated`` (FINAL):
-a learner must still bootstrap from a truncated episode's last state.
+a learner must still bootstrap from a truncated episode's last state. When FINAL falls on the
+limit's last step, ``TimeLimit`` sets both flags; ``terminated`` is the one that counts (no
+bootstrap), as everywhere in Gymnasium.
 
 **Action masks.** ``info["action_mask"]`` (int8, shape (8,)) at reset and after every step, and
 the method ``action_masks()`` (bool, the same values) that sb3-contrib's MaskablePPO looks up

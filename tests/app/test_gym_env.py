@@ -77,6 +77,12 @@ def test_truncation_is_kept_apart_from_termination():
     for action in OPTIMAL_PLAN[:-1]:
         _, _, terminated, truncated, _ = env.step(action)
     assert truncated and not terminated
+    # FINAL on the limit's last step: Gymnasium's TimeLimit sets both flags.
+    env = gymnasium.make(gym_env.ENV_ID, max_episode_steps=len(OPTIMAL_PLAN))
+    env.reset(seed=0)
+    for action in OPTIMAL_PLAN:
+        _, _, terminated, truncated, _ = env.step(action)
+    assert terminated and truncated
 
 
 def test_action_masks_equal_the_info_mask_through_the_make_wrappers():

@@ -165,6 +165,16 @@ def test_vector_rollout_with_next_step_autoreset_never_gives_nan_probabilities()
     envs.close()
 
 
+def test_make_vec_passes_max_episode_steps_to_every_sub_env():
+    envs = gymnasium.make_vec(gym_env.ENV_ID, num_envs=2, vectorization_mode="sync",
+                              max_episode_steps=5)
+    assert envs.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    envs.reset(seed=0)
+    truncated = [envs.step(np.full(2, task_model.CLEAN))[3].tolist() for _ in range(5)]
+    assert truncated == [[False, False]] * 4 + [[True, True]]
+    envs.close()
+
+
 def test_bad_arguments_are_refused_with_their_value():
     with pytest.raises(gym_env.CleanTableError, match="render_mode='human'"):
         gym_env.CleanTableEnv(render_mode="human")

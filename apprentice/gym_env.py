@@ -12,8 +12,9 @@ directly (the symbolic robot, no Drake):
   ``info["afforded"] = False``.
 
 **Episode limit.** The limit is in the registered spec, ``max_episode_steps=1000``
-(``DEFAULT_MAX_EPISODE_STEPS``; a random walk over afforded actions reaches FINAL in 223 actions
-on average), so ``gymnasium.make`` wraps the env in Gymnasium's ``TimeLimit``, tools that read
+(``DEFAULT_MAX_EPISODE_STEPS``; a uniform random walk over afforded actions reaches FINAL in 223
+actions on average, and 0.1 % of 2000 seeded walks took over 1000), so
+``gymnasium.make`` wraps the env in Gymnasium's ``TimeLimit``, tools that read
 ``env.spec.max_episode_steps`` see it, and ``gymnasium.make(ENV_ID, max_episode_steps=N)`` sets
 any other limit (``-1``: none). The env itself has no hidden cap: ``CleanTableEnv()`` made
 directly never truncates. ``truncated`` (the limit) is kept apart from ``terminated`` (FINAL):
@@ -32,15 +33,16 @@ In every state but FINAL the mask is 1 exactly where the action is afforded
 
 **The mask at FINAL allows every action.** Nothing is afforded at FINAL
 (``task_model.AFFORDED[FINAL]`` is all False), but an all-zero mask breaks masked policies: a
-policy that sets masked logits to ``-inf`` gets a softmax of 0/0 = NaN, and under Gymnasium
+policy that sets masked logits to ``-inf`` gets a softmax of 0/0 = NaN (sb3-contrib itself uses
+-1e8, so MaskablePPO would not; hand-written policies often do), and under Gymnasium
 1.x's default ``AutoresetMode.NEXT_STEP`` a vector env returns FINAL as an observation, so the
 policy is evaluated on it and its action is passed to the next ``step``, which resets that
-sub-env and ignores the action. Every action is equally meaningless there, so the mask allows
-all eight: the distribution stays a proper (uniform) one and nothing about the reset state
-leaks into the terminal one (the reset state's mask would say "these actions are afforded
-here", which is false at FINAL). A learner never needs a FINAL action (no bootstrap from a
-terminal state). The env raises ``CleanTableError`` if ``step`` is called on the env itself
-after FINAL without ``reset``.
+sub-env and ignores the action. With no affordance to describe, the mask at FINAL says what the
+env accepts there: any action, all eight equally. The masked distribution stays a proper
+(uniform) one and carries no information. The other candidate, the reset state's mask, would
+tie FINAL to START's three actions, structure a learner could fit that has no meaning. A
+learner never needs a FINAL action (no bootstrap from a terminal state). The env raises
+``CleanTableError`` if ``step`` is called on the env itself after FINAL without ``reset``.
 
 **Registration.** Importing this module registers the id with the entry point string
 ``"apprentice.gym_env:CleanTableEnv"``, as Gymnasium's docs describe for a package. So either

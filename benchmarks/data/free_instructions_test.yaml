@@ -1,0 +1,227 @@
+# HELD-OUT test set of free instructions for benchmarks/free_instructions.py.
+#
+# Written once, before the understanding module's lexicon and rules were written or tuned, and
+# never used to tune them (the tuning set is tests/systems/speech/free_instructions_tuning.yaml).
+# What people say to a robot that cleans a table: paraphrases, politeness, synonyms, other word
+# orders, a few disfluencies, one self-correction; 20 per action class (160) and 50 texts that
+# are not an instruction for this task (they must be refused). Do not edit it to make the
+# benchmark pass: a wrong answer here is a finding.
+get sponge:
+  - could you grab the sponge
+  - please pick the sponge up
+  - fetch the sponge
+  - grab the sponge please
+  - can you take the sponge
+  - I'd like you to pick up the sponge
+  - go get the sponge
+  - would you mind getting the sponge
+  - uh grab the um sponge
+  - the sponge, pick it up
+  - get the sponge for me
+  - take hold of the sponge
+  - now lift the sponge
+  - pick up that sponge
+  - could you please fetch me the sponge
+  - grab the the sponge
+  - hey robot, take the sponge
+  - time to get the sponge
+  - collect the sponge
+  - pick the sponge
+get cup:
+  - grab the cup
+  - could you pick up the cup please
+  - fetch the cup
+  - take the mug
+  - please lift the cup
+  - can you grasp the cup
+  - pick the cup up
+  - would you get the cup
+  - uh, take the cup
+  - the cup, grab it
+  - go and get the cup
+  - now pick up the cup
+  - grab that cup for me
+  - lift up the cup please
+  - take hold of the cup
+  - get the cup, please
+  - I want you to take the cup
+  - um pick up the um cup
+  - get hold of the cup
+  - could you fetch the mug
+drop sponge:
+  - put down the sponge
+  - place the sponge down
+  - could you drop the sponge
+  - release the sponge please
+  - let go of the sponge
+  - set the sponge down
+  - put the sponge away
+  - leave the sponge there
+  - put the sponge back
+  - drop the sponge please
+  - uh put the sponge down
+  - place the sponge at home
+  - you can release the sponge now
+  - let the sponge go
+  - lay the sponge down
+  - please put down the sponge
+  - put the sponge back home
+  - now drop the sponge
+  - sponge down please
+  - would you let go of the sponge
+drop cup:
+  - put the cup down please
+  - place the cup on the table
+  - could you release the cup
+  - let go of the cup
+  - set down the cup
+  - drop the cup here
+  - put the cup on the right
+  - leave the cup here
+  - place the mug down
+  - release the mug please
+  - put down the cup
+  - uh drop the cup
+  - you can let go of the cup now
+  - lay the cup down
+  - set the cup on the table
+  - put the cup back on the table
+  - put the cup down over there
+  - please drop the cup
+  - let the cup go
+  - now place the cup down
+go home:
+  - go back to the start
+  - return home
+  - could you go home please
+  - head home
+  - move back home
+  - go to your home position
+  - come back home
+  - back to home position
+  - get back home
+  - return to the starting position
+  - move home
+  - go home now
+  - please head back home
+  - um go back home
+  - home please
+  - back home
+  - return to your starting point
+  - go back to where you started
+  - move to the home spot
+  - head back to the start
+go left:
+  - go over to the left
+  - move to your left
+  - could you go left please
+  - head left
+  - the left side please
+  - over there on the left
+  - go to the left side
+  - move over to the left
+  - shift to the left
+  - left please
+  - to the left
+  - head over to the left side
+  - uh go to the um left
+  - now go left
+  - move left please
+  - go left, the left side
+  - please move to the left side of the table
+  - go to the left zone
+  - head to the left part of the table
+  - swing over to the left
+go right:
+  - go over to the right
+  - over there on the right
+  - could you move right please
+  - head right
+  - the right side please
+  - move to your right
+  - go to the right side
+  - move over to the right
+  - shift to the right
+  - right side please
+  - to the right
+  - head over to the right side
+  - uh go to the um right
+  - now go right
+  - go right please
+  - please move to the right side of the table
+  - go to the right zone
+  - head to the right part of the table
+  - swing over to the right
+  - go left, no, right
+clean:
+  - wipe it
+  - could you clean the table please
+  - scrub the table
+  - wipe the dirt off
+  - clean it up
+  - clean here
+  - scrub this side
+  - wipe this side of the table
+  - please wipe the table
+  - clean the dirty part
+  - give the table a wipe
+  - scrub it clean
+  - uh wipe the um table
+  - clean the left side
+  - wipe the right side
+  - wash the table
+  - now clean
+  - start cleaning
+  - get rid of the dirt
+  - wipe up the mess
+not an instruction:
+  - what time is it
+  - good job
+  - well done
+  - thank you
+  - hello robot
+  - how are you
+  - that's great
+  - nice work
+  - what are you doing
+  - where is the sponge
+  - is the cup on the left
+  - I like your arm
+  - the weather is nice today
+  - stop
+  - wait a moment
+  - open the door
+  - turn on the light
+  - make me a coffee
+  - what is your name
+  - good morning
+  - "yes"
+  - "no"
+  - okay
+  - hmm
+  - uh
+  - oops
+  - sorry
+  - let me think
+  - I don't know
+  - why is the table dirty
+  - do you like sponges
+  - the sponge is yellow
+  - the cup is empty
+  - go to the kitchen
+  - pick up the phone
+  - take a break
+  - clean your room
+  - don't go left
+  - never mind
+  - forget it
+  - that's right
+  - you're doing fine
+  - let's see
+  - how much does the cup weigh
+  - is it clean yet
+  - are you ready
+  - I'm going home now
+  - what should I say
+  - play some music
+  - good robot

@@ -1,0 +1,139 @@
+# TUNING set of free instructions: what the understanding module's lexicon and rules were
+# developed against, and what tests/systems/speech/test_understanding.py checks. Kept apart
+# from the held-out test set (benchmarks/data/free_instructions_test.yaml): no text appears in
+# both, and a test holds them apart.
+get sponge:
+  - pick up the sponge please
+  - grab the sponge
+  - would you take the sponge
+  - get me the sponge
+  - fetch that sponge
+  - uh get the sponge
+  - can you lift the sponge up
+  - please grasp the sponge
+  - sponge, grab it
+  - I need you to get the sponge
+  - could you please pick up the sponge for me
+  - er take the the sponge
+get cup:
+  - pick up the cup now
+  - grab the mug
+  - would you take the cup please
+  - fetch me the cup
+  - get that cup
+  - um get the cup
+  - can you lift the cup
+  - please take the cup
+  - the mug, pick it up
+  - I need the cup, grab it
+  - go grab the cup
+  - er fetch the cup
+drop sponge:
+  - put the sponge down now
+  - place the sponge
+  - drop that sponge
+  - release it, the sponge
+  - let go of that sponge please
+  - set down the sponge
+  - put away the sponge
+  - leave the sponge
+  - could you put the sponge back please
+  - um release the sponge
+  - lay down the sponge
+  - you can drop the sponge now
+drop cup:
+  - put the cup down now
+  - place the cup
+  - drop that cup
+  - release the cup now
+  - let go of that cup please
+  - set the cup down
+  - put the mug down
+  - leave the cup there
+  - could you place the cup on the left
+  - um release the cup
+  - lay down the mug
+  - you can drop the cup now
+go home:
+  - go home please
+  - back to the start please
+  - return to home
+  - could you head home
+  - move back to the start
+  - come home
+  - go back to your starting position
+  - um return home
+  - home
+  - head back home now
+  - please return to the home position
+  - get back to the start
+go left:
+  - go to the left please
+  - move to the left
+  - left
+  - over on the left
+  - head to the left
+  - could you move left
+  - the left side
+  - go over left
+  - now move to the left side
+  - um go left
+  - shift left
+  - move over to the left side of the table
+go right:
+  - go to the right please
+  - move to the right
+  - right
+  - over on the right
+  - head to the right
+  - could you move right
+  - the right side
+  - go over right
+  - now move to the right side
+  - um go right
+  - shift right
+  - go right, no, left, sorry, right
+clean:
+  - clean
+  - wipe
+  - scrub
+  - clean the table now
+  - could you wipe the table
+  - please scrub it
+  - clean up the dirt
+  - wipe this side
+  - scrub the left side
+  - um clean this
+  - wipe the table clean
+  - give it a scrub
+not an instruction:
+  - what day is it
+  - great job
+  - very good
+  - thanks
+  - hi there
+  - how is it going
+  - awesome
+  - who are you
+  - where is the cup
+  - is the sponge wet
+  - the table looks nice
+  - wait
+  - pause
+  - close the window
+  - bring me a sandwich
+  - good evening
+  - yeah
+  - nope
+  - alright
+  - erm
+  - I think so
+  - why are you slow
+  - the cup is blue
+  - go to the garden
+  - take a picture
+  - don't clean
+  - nothing
+  - forget about it
+  - correct
+  - good boy

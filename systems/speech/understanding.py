@@ -1,21 +1,56 @@
-"""Understanding free instructions: a typed or spoken text -> one of the 8 action classes, or a
-refusal with its reason (first version: the instruction sentences only; free words follow).
+"""Understanding instructions beyond the 33 sentences: a typed text or an utterance -> one of
+the 8 action classes with a confidence, or a refusal with its reason.
 
-API (stable; ``apprentice teach`` builds on it):
+API (``apprentice teach`` and ``apprentice recognize --text`` build on it):
 
 - ``Understanding(text, action, confidence, reason)``: ``action`` is a ``task_model.ACTIONS``
-  index or None when refused; ``confidence`` in [0, 1]; ``reason`` says why, in words.
-- ``InstructionUnderstanding(instructions)``: cheap to build;
-  ``understand_text(text)`` and ``understand_audio(samples, sample_rate)``.
+  index, None when refused; ``confidence`` in [0, 1]; ``reason`` says why, in words.
+- ``InstructionUnderstanding(instructions)``: cheap to build (the recogniser is loaded on the
+  first utterance). ``understand_text(text)``, ``understand_audio(samples, sample_rate)`` and
+  ``understand_hypotheses(hypotheses)`` (a recogniser's n-best list, best first).
+
+Text: one of the instruction sentences (after ``instructions.normalise``) is understood with
+confidence 1; anything else goes to free understanding (``free_text``: a hand-written
+lexicon of the task's verbs, objects and places, slot filling into the 8 classes, refusal of
+questions, statements, negations and words outside the task), with misspellings corrected by
+edit distance.
+
+Audio: the paper's post-processing stays the first stage. The rule, over the decoder's
+10-best list:
+
+1. the phonetic matcher's nearest sentence wins when its confidence is at least
+   ``PHONETIC_ACCEPT`` (a hypothesis pronounced almost like one of the 33 sentences);
+2. otherwise every hypothesis is read by free understanding (misheard words corrected to the
+   nearest task word by phoneme distance), and the class with the highest summed confidence,
+   each hypothesis weighted by 1 / (1 + rank), wins if the best single reading of it reaches
+   the free understanding's minimum confidence;
+3. otherwise the phonetic match still wins if its confidence is at least ``PHONETIC_FLOOR``;
+4. otherwise nothing is understood, with the reason.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
+from pathlib import Path
+from typing import Sequence
 
 import numpy as np
+from rapidfuzz.distance import OSA, Levenshtein
 
-from apprentice.systems.instructions import Instructions, normalise
+from apprentice.systems.instructions import Instructions, InstructionsError, normalise
+from apprentice.systems.speech import lexicon
+from apprentice.systems.speech.free_text import FreeText
+from apprentice.systems.task_model import ACTIONS
+
+PHONETIC_ACCEPT = 0.8
+PHONETIC_FLOOR = 0.6
+NOT_AN_INSTRUCTION = "not an instruction"
+
+
+class FreeInstructionsError(InstructionsError):
+    """A file of free instructions is missing or malformed; the message names the file and
+    the entry."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -28,6 +63,55 @@ class Understanding:
     confidence: float
     reason: str
 
+    @property
+    def action_name(self) -> str | None:
+        return None if self.action is None else ACTIONS[self.action]
+
+
+def typo(word: str) -> str | None:
+    """A task word one edit (or one swap of neighbours) away from a typed ``word`` of at least
+    five letters with the same first letter ("sponje" -> "sponge"), or None."""
+    if len(word) < 5:
+        return None
+    near = [w for w in lexicon.CONTENT if w[0] == word[0] and OSA.distance(word, w) <= 1]
+    return near[0] if len(near) == 1 else None
+
+
+@functools.lru_cache(maxsize=1)
+def _content_phonemes() -> tuple[tuple[str, str], ...]:
+    from apprentice.systems.phonetic_matcher import phoneme_string
+    from apprentice.systems.pronunciation import sentence_phonemes
+
+    return tuple((w, phoneme_string(sentence_phonemes(w))) for w in sorted(lexicon.CONTENT)
+                 if "-" not in w)
+
+
+MISHEARD_DISTANCE = 0.34
+"""The largest normalised phoneme distance at which a recognised word is read as a task word."""
+
+
+@functools.lru_cache(maxsize=4096)
+def misheard(word: str) -> str | None:
+    """The task word pronounced most like a recognised ``word`` (normalised phoneme distance
+    at most ``MISHEARD_DISTANCE``, same first phoneme), or None."""
+    from apprentice.systems.phonetic_matcher import phoneme_string
+    from apprentice.systems.pronunciation import sentence_phonemes
+
+    try:
+        heard = phoneme_string(sentence_phonemes(word))
+    except ValueError:
+        return None
+    if not heard:
+        return None
+    best, distance = None, MISHEARD_DISTANCE
+    for candidate, phonemes in _content_phonemes():
+        if phonemes[0] != heard[0]:
+            continue
+        d = Levenshtein.normalized_distance(heard, phonemes)
+        if d <= distance:
+            best, distance = candidate, d
+    return best
+
 
 class InstructionUnderstanding:
     """Understands texts and utterances for one instruction set (plain Python, no Drake)."""
@@ -35,32 +119,93 @@ class InstructionUnderstanding:
     def __init__(self, instructions: Instructions, language_model: str = "generic"):
         self.instructions = instructions
         self.language_model = language_model
-        self._exact = {s: c for s, c in zip(instructions.sentences, instructions.classes)}
+        self._exact = dict(zip(instructions.sentences, instructions.classes))
+        self._typed = FreeText(correct=typo)
+        self._spoken = FreeText(correct=misheard)
         self._decoder = None
-        self._matcher = None
+
+    @functools.cached_property
+    def matcher(self):
+        """The phonetic matcher of the instruction sentences (the first stage for audio)."""
+        from apprentice.systems.phonetic_matcher import PhoneticMatcher
+
+        return PhoneticMatcher(self.instructions)
 
     def understand_text(self, text: str) -> Understanding:
+        """A typed text: an instruction sentence, or free understanding."""
         sentence = normalise(text)
         if sentence in self._exact:
             return Understanding(text, self._exact[sentence], 1.0,
                                  "one of the instruction sentences")
-        return Understanding(text, None, 0.0, "not one of the instruction sentences")
+        reading = self._typed.read(text)
+        return Understanding(text, reading.action, reading.confidence, reading.reason)
+
+    def understand_hypotheses(self, hypotheses: Sequence[str]) -> Understanding:
+        """A recogniser's n-best list (best first), by the rule in the module docstring."""
+        hypotheses = [h for h in hypotheses if h.strip()]
+        if not hypotheses:
+            return Understanding("", None, 0.0, "nothing heard")
+        match = self.matcher.match(hypotheses)
+        sentence = self.instructions.sentences[match.sentence] if match.sentence >= 0 else None
+        if sentence is not None and match.confidence >= PHONETIC_ACCEPT:
+            return Understanding(hypotheses[match.hypothesis], match.action,
+                                 round(match.confidence, 4),
+                                 f"sounds like the sentence {sentence!r}")
+        votes: dict[int, float] = {}
+        best: dict[int, tuple[float, int]] = {}
+        for rank, hypothesis in enumerate(hypotheses):
+            reading = self._spoken.read(hypothesis)
+            if reading.action is None:
+                continue
+            votes[reading.action] = votes.get(reading.action, 0.0) + reading.confidence / (
+                1 + rank)
+            if reading.action not in best or reading.confidence > best[reading.action][0]:
+                best[reading.action] = (reading.confidence, rank)
+        if votes:
+            action = max(votes, key=votes.get)
+            confidence, rank = best[action]
+            reading = self._spoken.read(hypotheses[rank])
+            return Understanding(hypotheses[rank], action, confidence,
+                                 f"free understanding of hypothesis {rank + 1}: {reading.reason}")
+        if sentence is not None and match.confidence >= PHONETIC_FLOOR:
+            return Understanding(hypotheses[match.hypothesis], match.action,
+                                 round(match.confidence, 4),
+                                 f"nearest sentence {sentence!r} (no free reading)")
+        reading = self._spoken.read(hypotheses[0])
+        return Understanding(hypotheses[0], None, round(match.confidence, 4),
+                             f"not understood: {reading.reason}; nearest sentence "
+                             f"{sentence!r} only at {match.confidence:.2f}")
 
     def understand_audio(self, samples: np.ndarray, sample_rate: int) -> Understanding:
+        """An utterance (mono samples at ``sample_rate``): decoded to its 10-best list, then
+        ``understand_hypotheses``; bad audio is refused with its failure."""
         from apprentice.systems.audio import FAILURE_NAMES, FAILURE_NONE
-        from apprentice.systems.phonetic_matcher import PhoneticMatcher
         from apprentice.systems.speech_decoder import SpeechDecoder
 
         if self._decoder is None:
             self._decoder = SpeechDecoder(self.instructions, self.language_model)
-            self._matcher = PhoneticMatcher(self.instructions)
         recognition = self._decoder.decode(np.asarray(samples, dtype=np.float32), sample_rate)
         if recognition.failure != FAILURE_NONE:
-            return Understanding("", None, 0.0, f"no speech: {FAILURE_NAMES[recognition.failure]}")
-        match = self._matcher.match(recognition.hypotheses)
-        text = recognition.hypotheses[max(match.hypothesis, 0)]
-        if match.action < 0:
-            return Understanding(text, None, 0.0, "no pronounceable word heard")
-        return Understanding(text, match.action, match.confidence,
-                             "phonetic match to "
-                             f"{self.instructions.sentences[match.sentence]!r}")
+            return Understanding("", None, 0.0,
+                                 f"no speech understood: {FAILURE_NAMES[recognition.failure]}")
+        return self.understand_hypotheses(recognition.hypotheses)
+
+
+def load_free_instructions(path: str | Path) -> list[tuple[str, int | None]]:
+    """A set file of free instructions: action class -> texts, and ``not an instruction`` ->
+    texts to refuse; as (text, action index or None) pairs in file order."""
+    from apprentice.systems.yaml_file import read_yaml_file
+
+    data = read_yaml_file(path, FreeInstructionsError, "free instruction file")
+    if not isinstance(data, dict):
+        raise FreeInstructionsError(f"{path}: expected a mapping of action class -> texts")
+    items: list[tuple[str, int | None]] = []
+    for name, texts in data.items():
+        if name != NOT_AN_INSTRUCTION and name not in ACTIONS:
+            raise FreeInstructionsError(f"{path}: unknown class {name!r}; use one of "
+                                        f"{', '.join(ACTIONS)} or {NOT_AN_INSTRUCTION!r}")
+        if not isinstance(texts, list) or not all(isinstance(t, str) and t for t in texts):
+            raise FreeInstructionsError(f"{path}: {name!r} must be a list of non-empty texts")
+        action = None if name == NOT_AN_INSTRUCTION else ACTIONS.index(name)
+        items += [(text, action) for text in texts]
+    return items

@@ -1,10 +1,14 @@
-"""``apprentice recognize FILE.wav...``: what the robot would hear in each recording.
+"""``apprentice recognize FILE.wav...``: what the robot would hear in each recording;
+``apprentice recognize --text TEXT...``: what it would understand from each typed text.
 
 Each file is converted to 16 kHz mono, decoded (10 distinct best hypotheses) and matched
 phonetically to the instruction sentences; one JSON line per file:
 ``{"file", "sentence", "class", "confidence", "hypotheses", "failure"}``. A file that cannot be
 used (unreadable, truncated, silent, clipped, white noise, NaN samples, a rate under 8 kHz)
 gives ``sentence`` and ``class`` null and ``failure`` the reason; it never stops the others.
+A text (``--text``, repeatable) goes through free understanding
+(``systems/speech/understanding.py``); one JSON line per text:
+``{"text", "class", "confidence", "reason"}``, ``class`` null when it is refused.
 """
 
 from __future__ import annotations
@@ -15,13 +19,15 @@ import json
 from apprentice.systems.errors import UsageError
 
 NAME = "recognize"
-HELP = "Recognise WAV files: one JSON line per file."
+HELP = "Recognise WAV files, or understand typed texts (--text): one JSON line each."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS
 
-    parser.add_argument("files", nargs="+", metavar="FILE.wav", help="recordings to recognise")
+    parser.add_argument("files", nargs="*", metavar="FILE.wav", help="recordings to recognise")
+    parser.add_argument("--text", action="append", default=[], metavar="TEXT",
+                        help="a typed instruction to understand (repeat for several)")
     parser.add_argument("--language-model", default="generic", choices=LANGUAGE_MODELS,
                         help="the recogniser's language model (default generic)")
     parser.add_argument("--rejection-threshold", type=float, default=0.0, metavar="C",
@@ -69,7 +75,21 @@ def recognize_file(path: str, decoder, matcher, instructions) -> dict:
     return record
 
 
+def understand_texts(texts: list[str], instructions) -> None:
+    """One JSON line per text: what free understanding makes of it."""
+    from apprentice.systems.speech.understanding import InstructionUnderstanding
+
+    understanding = InstructionUnderstanding(instructions)
+    for text in texts:
+        result = understanding.understand_text(text)
+        print(json.dumps({"text": text, "class": result.action_name,
+                          "confidence": round(result.confidence, 4), "reason": result.reason}),
+              flush=True)
+
+
 def run(args: argparse.Namespace) -> int:
+    if not args.files and not args.text:
+        raise UsageError("recognize needs WAV files or --text TEXT (or both)")
     if not 0.0 <= args.rejection_threshold <= 1.0:
         raise UsageError(f"--rejection-threshold {args.rejection_threshold} must be in [0, 1]")
     from apprentice.systems.speech.instructions import load_instructions
@@ -77,6 +97,9 @@ def run(args: argparse.Namespace) -> int:
     from apprentice.systems.speech.speech_decoder import SpeechDecoder
 
     instructions = load_instructions()
+    understand_texts(args.text, instructions)
+    if not args.files:
+        return 0
     decoder = SpeechDecoder(instructions, args.language_model)
     matcher = PhoneticMatcher(instructions, rejection_threshold=args.rejection_threshold)
     for path in args.files:

@@ -196,7 +196,7 @@ def _slot_unknown(words: list[_Word], i: int) -> bool:
 
 
 def _read_clause(clause: _Clause, objects: list[tuple[int, str]]) -> Reading:
-    """Step 4: one clause -> an action or a refusal with its reason."""
+    """Step 4: one clause -> an action or a refusal with its reason (naming the words)."""
     words = clause.words
     texts = [w.text for w in words]
     if not words:
@@ -209,8 +209,11 @@ def _read_clause(clause: _Clause, objects: list[tuple[int, str]]) -> Reading:
         return Reading(None, 0.0, "a statement, not an instruction")
     if any(t in lx.FIRST_PERSON for t in texts):
         return Reading(None, 0.0, "the speaker speaks of themselves, not an instruction")
-    verbs, places, things, pronoun_at = [], [], [], None
-    for i, t in enumerate(texts):
+    verbs: list[tuple[str, str]] = []  # (kind, word as said)
+    places: list[tuple[str, str]] = []
+    things: list[tuple[str, str]] = []
+    pronoun = None  # (position in the text, word as said)
+    for i, (t, word) in enumerate(zip(texts, words)):
         before = texts[i - 1] if i else ""
         if t == "place" and (before in lx.DETERMINERS or before in lx.ADJECTIVES):
             continue  # "the place": a noun
@@ -219,63 +222,65 @@ def _read_clause(clause: _Clause, objects: list[tuple[int, str]]) -> Reading:
                 or not words[i + 1].known):
             continue  # a determiner
         if t in lx.VERBS:
-            verbs.append(lx.VERBS[t])
+            verbs.append((lx.VERBS[t], word.said))
         elif t in lx.OBJECTS:
-            things.append(lx.OBJECTS[t])
+            things.append((lx.OBJECTS[t], word.said))
         elif t in lx.PLACES:
-            places.append(lx.PLACES[t])
-        elif t in lx.PRONOUNS and pronoun_at is None:
-            pronoun_at = clause.start + i
+            places.append((lx.PLACES[t], word.said))
+        elif t in lx.PRONOUNS and pronoun is None:
+            pronoun = (clause.start + i, word.said)
     unknown_slot = [w.said for i, w in enumerate(words) if _slot_unknown(words, i)]
     surface = any(t in lx.SURFACES for t in texts)
-    thing = things[0] if things else None
-    implied_thing = False
-    if thing is None and pronoun_at is not None:
-        thing = _antecedent(pronoun_at, objects)
-        implied_thing = thing is not None
-    main = next((v for v in verbs if v != "go"), verbs[0] if verbs else None)
-    if main == "get-or-go":
-        main = "get" if thing or not (places or "back" in texts) else "go"
-    elif main == "drop-or-go":
-        main = "drop" if thing else "go"
-    if main in ("get", "drop"):
+    thing, named = things[0] if things else (None, "")
+    if thing is None and pronoun is not None:
+        thing = _antecedent(pronoun[0], objects)
+        named = f"{pronoun[1]!r} for the {thing}"
+    else:
+        named = repr(named)
+    kind, verb = next((v for v in verbs if v[0] != "go"), verbs[0] if verbs else (None, ""))
+    if kind == "get-or-go":
+        kind = "get" if thing or not (places or "back" in texts) else "go"
+    elif kind == "drop-or-go":
+        kind = "drop" if thing else "go"
+    if kind in ("get", "drop"):
         if thing is not None:
-            name = f"{main} {thing}"
-            return Reading(_CODE[name], IMPLIED if implied_thing else EXPLICIT,
-                           f"{name}: {main} verb and object"
-                           + (" (a pronoun for the one named)" if implied_thing else ""))
+            return Reading(_CODE[f"{kind} {thing}"], IMPLIED if pronoun and not things
+                           else EXPLICIT, f"{kind} {thing}: verb {verb!r}, object {named}")
         if unknown_slot:
             return Reading(None, 0.0, f"{unknown_slot[0]!r} is not an object of this task "
                            "(the sponge or the cup)")
-        return Reading(None, 0.0, f"which object to {main}? say the sponge or the cup")
-    if main == "clean":
-        if unknown_slot and not (surface or things or places or pronoun_at is not None):
+        return Reading(None, 0.0, f"{kind} what? {verb!r} names no object: say the sponge or "
+                       "the cup")
+    if kind == "clean":
+        if unknown_slot and not (surface or things or places or pronoun):
             return Reading(None, 0.0, f"{unknown_slot[0]!r} is not part of this table")
-        return Reading(_CODE["clean"], EXPLICIT, "clean: a cleaning verb")
-    if main == "go":
-        return _go(places, texts, unknown_slot, EXPLICIT, "a motion verb")
+        return Reading(_CODE["clean"], EXPLICIT, f"clean: verb {verb!r}")
+    if kind == "go":
+        return _go(places, texts, unknown_slot, EXPLICIT, f"verb {verb!r}")
     if "down" in texts and thing is not None:
-        return Reading(_CODE[f"drop {thing}"], IMPLIED, f"drop {thing}: an object put down")
+        return Reading(_CODE[f"drop {thing}"], IMPLIED, f"drop {thing}: {named} 'down'")
     if places and not things:
-        return _go(places, texts, unknown_slot, IMPLIED, "a place alone")
+        return _go(places, texts, unknown_slot, IMPLIED, "no verb")
     control = [t for t in texts if t in lx.CONTROL]
     if control:
         return Reading(None, 0.0, f"{control[0]!r} steers the session; it is not one of the "
                        "8 actions")
     if things:
-        return Reading(None, 0.0, f"names the {things[0]} but no action")
+        return Reading(None, 0.0, f"names the {things[0][0]} but no action")
     return Reading(None, 0.0, "no action named")
 
 
-def _go(places: list[str], texts: list[str], unknown_slot: list[str], confidence: float,
-        how: str) -> Reading:
-    distinct = sorted(set(places))
+def _go(places: list[tuple[str, str]], texts: list[str], unknown_slot: list[str],
+        confidence: float, how: str) -> Reading:
+    distinct = sorted({place for place, _ in places})
     if len(distinct) > 1:
         return Reading(None, 0.0, f"two places named ({' and '.join(distinct)}); name one")
     if distinct:
-        return Reading(_CODE[f"go {distinct[0]}"], confidence, f"go {distinct[0]}: {how}")
+        said = next(word for place, word in places if place == distinct[0])
+        return Reading(_CODE[f"go {distinct[0]}"], confidence,
+                       f"go {distinct[0]}: {how}, place {said!r}")
     if "back" in texts:
-        return Reading(_CODE["go home"], IMPLIED, "go home: going back")
+        return Reading(_CODE["go home"], IMPLIED, f"go home: {how}, 'back'")
     if unknown_slot:
         return Reading(None, 0.0, f"{unknown_slot[0]!r} is not a place of this task "
                        "(home, left or right)")

@@ -43,6 +43,8 @@ from apprentice.systems.voices import Synthesizer
 
 DEFAULT_SET = Path(__file__).resolve().parent / "data" / "free_instructions_test.yaml"
 VOICES = ("piper:joe", "flite:slt", "flite:rms", "flite:awb", "flite:kal16")
+SAVE_EVERY = 25
+"""Decoded lists between two saves of the hypotheses cache (a killed run keeps the rest)."""
 
 
 def machine() -> str:
@@ -81,6 +83,8 @@ class Hypotheses:
                                                                  voice, microphone.key, 0))
             self.table[key] = list(self.decoder.decode(captured).hypotheses)
             self.decoded += 1
+            if self.decoded % SAVE_EVERY == 0:
+                self.save()
         return self.table[key]
 
     def save(self) -> None:

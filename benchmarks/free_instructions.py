@@ -33,13 +33,12 @@ import platform
 import time
 from pathlib import Path
 
-from apprentice.systems.instructions import load_instructions
-from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
-from apprentice.systems.speech.understanding import (InstructionUnderstanding,
-                                                     load_free_instructions)
-from apprentice.systems.speech_decoder import SpeechDecoder
-from apprentice.systems.task_model import ACTIONS
-from apprentice.systems.voices import Synthesizer
+from apprentice.systems.speech.instructions import load_instructions
+from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
+from apprentice.systems.speech.speech_decoder import SpeechDecoder
+from apprentice.systems.speech.understanding import InstructionUnderstanding, load_free_instructions
+from apprentice.systems.speech.voices import Synthesizer
+from apprentice.systems.task.task_model import ACTIONS
 
 DEFAULT_SET = Path(__file__).resolve().parent / "data" / "free_instructions_test.yaml"
 VOICES = ("piper:joe", "flite:slt", "flite:rms", "flite:awb", "flite:kal16")
@@ -90,7 +89,7 @@ class Hypotheses:
     def save(self) -> None:
         if self.path is None:
             return
-        from apprentice.results import write_atomically
+        from apprentice.systems.atomic_file import write_atomically
 
         write_atomically(self.path, gzip.compress(json.dumps(self.table).encode()))
 
@@ -104,7 +103,8 @@ def typed(understanding: InstructionUnderstanding, items, instructions) -> list[
     return [f"typed free instructions, right class: {percent(right, n_free)}   (goal >= 95 %)",
             f"typed not-instructions, refused:     {percent(refused, len(items) - n_free)}"
             "   (goal >= 90 %)",
-            f"typed 33 sentences, right class:     {percent(sentences, len(instructions.sentences))}"]
+            "typed 33 sentences, right class:     "
+            f"{percent(sentences, len(instructions.sentences))}"]
 
 
 def spoken(understanding, hypotheses: Hypotheses, items, instructions, voices, show: bool):
@@ -137,8 +137,10 @@ def spoken(understanding, hypotheses: Hypotheses, items, instructions, voices, s
             per_voice[voice] = hits / len(group)
         total = len(group) * len(voices)
         what = "refused" if name == "not-instructions" else "right class"
+        goal = {"free instructions": "   (goal >= 85 %)",
+                "33 sentences": "   (goal: no worse than the matcher alone)"}.get(name, "")
         lines.append(f"spoken {name}, {what}: phonetic matcher alone {percent(old, total)}, "
-                     f"with free understanding {percent(new, total)}")
+                     f"with free understanding {percent(new, total)}{goal}")
         lines.append("    per voice: " + ", ".join(f"{v} {100 * r:.1f} %"
                                                    for v, r in per_voice.items()))
     return lines, failures

@@ -29,10 +29,10 @@ from __future__ import annotations
 
 import dataclasses
 import re
-from typing import Callable
+from collections.abc import Callable
 
 from apprentice.systems.speech import lexicon as lx
-from apprentice.systems.task_model import ACTIONS
+from apprentice.systems.task.task_model import ACTIONS
 
 EXPLICIT, IMPLIED = 0.95, 0.85
 UNKNOWN_COST, CORRECTED_COST, SECOND_ACTION_COST = 0.15, 0.1, 0.2
@@ -131,7 +131,7 @@ class FreeText:
         words = self.look_up(words_of(text))
         clauses = _clauses(words)
         if not clauses:
-            return Reading(None, 0.0, "no words")
+            return Reading(None, 0.0, "no words but fillers" if text.strip() else "no words")
         objects = [(i, lx.OBJECTS[w.text]) for i, w in enumerate(words) if w.text in lx.OBJECTS]
         corrections = [k for k, c in enumerate(clauses) if c.after_correction]
         counted = clauses[corrections[-1]:] if corrections else clauses

@@ -128,4 +128,10 @@ KNOWN = (frozenset(VERBS) | frozenset(OBJECTS) | frozenset(PLACES) | SURFACES | 
 """Every word the lexicon gives a role."""
 
 CONTENT = frozenset(VERBS) | frozenset(OBJECTS) | frozenset(PLACES) | SURFACES
-"""The words a misspelt or misheard word may be corrected to."""
+"""The words a misspelt word may be corrected to."""
+
+HEARD = frozenset(("sponge", "cup", "mug", "home", "left", "right", "get", "grab", "take", "pick",
+                   "lift", "drop", "put", "place", "release", "clean", "wipe", "scrub", "go",
+                   "move", "table", "side"))
+"""The words a misheard word may be corrected to: the task's objects and places and its most
+common verbs (the rarer synonyms sound like too many other words: mop/mob, wash/watch)."""

@@ -16,35 +16,46 @@ questions, statements, negations and words outside the task), with misspellings 
 edit distance.
 
 Audio: the paper's post-processing stays the first stage. The rule, over the decoder's
-10-best list:
+10-best list (each step only where the ones before it gave nothing):
 
-1. the phonetic matcher's nearest sentence wins when its confidence is at least
-   ``PHONETIC_ACCEPT`` (a hypothesis pronounced almost like one of the 33 sentences);
-2. otherwise every hypothesis is read by free understanding (misheard words corrected to the
-   nearest task word by phoneme distance), and the class with the highest summed confidence,
-   each hypothesis weighted by 1 / (1 + rank), wins if the best single reading of it reaches
-   the free understanding's minimum confidence;
-3. otherwise the phonetic match still wins if its confidence is at least ``PHONETIC_FLOOR``;
-4. otherwise nothing is understood, with the reason.
+1. the phonetic matcher's nearest of the 33 sentences wins when its confidence is at least
+   ``PHONETIC_ACCEPT`` (a hypothesis pronounced almost like one of them);
+2. every hypothesis is read by free understanding (a misheard word taken for the task word it
+   sounds like, ``misheard``); the class with the highest summed confidence, each hypothesis
+   weighted by 1 / (1 + rank), wins if that sum is at least ``MIN_VOTE``;
+3. the hypotheses stripped of politeness are matched phonetically to the lexicon's common
+   phrasings (``phrasings``: "grab the mug", "put the cup down", ...); the nearest wins at a
+   confidence of at least ``PHRASING_ACCEPT`` ("grab the mob" -> get cup);
+4. the nearest of the 33 sentences still wins at a confidence of at least ``PHONETIC_FLOOR``;
+5. otherwise nothing is understood, with the free reading's reason and the nearest sentence.
+
+The matcher alone always picks a sentence; steps 2-5 add free words and let what sounds like
+none of them ("what time is it") be refused.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 from rapidfuzz.distance import OSA, Levenshtein
 
-from apprentice.systems.instructions import Instructions, InstructionsError, normalise
-from apprentice.systems.speech import lexicon
+from apprentice.systems.speech import lexicon, phrasings
 from apprentice.systems.speech.free_text import FreeText
-from apprentice.systems.task_model import ACTIONS
+from apprentice.systems.speech.instructions import Instructions, InstructionsError, normalise
+from apprentice.systems.task.task_model import ACTIONS
 
-PHONETIC_ACCEPT = 0.8
-PHONETIC_FLOOR = 0.6
+PHONETIC_ACCEPT = 0.7
+MIN_VOTE = 0.3
+PHRASING_ACCEPT = 0.6
+PHONETIC_FLOOR = 0.4
+"""The audio rule's thresholds (see the module docstring), chosen on the tuning set's
+utterances (``tests/systems/speech/free_instructions_tuning.yaml`` and the 33 sentences, five
+voices, headset at normal distance): the 33 sentences as well understood as by the phonetic
+matcher alone, then as many free instructions right and not-instructions refused as could be."""
 NOT_AN_INSTRUCTION = "not an instruction"
 
 
@@ -79,14 +90,13 @@ def typo(word: str) -> str | None:
 
 @functools.lru_cache(maxsize=1)
 def _content_phonemes() -> tuple[tuple[str, str], ...]:
-    from apprentice.systems.phonetic_matcher import phoneme_string
-    from apprentice.systems.pronunciation import sentence_phonemes
+    from apprentice.systems.speech.phonetic_matcher import phoneme_string
+    from apprentice.systems.speech.pronunciation import sentence_phonemes
 
-    return tuple((w, phoneme_string(sentence_phonemes(w))) for w in sorted(lexicon.CONTENT)
-                 if "-" not in w)
+    return tuple((w, phoneme_string(sentence_phonemes(w))) for w in sorted(lexicon.HEARD))
 
 
-MISHEARD_DISTANCE = 0.34
+MISHEARD_DISTANCE = 0.4
 """The largest normalised phoneme distance at which a recognised word is read as a task word."""
 
 
@@ -94,8 +104,8 @@ MISHEARD_DISTANCE = 0.34
 def misheard(word: str) -> str | None:
     """The task word pronounced most like a recognised ``word`` (normalised phoneme distance
     at most ``MISHEARD_DISTANCE``, same first phoneme), or None."""
-    from apprentice.systems.phonetic_matcher import phoneme_string
-    from apprentice.systems.pronunciation import sentence_phonemes
+    from apprentice.systems.speech.phonetic_matcher import phoneme_string
+    from apprentice.systems.speech.pronunciation import sentence_phonemes
 
     try:
         heard = phoneme_string(sentence_phonemes(word))
@@ -127,9 +137,16 @@ class InstructionUnderstanding:
     @functools.cached_property
     def matcher(self):
         """The phonetic matcher of the instruction sentences (the first stage for audio)."""
-        from apprentice.systems.phonetic_matcher import PhoneticMatcher
+        from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
 
         return PhoneticMatcher(self.instructions)
+
+    @functools.cached_property
+    def phrasing_matcher(self):
+        """The phonetic matcher of the lexicon's phrasings (``phrasings``)."""
+        from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
+
+        return PhoneticMatcher(phrasings.phrasings())
 
     def understand_text(self, text: str) -> Understanding:
         """A typed text: an instruction sentence, or free understanding."""
@@ -151,36 +168,39 @@ class InstructionUnderstanding:
             return Understanding(hypotheses[match.hypothesis], match.action,
                                  round(match.confidence, 4),
                                  f"sounds like the sentence {sentence!r}")
+        readings = [self._spoken.read(h) for h in hypotheses]
         votes: dict[int, float] = {}
-        best: dict[int, tuple[float, int]] = {}
-        for rank, hypothesis in enumerate(hypotheses):
-            reading = self._spoken.read(hypothesis)
-            if reading.action is None:
-                continue
-            votes[reading.action] = votes.get(reading.action, 0.0) + reading.confidence / (
-                1 + rank)
-            if reading.action not in best or reading.confidence > best[reading.action][0]:
-                best[reading.action] = (reading.confidence, rank)
-        if votes:
+        for rank, reading in enumerate(readings):
+            if reading.action is not None:
+                votes[reading.action] = votes.get(reading.action, 0.0) + reading.confidence / (
+                    1 + rank)
+        if votes and max(votes.values()) >= MIN_VOTE:
             action = max(votes, key=votes.get)
-            confidence, rank = best[action]
-            reading = self._spoken.read(hypotheses[rank])
-            return Understanding(hypotheses[rank], action, confidence,
-                                 f"free understanding of hypothesis {rank + 1}: {reading.reason}")
+            rank = next(r for r, reading in enumerate(readings) if reading.action == action)
+            return Understanding(hypotheses[rank], action, readings[rank].confidence,
+                                 f"free understanding of hypothesis {rank + 1}: "
+                                 f"{readings[rank].reason}")
+        cores = [phrasings.core(h) for h in hypotheses]
+        if any(cores):
+            near = self.phrasing_matcher.match([c or "-" for c in cores])
+            if near.action >= 0 and near.confidence >= PHRASING_ACCEPT:
+                said = phrasings.phrasings().sentences[near.sentence]
+                return Understanding(hypotheses[near.hypothesis], near.action,
+                                     round(near.confidence, 4),
+                                     f"sounds like the phrasing {said!r}")
         if sentence is not None and match.confidence >= PHONETIC_FLOOR:
             return Understanding(hypotheses[match.hypothesis], match.action,
                                  round(match.confidence, 4),
                                  f"nearest sentence {sentence!r} (no free reading)")
-        reading = self._spoken.read(hypotheses[0])
         return Understanding(hypotheses[0], None, round(match.confidence, 4),
-                             f"not understood: {reading.reason}; nearest sentence "
+                             f"not understood: {readings[0].reason}; nearest sentence "
                              f"{sentence!r} only at {match.confidence:.2f}")
 
     def understand_audio(self, samples: np.ndarray, sample_rate: int) -> Understanding:
         """An utterance (mono samples at ``sample_rate``): decoded to its 10-best list, then
         ``understand_hypotheses``; bad audio is refused with its failure."""
-        from apprentice.systems.audio import FAILURE_NAMES, FAILURE_NONE
-        from apprentice.systems.speech_decoder import SpeechDecoder
+        from apprentice.systems.speech.audio import FAILURE_NAMES, FAILURE_NONE
+        from apprentice.systems.speech.speech_decoder import SpeechDecoder
 
         if self._decoder is None:
             self._decoder = SpeechDecoder(self.instructions, self.language_model)

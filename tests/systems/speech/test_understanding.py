@@ -5,11 +5,15 @@ from pathlib import Path
 
 import pytest
 
-from apprentice.systems.instructions import load_instructions, normalise
-from apprentice.systems.speech.understanding import (FreeInstructionsError,
-                                                     InstructionUnderstanding,
-                                                     load_free_instructions, misheard, typo)
-from apprentice.systems.task_model import ACTIONS
+from apprentice.systems.speech.instructions import load_instructions, normalise
+from apprentice.systems.speech.understanding import (
+    FreeInstructionsError,
+    InstructionUnderstanding,
+    load_free_instructions,
+    misheard,
+    typo,
+)
+from apprentice.systems.task.task_model import ACTIONS
 
 TUNING = Path(__file__).parent / "free_instructions_tuning.yaml"
 TEST_SET = Path(__file__).parents[3] / "benchmarks" / "data" / "free_instructions_test.yaml"

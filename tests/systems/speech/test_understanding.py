@@ -3,6 +3,7 @@ rule over n-best lists, and the set files."""
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from apprentice.systems.speech.instructions import load_instructions, normalise
@@ -111,3 +112,23 @@ def test_a_bad_set_file_names_the_file_and_the_entry(tmp_path):
         load_free_instructions(bad)
     with pytest.raises(FreeInstructionsError, match="does not exist"):
         load_free_instructions(tmp_path / "missing.yaml")
+
+
+@pytest.mark.speech
+def test_spoken_free_instructions_through_the_headset(understanding):
+    from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
+    from apprentice.systems.speech.voices import Synthesizer
+
+    synthesizer = Synthesizer(load_instructions())
+    headset = MicrophoneModel("headset", "normal")
+    heard = {}
+    for text in ("please pick up the sponge now", "could you wipe the table for me",
+                 "what a lovely day"):
+        audio = headset.capture(synthesizer.render(text, "piper:joe"),
+                                noise_generator("test", text, 0))
+        heard[text] = understanding.understand_audio(audio, 16_000)
+    assert heard["please pick up the sponge now"].action_name == "get sponge"
+    assert heard["could you wipe the table for me"].action_name == "clean"
+    assert heard["what a lovely day"].action is None
+    silent = understanding.understand_audio(np.zeros(16_000, np.float32), 16_000)
+    assert silent.action is None and "silence" in silent.reason

@@ -4,7 +4,9 @@ the 8 action classes with a confidence, or a refusal with its reason.
 API (``apprentice teach`` and ``apprentice recognize --text`` build on it):
 
 - ``Understanding(text, action, confidence, reason)``: ``action`` is a ``task_model.ACTIONS``
-  index, None when refused; ``confidence`` in [0, 1]; ``reason`` says why, in words.
+  index, None when refused; ``confidence`` in [0, 1] (for a refusal, that of the best guess
+  there was, 0 when none); ``reason`` says why, in words; ``text`` is what was typed, or for
+  audio the hypothesis that decided.
 - ``InstructionUnderstanding(instructions)``: cheap to build (the recogniser is loaded on the
   first utterance). ``understand_text(text)``, ``understand_audio(samples, sample_rate)`` and
   ``understand_hypotheses(hypotheses)`` (a recogniser's n-best list, best first).
@@ -67,7 +69,8 @@ class FreeInstructionsError(InstructionsError):
 @dataclasses.dataclass(frozen=True)
 class Understanding:
     """What a text was understood as: ``action`` (an index into ``task_model.ACTIONS``, None
-    when refused), a ``confidence`` in [0, 1] and the ``reason`` in words."""
+    when refused), a ``confidence`` in [0, 1] and the ``reason`` in words; ``text`` is the
+    typed text, or the recognised hypothesis that decided."""
 
     text: str
     action: int | None
@@ -89,7 +92,7 @@ def typo(word: str) -> str | None:
 
 
 @functools.lru_cache(maxsize=1)
-def _content_phonemes() -> tuple[tuple[str, str], ...]:
+def _heard_phonemes() -> tuple[tuple[str, str], ...]:
     from apprentice.systems.speech.phonetic_matcher import phoneme_string
     from apprentice.systems.speech.pronunciation import sentence_phonemes
 
@@ -114,7 +117,7 @@ def misheard(word: str) -> str | None:
     if not heard:
         return None
     best, distance = None, MISHEARD_DISTANCE
-    for candidate, phonemes in _content_phonemes():
+    for candidate, phonemes in _heard_phonemes():
         if phonemes[0] != heard[0]:
             continue
         d = Levenshtein.normalized_distance(heard, phonemes)

@@ -114,7 +114,6 @@ def test_a_bad_set_file_names_the_file_and_the_entry(tmp_path):
         load_free_instructions(tmp_path / "missing.yaml")
 
 
-@pytest.mark.speech
 def test_spoken_free_instructions_through_the_headset(understanding):
     from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
     from apprentice.systems.speech.voices import Synthesizer

@@ -16,7 +16,7 @@ import re
 
 VERBS = {
     **dict.fromkeys(("grab", "fetch", "pick", "grasp", "lift", "collect", "hold", "bring",
-                     "seize", "retrieve", "obtain", "snatch", "raise"), "get"),
+                     "seize", "retrieve", "obtain", "snatch", "raise", "carry", "hand"), "get"),
     "take": "get",
     "get": "get-or-go",
     **dict.fromkeys(("drop", "put", "place", "release", "leave", "set", "lay", "deposit",
@@ -101,6 +101,9 @@ PHRASES = (
     # request frames that would otherwise read as questions or statements
     (r"\bwhy (do|would) not (you|we)\b", "please"), (r"\bhow about (you|we)\b", "please"),
     (r"\bwould you mind\b", "please"), (r"\bdo you mind\b", "please"),
+    (r"\b(would|could|will)? ?(you )?be (so kind as|kind enough|good enough|a dear and)( to)?\b",
+     "please"),
+    (r"\bi (said|say|told you to|asked you to)\b", "please"),
     (r"\b(i|we) (would like|want|need|wish|would love) (you|u) to\b", "please"),
     (r"\b(i|we) (would like|want|need) to see you\b", "please"),
     (r"\bit is time to\b", "please"), (r"\btime to\b", "please"), (r"\blet-us\b", "please"),

@@ -15,6 +15,8 @@ get sponge:
   - I need you to get the sponge
   - could you please pick up the sponge for me
   - er take the the sponge
+  - would you be so kind as to grab the sponge
+  - hand me the sponge
 get cup:
   - pick up the cup now
   - grab the mug
@@ -67,6 +69,7 @@ go home:
   - head back home now
   - please return to the home position
   - get back to the start
+  - I said go home
 go left:
   - go to the left please
   - move to the left
@@ -106,6 +109,7 @@ clean:
   - um clean this
   - wipe the table clean
   - give it a scrub
+  - be a dear and wipe the table
 not an instruction:
   - what day is it
   - great job
@@ -137,3 +141,5 @@ not an instruction:
   - forget about it
   - correct
   - good boy
+  - I said hello
+  - you did great

@@ -72,7 +72,7 @@ class Hypotheses:
         if path is not None and path.exists():
             with gzip.open(path, "rt") as stream:
                 self.table = json.load(stream)
-        self.decoded = 0
+        self.decoded = self.saved = 0
 
     def get(self, text: str, voice: str, microphone: MicrophoneModel) -> list[str]:
         key = json.dumps([text, voice, microphone.key, self.decoder.settings_key])
@@ -87,11 +87,13 @@ class Hypotheses:
         return self.table[key]
 
     def save(self) -> None:
-        if self.path is None:
+        """Write the table if anything new was decoded (bytes stable: no gzip time stamp)."""
+        if self.path is None or self.decoded == self.saved:
             return
         from apprentice.systems.atomic_file import write_atomically
 
-        write_atomically(self.path, gzip.compress(json.dumps(self.table).encode()))
+        write_atomically(self.path, gzip.compress(json.dumps(self.table).encode(), mtime=0))
+        self.saved = self.decoded
 
 
 def typed(understanding: InstructionUnderstanding, items, instructions) -> list[str]:

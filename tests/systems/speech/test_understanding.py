@@ -97,6 +97,8 @@ def test_audio_rule_phonetic_match_first_then_free_understanding(understanding):
     free = understanding.understand_hypotheses(["could you please grab me that sponge",
                                                 "could you police grab me that sponge"])
     assert free.action_name == "get sponge" and "free understanding" in free.reason
+    phrasing = understanding.understand_hypotheses(["grab the mob"])
+    assert phrasing.action_name == "get cup" and "phrasing 'grab the mug'" in phrasing.reason
     refused = understanding.understand_hypotheses(["what time is it", "what time is its"])
     assert refused.action is None and "question" in refused.reason
     assert understanding.understand_hypotheses([]).reason == "nothing heard"

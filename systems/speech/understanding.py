@@ -32,7 +32,8 @@ Audio: the paper's post-processing stays the first stage. The rule, over the dec
 5. otherwise nothing is understood, with the free reading's reason and the nearest sentence.
 
 The matcher alone always picks a sentence; steps 2-5 add free words and let what sounds like
-none of them ("what time is it") be refused.
+none of them ("what time is it") be refused. Measured by ``benchmarks/free_instructions.py`` on
+a held-out set (``benchmarks/results/free_instructions.md``).
 """
 
 from __future__ import annotations

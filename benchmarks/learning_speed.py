@@ -1,51 +1,94 @@
-"""Speed of learning: decisions per second through the Diagram against the plain reference
-loop (same cores, same runs, one process), and the wall time of the default reproduction.
+"""Speed of learning: decisions per second through the Diagram against a bare vectorised
+kernel of the same step (``learning_kernel.py``) and the plain reference loop, with the same
+runs in the same process, and the wall time of the default reproduction.
 
-    python benchmarks/learning_speed.py            # both measurements
-    python benchmarks/learning_speed.py --no-reproduce
+    python benchmarks/learning_speed.py                 # 100 runs (a default task), and reproduce
+    python benchmarks/learning_speed.py --runs 50,300 --no-reproduce
 
-Goals (issue 2): the Diagram at least a third of the plain loop's rate; the default
-`apprentice reproduce` (100 runs x 100 episodes x 3 set-ups, all cores) in at most 20 s.
+Before a rate is printed, the kernel's and the reference loop's per-run arrays (episode
+lengths and rewards, Q-tables, advice counts) are checked equal to the Diagram's.
+Goals (issue 12): the Diagram at least a third of the kernel's rate, for RL and for IRL with
+speech hearing (cached); the default `apprentice reproduce` (100 runs x 100 episodes x 3
+set-ups, all cores) in at most 10 s on a 2-core machine.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import platform
 import subprocess
 import sys
 import tempfile
 import time
 
+import numpy as np
+from learning_kernel import RunKernel
+
 from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import load_config
 from apprentice.reference_loop import RunReferenceLoop
+from apprentice.runner import RESULT_FIELDS
 
 
-def decisions_per_second(runner, repeats: int) -> float:
-    best = 0.0
+def machine() -> str:
+    """One line naming the CPU, the cores and the load (the figures depend on all three)."""
+    model = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo") as cpuinfo:
+            model = next(line.split(":", 1)[1].strip() for line in cpuinfo
+                         if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    load = ", ".join(f"{value:.2f}" for value in os.getloadavg())
+    return f"machine: {model}, {os.cpu_count()} cores, load average {load}"
+
+
+def best_rate(runner, repeats: int):
+    """The best decisions/s of ``repeats`` calls, and the last call's result."""
+    best, result = 0.0, None
     for _ in range(repeats):
         started = time.perf_counter()
-        learner = runner()
+        result = runner()
         elapsed = time.perf_counter() - started
-        best = max(best, learner.episode_actions.sum() / elapsed)
-    return best
+        best = max(best, result.episode_actions.sum() / elapsed)
+    return best, result
+
+
+def check_equal(name: str, reference, other) -> None:
+    for field in RESULT_FIELDS:
+        if not np.array_equal(getattr(reference, field), getattr(other, field)):
+            raise SystemExit(f"{name} differs from the Diagram in {field}: not comparable")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=50, help="runs stepped together")
+    parser.add_argument("--runs", default="100",
+                        help="comma-separated numbers of runs stepped together (default 100)")
+    parser.add_argument("--setups", default="rl,irl_pro1_1m")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-reproduce", action="store_true")
     args = parser.parse_args()
-    config = load_config(overrides=[f"runs={args.runs}"])
-    runs = range(args.runs)
-    print(f"hearing: {config.hearing.mode}; {args.runs} runs stepped together in one process")
-    print(f"{'set-up':<18} {'Diagram dec/s':>14} {'plain loop dec/s':>17} {'ratio':>7}")
-    for setup in ("rl", "irl_pro1_1m"):
-        diagram = decisions_per_second(
-            lambda: SimulateUntilDone(MakeCleaningDiagram(config, setup, runs)), args.repeats)
-        plain = decisions_per_second(lambda: RunReferenceLoop(config, setup, runs), args.repeats)
-        print(f"{setup:<18} {diagram:14,.0f} {plain:17,.0f} {diagram / plain:7.2f}")
+    print(machine())
+    config = load_config()
+    print(f"hearing: {config.hearing.mode} ({config.hearing.speech}); "
+          f"{config.episodes} episodes; best of {args.repeats}")
+    print(f"{'set-up':<14} {'runs':>5} {'kernel dec/s':>13} {'Diagram dec/s':>14} "
+          f"{'plain loop dec/s':>17} {'Diagram/kernel':>15}")
+    for runs in (int(value) for value in args.runs.split(",")):
+        for setup in args.setups.split(","):
+            indices = range(runs)
+            kernel, by_kernel = best_rate(lambda: RunKernel(config, setup, indices),
+                                          args.repeats)
+            diagram, by_diagram = best_rate(
+                lambda: SimulateUntilDone(MakeCleaningDiagram(config, setup, indices)),
+                args.repeats)
+            plain, by_plain = best_rate(lambda: RunReferenceLoop(config, setup, indices),
+                                        args.repeats)
+            check_equal("the kernel", by_diagram, by_kernel)
+            check_equal("the plain loop", by_diagram, by_plain)
+            print(f"{setup:<14} {runs:>5} {kernel:13,.0f} {diagram:14,.0f} {plain:17,.0f} "
+                  f"{diagram / kernel:15.2f}", flush=True)
     if not args.no_reproduce:
         with tempfile.TemporaryDirectory() as out:
             started = time.perf_counter()
@@ -53,6 +96,7 @@ def main() -> None:
                             "--quiet"], check=True, stdout=subprocess.DEVNULL)
             print(f"default `apprentice reproduce` (fresh --out, all cores): "
                   f"{time.perf_counter() - started:.1f} s wall")
+    print(machine())
 
 
 if __name__ == "__main__":

@@ -11,6 +11,9 @@ same arithmetic. Two liberties a kernel may take, and the Diagram does not:
   is computed once per step and stream rather than once per run;
 - finished runs are dropped from the arrays (compacted), so no work is spent on them.
 
+It uses the same per-row pattern tables as ``counter_rng.choose_among``, so that the two
+sides of the comparison are equally clever about the arithmetic.
+
 The random numbers are the project's (``counter_rng``'s SplitMix64 finaliser on the same keys,
 steps and stream ids), so for the same config the kernel reproduces the Diagram's episodes
 exactly; ``learning_speed.py`` checks that every per-run array is equal before it prints a rate.
@@ -26,8 +29,8 @@ import numpy as np
 from apprentice.diagrams.cleaning_diagram import (advise_parameters, channel_accuracy,
                                                   sarsa_parameters, setup_run_keys)
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.affordance_models import load_affordance_model
-from apprentice.systems.task_model import FINAL, OPTIMAL_ACTIONS, START, TRANSITIONS
+from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.task.task_model import FINAL, OPTIMAL_ACTIONS, START, TRANSITIONS
 
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
@@ -39,17 +42,28 @@ _SPEECH_STREAMS = (0, 1, 2, 3, 4, 5, 6, 16, 17, 18)
 
 
 def _mix(z: np.ndarray) -> np.ndarray:
-    z = (z ^ (z >> np.uint64(30))) * _M1
-    z = (z ^ (z >> np.uint64(27))) * _M2
-    return z ^ (z >> np.uint64(31))
+    z ^= z >> np.uint64(30)
+    z *= _M1
+    z ^= z >> np.uint64(27)
+    z *= _M2
+    z ^= z >> np.uint64(31)
+    return z
+
+
+# A row of 8 bools is a uint64 of 0/1 bytes: one product gathers them into a byte pattern,
+# and two tables of the 256 patterns give the count of True entries and the k-th one.
+_GATHER = np.uint64(0x0102040810204080)
+_BITS = (np.arange(256)[:, None] >> np.arange(8)) & 1
+_COUNT = _BITS.sum(axis=1)
+_KTH = np.array([np.pad(np.flatnonzero(row), (0, 8 - row.sum()), constant_values=-1)
+                 for row in _BITS])
 
 
 def _choose(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Per row, a uniformly chosen True column (u in [0, 1)); -1 for an empty row."""
-    counts = mask.sum(axis=1)
-    pick = np.minimum((u * counts).astype(np.int64), np.maximum(counts - 1, 0))
-    chosen = np.argmax(np.cumsum(mask, axis=1) > pick[:, None], axis=1)
-    return np.where(counts > 0, chosen, -1)
+    """Per row of a (n, 8) bool mask, a uniformly chosen True column; -1 for an empty row."""
+    pattern = (np.ascontiguousarray(mask).view(np.uint64)[:, 0] * _GATHER) >> np.uint64(56)
+    counts = _COUNT[pattern]
+    return _KTH[pattern, np.minimum((u * counts).astype(np.int64), np.maximum(counts - 1, 0))]
 
 
 @dataclasses.dataclass
@@ -77,7 +91,7 @@ def RunKernel(config: ExperimentConfig, setup_name: str,
     speech = config.hearing.mode == "speech" and setup.teacher
     if speech:
         from apprentice.diagrams.speech_hearing import load_replay_table, speech_settings
-        from apprentice.systems.spoken_advice import sentence_table
+        from apprentice.systems.speech.spoken_advice import sentence_table
 
         settings = speech_settings(config.hearing)
         replay = load_replay_table(settings, setup.microphone, setup.placement)

@@ -52,18 +52,19 @@ def advise(params: AdviseParameters, keys: np.ndarray, observation: Observation)
     silent = np.full(runs, NO_ACTION, dtype=np.int64)
     if not params.enabled:
         return Advice(action=silent, correct=np.zeros(runs, bool), step=step.copy())
-    u_feedback, u_consistency, u_tie, u_wrong = counter_rng.uniform_streams(
-        keys, step, (STREAM_FEEDBACK, STREAM_CONSISTENCY, STREAM_OPTIMAL_TIE,
-                     STREAM_WRONG_ACTION))
-    speaks = (u_feedback < params.feedback_probability) & (state != FINAL)
-    consistent = u_consistency < params.consistency
+    wrong_advice = params.inconsistency == "wrong_advice"
+    u = counter_rng.uniform_streams(
+        keys, step, (STREAM_FEEDBACK, STREAM_CONSISTENCY, STREAM_OPTIMAL_TIE)
+        + ((STREAM_WRONG_ACTION,) if wrong_advice else ()))
+    speaks = (u[0] < params.feedback_probability) & (state != FINAL)
+    consistent = u[1] < params.consistency
     optimal = OPTIMAL_ACTIONS[state]
-    best = counter_rng.choose_among(optimal, u_tie)
-    if params.inconsistency == "silent":
+    best = counter_rng.choose_among(optimal, u[2])
+    if wrong_advice:
+        wrong = counter_rng.choose_among(~optimal, u[3])
+        action, correct = np.where(consistent, best, wrong), consistent
+    else:
         speaks &= consistent
         action, correct = best, np.ones(runs, bool)
-    else:
-        wrong = counter_rng.choose_among(~optimal, u_wrong)
-        action, correct = np.where(consistent, best, wrong), consistent
     return Advice(action=np.where(speaks, action, NO_ACTION), correct=speaks & correct,
                   step=step.copy())

@@ -92,10 +92,25 @@ class SarsaState:
         """(R,) bool: the run has finished all its episodes."""
         return self.episode >= self.episode_actions.shape[1]
 
+    def __post_init__(self):
+        self._shared = False
+
     def __deepcopy__(self, memo) -> SarsaState:
-        # Drake copies abstract state for every unrestricted update; copying the arrays
-        # directly is several times faster than the generic deepcopy.
-        return SarsaState(*[getattr(self, name).copy() for name in _SARSA_FIELDS])
+        # Drake copies abstract state twice per unrestricted update (the context's into its
+        # scratch state, and the updated scratch back). A copy shares the arrays and both
+        # objects are marked shared; the first write to either (``make_writable``) copies
+        # them, so an update copies the arrays once, and no state ever sees another's writes.
+        twin = object.__new__(SarsaState)
+        twin.__dict__.update(self.__dict__)
+        twin._shared = self._shared = True
+        return twin
+
+    def make_writable(self) -> None:
+        """Own the arrays before writing to them in place (see ``__deepcopy__``)."""
+        if self._shared:
+            for name in _SARSA_FIELDS:
+                setattr(self, name, getattr(self, name).copy())
+            self._shared = False
 
 
 _SARSA_FIELDS = tuple(field.name for field in dataclasses.fields(SarsaState))
@@ -132,6 +147,7 @@ def sarsa_decide(learner: SarsaState, params: SarsaParameters, observation: Obse
     runs = fresh_runs(learner, observation)
     if runs.size == 0:
         return runs
+    learner.make_writable()
     learner.last_step[runs] = observation.step[runs]
     new_state = observation.state[runs]
     afforded = affordances.afforded[runs]

@@ -19,9 +19,13 @@ _TO_UNIT = 1.0 / float(1 << 53)
 
 
 def _mix(z: np.ndarray) -> np.ndarray:
-    z = (z ^ (z >> np.uint64(30))) * _M1
-    z = (z ^ (z >> np.uint64(27))) * _M2
-    return z ^ (z >> np.uint64(31))
+    """SplitMix64's finaliser, elementwise (in place on a fresh array: ``z`` is consumed)."""
+    z ^= z >> np.uint64(30)
+    z *= _M1
+    z ^= z >> np.uint64(27)
+    z *= _M2
+    z ^= z >> np.uint64(31)
+    return z
 
 
 def run_keys(seed: int, label: str, run_indices: np.ndarray | list[int]) -> np.ndarray:
@@ -51,8 +55,11 @@ def uniform_streams(keys: np.ndarray, counters: np.ndarray,
                     streams: tuple[int, ...]) -> np.ndarray:
     """``uniform`` for several streams at once: shape (len(streams), runs), in one pass."""
     # Unsigned array arithmetic wraps modulo 2**64 silently, which is what the mixer wants.
-    counter = (np.asarray(counters, dtype=np.uint64)[None, :] * _STREAM_STRIDE
-               + np.asarray(streams, dtype=np.uint64)[:, None])
+    counters = np.asarray(counters, dtype=np.uint64)
+    streams = np.asarray(streams, dtype=np.uint64)[:, None]
+    if counters.size and (counters == counters[0]).all():
+        counters = counters[:1]  # runs in lockstep: one inner mix per stream serves them all
+    counter = counters[None, :] * _STREAM_STRIDE + streams
     z = _mix(np.asarray(keys, dtype=np.uint64)[None, :] ^ _mix(counter * _GOLDEN + _GOLDEN))
     return (z >> np.uint64(11)).astype(np.float64) * _TO_UNIT
 
@@ -60,10 +67,47 @@ def uniform_streams(keys: np.ndarray, counters: np.ndarray,
 def choose_among(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Per row, the index of a uniformly chosen True entry of ``mask`` (shape (runs, n)).
 
-    ``u`` holds one uniform number per row. Rows with no True entry give -1.
+    ``u`` holds one uniform number per row. Rows with no True entry give -1. The k-th True
+    entry of a row is the one at position ``floor(u * count)`` (at most count - 1).
     """
+    if mask.shape[1] > 8:
+        return _choose_among_wide(mask, u)
+    # Up to 8 columns: each row's pattern is one byte, and two tables of the 256 patterns
+    # (how many entries are True, where the k-th True entry is) answer with no per-column work.
+    pattern = _row_patterns(mask)
+    counts = _POPCOUNT[pattern]
+    pick = np.minimum((u * counts).astype(np.int64), np.maximum(counts - 1, 0))
+    return _NTH_TRUE[pattern, pick]
+
+
+def _row_patterns(mask: np.ndarray) -> np.ndarray:
+    """Each row of a (runs, n <= 8) bool mask as the byte sum(mask[:, i] << i)."""
+    if mask.shape[1] != 8 or not np.little_endian:
+        return np.packbits(mask, axis=1, bitorder="little")[:, 0]
+    # Eight bools are the eight bytes of a uint64 (0 or 1 each); one multiplication gathers
+    # bit 0 of every byte into the top byte (no two partial products overlap there).
+    rows = np.ascontiguousarray(mask, dtype=bool).view(np.uint64)[:, 0]
+    return (rows * _GATHER_BITS) >> np.uint64(56)
+
+
+_GATHER_BITS = np.uint64(0x0102040810204080)
+
+
+def _choose_among_wide(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
     counts = mask.sum(axis=1)
     pick = np.minimum((u * counts).astype(np.int64), np.maximum(counts - 1, 0))
     cumulative = np.cumsum(mask, axis=1)
     chosen = np.argmax(cumulative > pick[:, None], axis=1)
     return np.where(counts > 0, chosen, -1)
+
+
+def _pattern_tables() -> tuple[np.ndarray, np.ndarray]:
+    bits = (np.arange(256)[:, None] >> np.arange(8)) & 1
+    nth = np.full((256, 8), -1, dtype=np.int64)
+    for pattern in range(256):
+        columns = np.flatnonzero(bits[pattern])
+        nth[pattern, :columns.size] = columns
+    return bits.sum(axis=1), nth
+
+
+_POPCOUNT, _NTH_TRUE = _pattern_tables()

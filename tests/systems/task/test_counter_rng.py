@@ -38,3 +38,39 @@ def test_choose_among_is_uniform_over_true_entries():
     assert counts[1] == counts[4] == 0
     assert np.all(np.abs(counts[[0, 2, 3]] / 30_000 - 1 / 3) < 0.015)
     assert counter_rng.choose_among(np.zeros((1, 5), bool), np.array([0.5]))[0] == -1
+
+
+def _reference_uniform(key: int, counter: int, stream: int) -> float:
+    """The generator's definition in Python integers (SplitMix64's finaliser, twice)."""
+    mask = (1 << 64) - 1
+
+    def mix(z):
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
+        return z ^ (z >> 31)
+
+    golden = 0x9E3779B97F4A7C15
+    inner = mix(((counter * 256 + stream) * golden + golden) & mask)
+    return (mix(key ^ inner) >> 11) / float(1 << 53)
+
+
+def test_lockstep_and_mixed_counters_both_follow_the_definition():
+    keys = counter_rng.run_keys(3, "irl", range(5))
+    for counters in (np.full(5, 41), np.array([41, 41, 7, 41, 0])):
+        draws = counter_rng.uniform_streams(keys, counters, (0, 3, 18))
+        expected = [[_reference_uniform(int(k), int(c), s) for k, c in zip(keys, counters)]
+                    for s in (0, 3, 18)]
+        assert np.array_equal(draws, np.array(expected))
+
+
+def test_choose_among_picks_the_kth_true_entry_for_every_pattern():
+    rng = np.random.default_rng(5)
+    for width in (5, 8, 12):
+        masks = rng.random((512, width)) < rng.random((512, 1))
+        masks[:256, :min(width, 8)] = (np.arange(256)[:, None] >> np.arange(min(width, 8))) & 1
+        u = rng.random(512)
+        expected = []
+        for row, draw in zip(masks, u):
+            columns = np.flatnonzero(row)
+            expected.append(columns[int(draw * columns.size)] if columns.size else -1)
+        assert np.array_equal(counter_rng.choose_among(masks, u), expected)

@@ -28,7 +28,7 @@ from learning_kernel import RunKernel
 from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import load_config
 from apprentice.reference_loop import RunReferenceLoop
-from apprentice.runner import RESULT_FIELDS
+from apprentice.worker import RESULT_FIELDS
 
 
 def machine() -> str:

@@ -15,11 +15,10 @@ from tqdm import tqdm
 
 from apprentice.diagrams.cleaning_diagram import channel_accuracy
 from apprentice.diagrams.config import ExperimentConfig, dump_config
-from apprentice.plots import fig11_png
 from apprentice.results import RunFolder, Task, npz_bytes
 from apprentice.runner import plan_tasks, run_tasks_locally
 from apprentice.summary import summarise_setup
-from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.atomic_file import write_atomically
 
 
@@ -75,7 +74,7 @@ def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
               progress: bool = True) -> dict:
     """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
     # Load the affordance weights once here, so a bad file is one clear error before any work.
-    load_affordance_model(config.affordance.model, config.affordance.weights)
+    load_affordance_answers(config.affordance.model, config.affordance.weights)
     folder = RunFolder(out)
     folder.claim(dump_config(config))
     names = [setup.name for setup in config.setups]
@@ -92,5 +91,7 @@ def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
     write_atomically(folder.root / "qtables.npz",
                      npz_bytes({name: arrays["q"] for name, arrays in results.items()}))
     write_atomically(folder.root / "summary.json", json.dumps(summary, indent=1) + "\n")
+    from apprentice.plots import fig11_png  # matplotlib: not needed before the runs are done
+
     write_atomically(folder.root / "fig11.png", fig11_png(summary))
     return summary

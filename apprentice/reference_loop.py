@@ -20,7 +20,7 @@ from apprentice.diagrams.cleaning_diagram import (
     setup_run_keys,
 )
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.learning.advise import advise
 from apprentice.systems.learning.sarsa import SarsaState, sarsa_decide
 from apprentice.systems.speech.noisy_channel import hear_through_channel
@@ -42,8 +42,8 @@ def RunReferenceLoop(config: ExperimentConfig, setup_name: str,
         hear = PlainSpeechHearing(config, setup, keys)
     else:
         hear = functools.partial(hear_through_channel, channel_accuracy(config, setup), keys)
-    predicted_next = load_affordance_model(config.affordance.model,
-                                           config.affordance.weights).predict_table()
+    predicted_next = load_affordance_answers(config.affordance.model,
+                                             config.affordance.weights).predict_table()
     runs = len(keys)
     learner = SarsaState.initial(keys, params.episodes)
     observation = Observation.initial(runs, START)

@@ -8,6 +8,7 @@ numbers do not depend on where it ran.
 from __future__ import annotations
 
 import os
+import sys
 
 import numpy as np
 
@@ -35,13 +36,13 @@ def task_arrays(task: Task, learner: SarsaState) -> dict[str, np.ndarray]:
 
 
 def initialise_worker() -> None:
-    """Keep each worker on one thread: the pool, not torch or BLAS, uses the cores."""
+    """Keep each worker on one thread: the pool, not torch or BLAS, uses the cores. Torch is
+    not imported for this (a task needs it only to rebuild a stale affordance answers table,
+    and then reads OMP_NUM_THREADS); if it is already loaded, it is told directly."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    try:
-        import torch
+    torch = sys.modules.get("torch")
+    if torch is not None:
         torch.set_num_threads(1)
-    except ImportError:
-        pass
 
 
 def simulate_task_from_text(config_text: str, task: Task) -> tuple[Task, dict[str, np.ndarray]]:

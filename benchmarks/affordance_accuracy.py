@@ -21,7 +21,7 @@ import torch
 
 from apprentice.systems.affordance.common import accuracy, all_pairs
 from apprentice.systems.affordance.dmlp import DmlpPredictor, fit_dmlp
-from apprentice.systems.affordance.models import MODELS, load_affordance_model
+from apprentice.systems.affordance.models import MODEL_NAMES, load_affordance_model
 from apprentice.systems.affordance.predictor import AffordancePredictor
 from apprentice.systems.affordance.training import accuracy_table, cross_validate, train_model
 from apprentice.systems.task import task_model
@@ -76,7 +76,7 @@ def main() -> None:
     states, actions, targets = all_pairs()
 
     results = {}
-    for name in MODELS:
+    for name in MODEL_NAMES:
         shipped = load_affordance_model(name)
         spread = held_out_spread(name, args.seeds, args.folds)
         results[name] = {"all_pairs": accuracy(shipped.predict(states, actions), targets),
@@ -92,7 +92,7 @@ def main() -> None:
     for name, entry in results.items():
         print(f"{name}: {entry['spread']}")
 
-    for name in MODELS:
+    for name in MODEL_NAMES:
         started = time.perf_counter()
         model = train_model(name, seed=0)
         print(f"{name}: training on all 368 pairs (seed 0) took "

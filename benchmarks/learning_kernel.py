@@ -26,10 +26,14 @@ import typing
 
 import numpy as np
 
-from apprentice.diagrams.cleaning_diagram import (advise_parameters, channel_accuracy,
-                                                  sarsa_parameters, setup_run_keys)
+from apprentice.diagrams.cleaning_diagram import (
+    advise_parameters,
+    channel_accuracy,
+    sarsa_parameters,
+    setup_run_keys,
+)
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.task.task_model import FINAL, OPTIMAL_ACTIONS, START, TRANSITIONS
 
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -86,8 +90,8 @@ def RunKernel(config: ExperimentConfig, setup_name: str,
     setup = config.setup(setup_name)
     keys = setup_run_keys(config, setup, run_indices)
     learner, teacher = sarsa_parameters(config), advise_parameters(config, setup)
-    afforded_table = load_affordance_model(config.affordance.model,
-                                           config.affordance.weights).predict_table() >= 0
+    afforded_table = load_affordance_answers(config.affordance.model,
+                                             config.affordance.weights).predict_table() >= 0
     speech = config.hearing.mode == "speech" and setup.teacher
     if speech:
         from apprentice.diagrams.speech_hearing import load_replay_table, speech_settings

@@ -15,6 +15,7 @@ set-ups, all cores) in at most 10 s on a 2-core machine.
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import platform
 import subprocess
@@ -78,13 +79,18 @@ def main() -> None:
     for runs in (int(value) for value in args.runs.split(",")):
         for setup in args.setups.split(","):
             indices = range(runs)
-            kernel, by_kernel = best_rate(lambda: RunKernel(config, setup, indices),
-                                          args.repeats)
-            diagram, by_diagram = best_rate(
-                lambda: SimulateUntilDone(MakeCleaningDiagram(config, setup, indices)),
-                args.repeats)
-            plain, by_plain = best_rate(lambda: RunReferenceLoop(config, setup, indices),
-                                        args.repeats)
+            runners = {
+                "kernel": functools.partial(RunKernel, config, setup, indices),
+                "Diagram": lambda setup=setup, indices=indices: SimulateUntilDone(
+                    MakeCleaningDiagram(config, setup, indices)),
+                "plain": functools.partial(RunReferenceLoop, config, setup, indices),
+            }
+            rates, results = {}, {}
+            for name, runner in runners.items():
+                rates[name], results[name] = best_rate(runner, args.repeats)
+            kernel, diagram, plain = rates["kernel"], rates["Diagram"], rates["plain"]
+            by_diagram, by_kernel, by_plain = (results[name] for name in ("Diagram", "kernel",
+                                                                           "plain"))
             check_equal("the kernel", by_diagram, by_kernel)
             check_equal("the plain loop", by_diagram, by_plain)
             print(f"{setup:<14} {runs:>5} {kernel:13,.0f} {diagram:14,.0f} {plain:17,.0f} "

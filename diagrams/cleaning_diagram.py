@@ -22,7 +22,7 @@ from apprentice.diagrams.config import ExperimentConfig, SetupConfig
 from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
 from apprentice.models.paper_numbers import sentence_accuracy
 from apprentice.systems.affordance.common import AffordanceModel
-from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.models import AffordanceAnswers, load_affordance_answers
 from apprentice.systems.affordance.predictor import AffordancePredictor
 from apprentice.systems.learning.advise import AdviseParameters
 from apprentice.systems.learning.learner import Learner
@@ -107,12 +107,14 @@ def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshc
 
 def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
                         run_indices: typing.Sequence[int], meshcat=None,
-                        affordance_model: AffordanceModel | None = None) -> CleaningDiagram:
+                        affordance_model: AffordanceModel | AffordanceAnswers | None = None
+                        ) -> CleaningDiagram:
     """Build the Diagram that steps the given runs of one set-up of ``config``.
 
-    ``affordance_model`` is the trained predictor the learner asks; give it when building many
-    Diagrams (a worker, a sweep) so the weights are read once. Without it the config's weights
-    (``affordance.model``, ``affordance.weights``) are loaded here.
+    ``affordance_model`` is the trained predictor the learner asks, or its answers table; give
+    it when building many Diagrams (a worker, a sweep) so the weights are read once. Without it
+    the answers of the config's weights (``affordance.model``, ``affordance.weights``) are
+    loaded here (``models.load_affordance_answers``: no torch while the cached table is fresh).
     """
     setup = config.setup(setup_name)
     run_indices = np.asarray(run_indices, dtype=np.int64)
@@ -120,8 +122,8 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     builder = DiagramBuilder()
     command_in, observation_out, period = AddRobot(builder, config, len(keys), meshcat)
     if affordance_model is None:
-        affordance_model = load_affordance_model(config.affordance.model,
-                                                 config.affordance.weights)
+        affordance_model = load_affordance_answers(config.affordance.model,
+                                                   config.affordance.weights)
     affordances = builder.AddNamedSystem("affordance_predictor",
                                          AffordancePredictor(affordance_model))
     teacher = builder.AddNamedSystem("teacher", Teacher(advise_parameters(config, setup), keys))

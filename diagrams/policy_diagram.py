@@ -16,7 +16,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from apprentice.diagrams.cleaning_diagram import AddRobot
 from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
-from apprentice.systems.affordance.models import load_affordance_model
+from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.affordance.predictor import AffordancePredictor
 from apprentice.systems.learning.policy_driver import PolicyDriver
 
@@ -37,7 +37,7 @@ def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram
     builder = DiagramBuilder()
     command_in, observation_out, period = AddRobot(builder, config, 1, meshcat)
     affordances = builder.AddNamedSystem("affordance_predictor", AffordancePredictor(
-        load_affordance_model(config.affordance.model, config.affordance.weights)))
+        load_affordance_answers(config.affordance.model, config.affordance.weights)))
     driver = builder.AddNamedSystem("policy", PolicyDriver(
         values, config.episodes, config.max_actions_per_episode, period, period / 2))
     builder.Connect(observation_out, affordances.GetInputPort("observation"))

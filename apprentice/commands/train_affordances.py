@@ -47,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
 
     from apprentice.systems.affordance.common import accuracy, all_pairs
     from apprentice.systems.affordance.models import (
-        MODELS,
+        MODEL_NAMES,
+        load_affordance_answers,
         shipped_weights_folder,
         weights_file_name,
     )
@@ -55,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
 
     out = pathlib.Path(args.out) if args.out else shipped_weights_folder()
     states, actions, targets = all_pairs()
-    bar = tqdm(total=len(MODELS) * (1 + args.folds), unit="fit", disable=args.quiet,
+    bar = tqdm(total=len(MODEL_NAMES) * (1 + args.folds), unit="fit", disable=args.quiet,
                desc="training")
 
     def progress(message: str) -> None:
@@ -63,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
 
     report = {"seed": args.seed, "folds": args.folds, "pairs": len(targets), "models": {}}
     trained = {}
-    for name in MODELS:
+    for name in MODEL_NAMES:
         model = train_model(name, args.seed, progress=progress)
         bar.update(1)
         trained[name] = model
@@ -80,11 +81,13 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     for name, model in trained.items():
         model.save(out / weights_file_name(name))
+        load_affordance_answers(name, str(out / weights_file_name(name)))  # its answers table
     partial = out / "report.json.partial"
     partial.write_text(json.dumps(report, indent=2) + "\n")
     partial.replace(out / "report.json")
 
     print(f"affordance accuracy (seed {args.seed}; held out: {args.folds}-fold cross-validation)")
     print(accuracy_table(report["models"]))
-    print(f"wrote {', '.join(weights_file_name(n) for n in trained)} and report.json to {out}")
+    print(f"wrote {', '.join(weights_file_name(n) for n in trained)} (and their answers "
+          f"tables) and report.json to {out}")
     return 0

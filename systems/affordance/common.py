@@ -15,12 +15,15 @@ from __future__ import annotations
 
 import abc
 import pathlib
+import typing
 
 import numpy as np
-import torch
 
 from apprentice.systems.errors import UsageError
 from apprentice.systems.task import task_model
+
+if typing.TYPE_CHECKING:  # torch is imported where a network is built, saved or loaded
+    import torch
 
 WEIGHTS_FORMAT = 1
 """Version of the weights file layout; bump it when the layout changes."""
@@ -127,6 +130,8 @@ class AffordanceModel(abc.ABC):
 
     def save(self, path: str | pathlib.Path) -> None:
         """Write the weights file (see the module docstring), creating its folder."""
+        import torch
+
         path = pathlib.Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         payload = {"format": WEIGHTS_FORMAT, "model": self.NAME,
@@ -139,6 +144,8 @@ class AffordanceModel(abc.ABC):
     def load(cls, path: str | pathlib.Path) -> AffordanceModel:
         """Read a weights file written by ``save`` for this model, with a clear error if the file
         is missing, corrupt or holds another model."""
+        import torch
+
         path = pathlib.Path(path)
         remedy = "run `apprentice train-affordances` to write it again"
         if not path.is_file():

@@ -1,7 +1,7 @@
 """``AffordancePredictor``: the learner's situated affordances (SA in Algorithm 1) as a Drake
 LeafSystem.
 
-Wraps a trained affordance network (``affordance_models``): for each run's observed state it
+Wraps a trained affordance network (``models``): for each run's observed state it
 outputs which of the 8 actions the network predicts afforded, and the next-state codes it
 predicts. The learner asks this system, never the task model, so the network's mistakes, if it
 has any, are the learner's too.
@@ -9,7 +9,9 @@ has any, are the learner's too.
 Speed: the network's answer depends only on (state, action), and there are 368 such inputs, so
 the system evaluates the network once, on all of them, at construction, and each output calc
 is a table look-up (numpy fancy indexing over the runs). This is exactly the network's answer,
-mistakes included; it only moves the torch calls out of the loop.
+mistakes included; it only moves the torch calls out of the loop. Given the network's
+``models.AffordanceAnswers`` (its table, cached beside the weights) instead of the network, it
+serves the same answers without torch.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.affordance.common import AffordanceModel
+from apprentice.systems.affordance.models import AffordanceAnswers
 from apprentice.systems.task.messages import AffordanceMask, Observation
 from apprentice.systems.task.task_model import NOT_AFFORDED, NUM_ACTIONS, NUM_STATES, START
 
@@ -29,7 +32,7 @@ class AffordancePredictor(LeafSystem):
     ``runs`` only sizes the port's model value; the output follows the observation's batch.
     """
 
-    def __init__(self, model: AffordanceModel, runs: int = 1):
+    def __init__(self, model: AffordanceModel | AffordanceAnswers, runs: int = 1):
         super().__init__()
         table = np.asarray(model.predict_table(), dtype=np.int64)
         if table.shape != (NUM_STATES, NUM_ACTIONS):

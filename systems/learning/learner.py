@@ -1,7 +1,9 @@
 """``Learner``: SARSA over afforded actions (Algorithm 1) as a Drake LeafSystem.
 
-Wraps ``sarsa.sarsa_decide``. A periodic unrestricted update (at mid-period, after the robot
-has executed at offset 0) acts on every run whose observation is newer than the last one it
+Wraps ``sarsa.sarsa_decide`` (as its two halves, ``fresh_runs`` and ``decide_fresh``, so the
+affordances and the heard instruction are evaluated only when some run has a fresh
+observation). A periodic unrestricted update (at mid-period, after the robot has executed at
+offset 0) acts on every run whose observation is newer than the last one it
 acted upon, reading the affordances and the heard instruction that belong to that observation.
 Its abstract state is the ``SarsaState`` (Q-tables and episode records of all its runs); the
 output "command" is the newest command per run.
@@ -13,7 +15,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.learning.sarsa import SarsaParameters, SarsaState, sarsa_decide
+from apprentice.systems.learning.sarsa import SarsaParameters, SarsaState, decide_fresh, fresh_runs
 from apprentice.systems.task.messages import (
     ActionCommand,
     AffordanceMask,
@@ -51,10 +53,10 @@ class Learner(LeafSystem):
     def _decide(self, context, state) -> None:
         learner = state.get_mutable_abstract_state(self._state_index).get_mutable_value()
         observation = self._observation.Eval(context)
-        if not np.any((observation.step > learner.last_step) & ~learner.done):
-            return
-        sarsa_decide(learner, self._params, observation, self._affordances.Eval(context),
-                     self._heard.Eval(context))
+        runs = fresh_runs(learner, observation)
+        if runs.size:
+            decide_fresh(learner, self._params, runs, observation,
+                         self._affordances.Eval(context), self._heard.Eval(context))
 
     def _calc_command(self, context, output) -> None:
         learner = context.get_abstract_state(self._state_index).get_value()

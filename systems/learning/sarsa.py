@@ -73,19 +73,20 @@ class SarsaState:
     @staticmethod
     def initial(keys: np.ndarray, episodes: int) -> SarsaState:
         runs = len(keys)
-        zeros = lambda dtype=np.int64: np.zeros(runs, dtype=dtype)  # noqa: E731
-        return SarsaState(
+        # The (R,) counters are rows of one block, so that a copy of the state is five array
+        # copies, not seventeen (see ``make_writable``).
+        counters = np.zeros((len(_COUNTER_FIELDS), runs), dtype=np.int64)
+        rows = dict(zip(_COUNTER_FIELDS, counters))
+        rows["last_step"][:] = -1
+        rows["command_action"][:] = -1
+        learner = SarsaState(
             keys=np.asarray(keys, dtype=np.uint64).copy(),
             q=np.zeros((runs, NUM_STATES, NUM_ACTIONS)),
-            state=zeros(), action=zeros(), in_episode=zeros(bool),
-            last_step=np.full(runs, -1, dtype=np.int64),
-            episode=zeros(), actions_in_episode=zeros(),
+            in_episode=np.zeros(runs, dtype=bool),
             episode_actions=np.zeros((runs, episodes), dtype=np.int64),
-            episode_rewards=np.zeros((runs, episodes)),
-            advice_heard=zeros(), advice_followed=zeros(), advice_correct=zeros(),
-            hearing_failures=zeros(), decisions=zeros(),
-            command_action=np.full(runs, -1, dtype=np.int64), command_sequence=zeros(),
-        )
+            episode_rewards=np.zeros((runs, episodes)), **rows)
+        learner._counters = counters
+        return learner
 
     @property
     def done(self) -> np.ndarray:
@@ -94,6 +95,7 @@ class SarsaState:
 
     def __post_init__(self):
         self._shared = False
+        self._counters = None
 
     def __deepcopy__(self, memo) -> SarsaState:
         # Drake copies abstract state twice per unrestricted update (the context's into its
@@ -106,14 +108,32 @@ class SarsaState:
         return twin
 
     def make_writable(self) -> None:
-        """Own the arrays before writing to them in place (see ``__deepcopy__``)."""
-        if self._shared:
-            for name in _SARSA_FIELDS:
-                setattr(self, name, getattr(self, name).copy())
-            self._shared = False
+        """Own the arrays before writing to them in place (see ``__deepcopy__``). The keys are
+        never written, so they stay shared."""
+        if not self._shared:
+            return
+        block = self._counters
+        if block is not None and all(getattr(self, name).base is block
+                                     for name in _COUNTER_FIELDS):
+            block = block.copy()
+            for name, row in zip(_COUNTER_FIELDS, block):
+                setattr(self, name, row)
+            self._counters = block
+            names = _BLOCK_FIELDS
+        else:  # built field by field: copy field by field
+            self._counters = None
+            names = _SARSA_FIELDS
+        for name in names:
+            setattr(self, name, getattr(self, name).copy())
+        self._shared = False
 
 
 _SARSA_FIELDS = tuple(field.name for field in dataclasses.fields(SarsaState))
+_COUNTER_FIELDS = ("state", "action", "last_step", "episode", "actions_in_episode",
+                   "advice_heard", "advice_followed", "advice_correct", "hearing_failures",
+                   "decisions", "command_action", "command_sequence")
+_BLOCK_FIELDS = ("q", "in_episode", "episode_actions", "episode_rewards")
+"""The fields that are not rows of the counter block, and not the keys."""
 
 
 def epsilon_greedy(q_rows: np.ndarray, afforded: np.ndarray, keys: np.ndarray,
@@ -147,6 +167,13 @@ def sarsa_decide(learner: SarsaState, params: SarsaParameters, observation: Obse
     runs = fresh_runs(learner, observation)
     if runs.size == 0:
         return runs
+    return decide_fresh(learner, params, runs, observation, affordances, heard)
+
+
+def decide_fresh(learner: SarsaState, params: SarsaParameters, runs: np.ndarray,
+                 observation: Observation, affordances: AffordanceMask,
+                 heard: HeardInstruction) -> np.ndarray:
+    """``sarsa_decide`` for the given fresh runs (``fresh_runs``, not empty); returns them."""
     learner.make_writable()
     learner.last_step[runs] = observation.step[runs]
     new_state = observation.state[runs]

@@ -74,23 +74,28 @@ def speak(instructions: Instructions, voices: int, draws: int, keys: np.ndarray,
     empty)."""
     said = advice.action >= 0
     runs = len(said)
-    sentence = np.full(runs, -1, dtype=np.int64)
-    voice = np.full(runs, -1, dtype=np.int64)
-    draw = np.full(runs, -1, dtype=np.int64)
-    audio: list = [None] * runs if synthesizer is not None else []
-    if said.any():
-        u = counter_rng.uniform_streams(keys[said], advice.step[said],
-                                        (STREAM_SENTENCE, STREAM_VOICE, STREAM_DRAW))
-        table, counts = _sentence_table(instructions)
-        action = advice.action[said]
-        pick = np.minimum((u[0] * counts[action]).astype(np.int64), counts[action] - 1)
-        sentence[said] = table[action, pick]
-        voice[said] = np.minimum((u[1] * voices).astype(np.int64), voices - 1)
-        draw[said] = np.minimum((u[2] * draws).astype(np.int64), draws - 1)
-        if synthesizer is not None:
-            for run in np.flatnonzero(said):
-                audio[run] = synthesizer.render(instructions.sentences[sentence[run]],
-                                                voice_names[voice[run]])
+    if not said.any():
+        none = np.full(runs, -1, dtype=np.int64)
+        return Utterance(sentence=none, voice=none, draw=none, intended=none,
+                         correct=np.zeros(runs, bool), step=advice.step,
+                         audio=(None,) * runs if synthesizer is not None else ())
+    # Drawn for every run (each run's numbers depend only on its key and step) and kept where
+    # something is said: fewer array operations than gathering the speaking runs first.
+    u = counter_rng.uniform_streams(keys, advice.step, (STREAM_SENTENCE, STREAM_VOICE,
+                                                        STREAM_DRAW))
+    table, counts = _sentence_table(instructions)
+    action = np.maximum(advice.action, 0)
+    count = counts[action]
+    pick = np.minimum((u[0] * count).astype(np.int64), count - 1)
+    sentence = np.where(said, table[action, pick], -1)
+    voice = np.where(said, np.minimum((u[1] * voices).astype(np.int64), voices - 1), -1)
+    draw = np.where(said, np.minimum((u[2] * draws).astype(np.int64), draws - 1), -1)
+    audio: list = []
+    if synthesizer is not None:
+        audio = [None] * runs
+        for run in np.flatnonzero(said):
+            audio[run] = synthesizer.render(instructions.sentences[sentence[run]],
+                                            voice_names[voice[run]])
     return Utterance(sentence=sentence, voice=voice, draw=draw,
                      intended=np.where(said, advice.action, -1),
                      correct=said & advice.correct, step=advice.step, audio=tuple(audio))

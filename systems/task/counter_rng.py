@@ -56,12 +56,32 @@ def uniform_streams(keys: np.ndarray, counters: np.ndarray,
     """``uniform`` for several streams at once: shape (len(streams), runs), in one pass."""
     # Unsigned array arithmetic wraps modulo 2**64 silently, which is what the mixer wants.
     counters = np.asarray(counters, dtype=np.uint64)
-    streams = np.asarray(streams, dtype=np.uint64)[:, None]
     if counters.size and (counters == counters[0]).all():
-        counters = counters[:1]  # runs in lockstep: one inner mix per stream serves them all
-    counter = counters[None, :] * _STREAM_STRIDE + streams
-    z = _mix(np.asarray(keys, dtype=np.uint64)[None, :] ^ _mix(counter * _GOLDEN + _GOLDEN))
-    return (z >> np.uint64(11)).astype(np.float64) * _TO_UNIT
+        inner = _lockstep_inner(int(counters[0]), tuple(streams))
+    else:
+        counter = counters[None, :] * _STREAM_STRIDE + np.asarray(streams, np.uint64)[:, None]
+        inner = _mix(counter * _GOLDEN + _GOLDEN)
+    z = _mix(np.asarray(keys, dtype=np.uint64)[None, :] ^ inner)
+    z >>= np.uint64(11)
+    u = z.astype(np.float64)
+    u *= _TO_UNIT
+    return u
+
+
+def _lockstep_inner(counter: int, streams: tuple[int, ...]) -> np.ndarray:
+    """The inner mix for runs in lockstep (one counter): (len(streams), 1), in Python integers
+    (a handful of streams is cheaper so than through numpy)."""
+    mask = (1 << 64) - 1
+    inner = []
+    for stream in streams:
+        z = ((((counter << 8) + stream) & mask) * _GOLDEN_INT + _GOLDEN_INT) & mask
+        z = ((z ^ (z >> 30)) * _M1_INT) & mask
+        z = ((z ^ (z >> 27)) * _M2_INT) & mask
+        inner.append(z ^ (z >> 31))
+    return np.array(inner, dtype=np.uint64)[:, None]
+
+
+_GOLDEN_INT, _M1_INT, _M2_INT = int(_GOLDEN), int(_M1), int(_M2)
 
 
 def choose_among(mask: np.ndarray, u: np.ndarray) -> np.ndarray:

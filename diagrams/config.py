@@ -115,7 +115,10 @@ class ExperimentConfig:
     """A whole experiment: which set-ups, how many runs and episodes, and every parameter.
 
     ``runs_per_task`` is how many runs one task steps at once (vectorised inside the systems);
-    it changes speed, never results.
+    it changes speed, never results. The default, 100, is all the runs of a default set-up in
+    one Diagram: a decision period costs about the same for 50 runs as for 100 (the cost is in
+    the per-event and per-array-operation overheads, not the arithmetic), so the default
+    reproduction does half the periods it did with 50.
     """
 
     runs: int = 100
@@ -123,7 +126,7 @@ class ExperimentConfig:
     seed: int = 0
     robot: str = "symbolic"
     max_actions_per_episode: int = 100_000
-    runs_per_task: int = 50
+    runs_per_task: int = 100
     setups: list[SetupConfig] = dataclasses.field(default_factory=_paper_setups)
     learner: LearnerConfig = dataclasses.field(default_factory=LearnerConfig)
     teacher: TeacherConfig = dataclasses.field(default_factory=TeacherConfig)

@@ -10,7 +10,8 @@ Every run gets a fresh ``--out`` folder; the result files of the two codes (``ep
 ``summary.json``, ``summary.csv``, ``qtables.npz``, ``fig11.png``: those that exist) are
 compared byte for byte after the first pair of runs. Prints the median wall time of each code
 over ``--repeats`` runs, the ratio, and the load average before and after (the machine line).
-Scenario paths are resolved against this checkout, so both codes read the same file.
+Scenario paths (``scenarios/...``) are resolved against each code's own checkout: this one, and
+for the compared code ``--compare-checkout`` (default: this one, so both read the same file).
 """
 
 from __future__ import annotations
@@ -31,7 +32,9 @@ CHECKOUT = Path(__file__).resolve().parent.parent
 COMPARED = ("episodes.csv", "summary.json", "summary.csv", "qtables.npz", "fig11.png")
 
 
-def run_once(arguments: list[str], pythonpath: str | None, out: Path) -> float:
+def run_once(arguments: list[str], pythonpath: str | None, out: Path, checkout: Path) -> float:
+    arguments = [str(checkout / part) if part.startswith("scenarios/") else part
+                 for part in arguments]
     env = dict(os.environ)
     if pythonpath:
         env["PYTHONPATH"] = pythonpath
@@ -45,24 +48,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--compare", metavar="PYTHONPATH",
                         help="also time the code importable from this PYTHONPATH")
+    parser.add_argument("--compare-checkout", metavar="DIR", type=Path, default=CHECKOUT,
+                        help="the compared code's checkout, for its scenarios/ files")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("command", nargs=argparse.REMAINDER,
                         help="the apprentice command and its options, after --")
     args = parser.parse_args()
     command = [part for part in args.command if part != "--"]
-    command = [str(CHECKOUT / part) if part.startswith("scenarios/") else part
-               for part in command]
     print(machine())
     print(f"command: apprentice {' '.join(command)}")
-    codes = {"this checkout": None}
+    codes = {"this checkout": (None, CHECKOUT)}
     if args.compare:
-        codes[f"PYTHONPATH={args.compare}"] = args.compare
+        codes[f"PYTHONPATH={args.compare}"] = (args.compare, args.compare_checkout)
     times: dict[str, list[float]] = {name: [] for name in codes}
     with tempfile.TemporaryDirectory() as scratch:
         for repeat in range(args.repeats):
-            for index, (name, path) in enumerate(codes.items()):
+            for index, (name, (path, checkout)) in enumerate(codes.items()):
                 out = Path(scratch) / f"{index}-{repeat}"
-                times[name].append(run_once(command, path, out))
+                times[name].append(run_once(command, path, out, checkout))
                 print(f"  {name}: {times[name][-1]:.1f} s", flush=True)
         if len(codes) == 2:
             first, second = Path(scratch) / "0-0", Path(scratch) / "1-0"

@@ -11,7 +11,7 @@
 runs: 20
 episodes: 100
 seed: 0
-runs_per_task: 10
+runs_per_task: 20
 learner: {alpha: 0.3, gamma: 0.9, epsilon: 0.2}
 teacher: {feedback_probability: 0.2, consistency: 0.9, inconsistency: wrong_advice}
 hearing: {mode: channel}

@@ -24,8 +24,10 @@ def AdvanceUntilDone(simulator: Simulator, system: System,
 
     ``on_step`` (if given) sees ``system``'s context after every step, e.g. to show progress.
     """
+    # The simulator keeps one root context, so the system's subcontext is looked up once.
+    context = system.GetMyContextFromRoot(simulator.get_context())
+
     def monitor(root_context: Context) -> EventStatus:
-        context = system.GetMyContextFromRoot(root_context)
         if on_step is not None:
             on_step(context)
         if done(context):

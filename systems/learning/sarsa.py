@@ -195,21 +195,19 @@ def decide_fresh(learner: SarsaState, params: SarsaParameters, runs: np.ndarray,
     q_old = learner.q[runs, old_state, old_action]
     bootstrap = np.where(continuing, learner.q[runs, new_state, np.maximum(choice, 0)], 0.0)
     update = continuing | terminal
-    target = reward + params.gamma * bootstrap
-    learner.q[runs[update], old_state[update], old_action[update]] = (
-        q_old[update] + params.alpha * (target[update] - q_old[update]))
+    q_new = q_old + params.alpha * (reward + params.gamma * bootstrap - q_old)
+    learner.q[runs[update], old_state[update], old_action[update]] = q_new[update]
 
     ending = terminal | truncated
     _record_episodes(learner, runs[ending], np.where(terminal, reward, 0.0)[ending])
 
     acting = starting | continuing
-    command = np.where(acting, choice, RESET)
-    learner.state[runs[acting]] = new_state[acting]
-    learner.action[runs[acting]] = choice[acting]
+    learner.state[runs] = np.where(acting, new_state, old_state)
+    learner.action[runs] = np.where(acting, choice, old_action)
     learner.in_episode[runs] = acting
-    learner.actions_in_episode[runs[acting]] += 1
-    learner.decisions[runs[continuing]] += 1
-    learner.command_action[runs] = command
+    learner.actions_in_episode[runs] += acting
+    learner.decisions[runs] += continuing
+    learner.command_action[runs] = np.where(acting, choice, RESET)
     learner.command_sequence[runs] += 1
     return runs
 
@@ -224,10 +222,10 @@ def _follow_heard_advice(learner: SarsaState, runs: np.ndarray, continuing: np.n
     action = heard.action[runs]
     was_heard = about_this & (action >= 0)
     followed = was_heard & afforded[np.arange(runs.size), np.maximum(action, 0)]
-    learner.advice_heard[runs[was_heard]] += 1
-    learner.advice_followed[runs[followed]] += 1
-    learner.hearing_failures[runs[about_this & (heard.failure[runs] != 0)]] += 1
-    learner.advice_correct[runs[followed & heard.correct[runs]]] += 1
+    learner.advice_heard[runs] += was_heard
+    learner.advice_followed[runs] += followed
+    learner.hearing_failures[runs] += about_this & (heard.failure[runs] != 0)
+    learner.advice_correct[runs] += followed & heard.correct[runs]
     return np.where(followed, action, choice)
 
 

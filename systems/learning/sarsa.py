@@ -175,23 +175,27 @@ def decide_fresh(learner: SarsaState, params: SarsaParameters, runs: np.ndarray,
                  heard: HeardInstruction) -> np.ndarray:
     """``sarsa_decide`` for the given fresh runs (``fresh_runs``, not empty); returns them."""
     learner.make_writable()
-    learner.last_step[runs] = observation.step[runs]
-    new_state = observation.state[runs]
-    afforded = affordances.afforded[runs]
-    steps = observation.step[runs]
-    keys = learner.keys[runs]
-    starting = ~learner.in_episode[runs]
-    terminal = ~starting & observation.terminated[runs]
+    # Per-run fields are read and written through ``pick``: the fresh runs' indices, or, when
+    # every run is fresh (all but the last periods of a batch), a slice, which is a view
+    # rather than a gather. The Q-table is always indexed by ``runs``.
+    pick = runs if runs.size < len(learner.keys) else slice(None)
+    learner.last_step[pick] = observation.step[pick]
+    new_state = observation.state[pick]
+    afforded = affordances.afforded[pick]
+    steps = observation.step[pick]
+    keys = learner.keys[pick]
+    starting = ~learner.in_episode[pick]
+    terminal = ~starting & observation.terminated[pick]
     truncated = (~starting & ~terminal
-                 & (learner.actions_in_episode[runs] >= params.max_actions))
+                 & (learner.actions_in_episode[pick] >= params.max_actions))
     continuing = ~starting & ~terminal & ~truncated
 
     choice = epsilon_greedy(learner.q[runs, new_state], afforded, keys, steps, params.epsilon)
-    choice = _follow_heard_advice(learner, runs, continuing, choice, afforded, heard,
+    choice = _follow_heard_advice(learner, pick, continuing, choice, afforded, heard,
                                   observation)
 
-    old_state, old_action = learner.state[runs], learner.action[runs]
-    reward = observation.reward[runs]
+    old_state, old_action = learner.state[pick], learner.action[pick]
+    reward = observation.reward[pick]
     q_old = learner.q[runs, old_state, old_action]
     bootstrap = np.where(continuing, learner.q[runs, new_state, np.maximum(choice, 0)], 0.0)
     update = continuing | terminal
@@ -202,30 +206,30 @@ def decide_fresh(learner: SarsaState, params: SarsaParameters, runs: np.ndarray,
     _record_episodes(learner, runs[ending], np.where(terminal, reward, 0.0)[ending])
 
     acting = starting | continuing
-    learner.state[runs] = np.where(acting, new_state, old_state)
-    learner.action[runs] = np.where(acting, choice, old_action)
-    learner.in_episode[runs] = acting
-    learner.actions_in_episode[runs] += acting
-    learner.decisions[runs] += continuing
-    learner.command_action[runs] = np.where(acting, choice, RESET)
-    learner.command_sequence[runs] += 1
+    learner.state[pick] = np.where(acting, new_state, old_state)
+    learner.action[pick] = np.where(acting, choice, old_action)
+    learner.in_episode[pick] = acting
+    learner.actions_in_episode[pick] += acting
+    learner.decisions[pick] += continuing
+    learner.command_action[pick] = np.where(acting, choice, RESET)
+    learner.command_sequence[pick] += 1
     return runs
 
 
-def _follow_heard_advice(learner: SarsaState, runs: np.ndarray, continuing: np.ndarray,
+def _follow_heard_advice(learner: SarsaState, pick: np.ndarray | slice, continuing: np.ndarray,
                          choice: np.ndarray, afforded: np.ndarray, heard: HeardInstruction,
                          observation: Observation) -> np.ndarray:
     """Algorithm 1 lines 19-24: an instruction heard about this observation, if afforded,
     replaces the learner's own choice. Counts what was heard, followed and correct (the
     ``correct`` flag is ground truth for measuring the feedback rate I, never decided on)."""
-    about_this = continuing & (heard.step[runs] == observation.step[runs])
-    action = heard.action[runs]
+    about_this = continuing & (heard.step[pick] == observation.step[pick])
+    action = heard.action[pick]
     was_heard = about_this & (action >= 0)
-    followed = was_heard & afforded[np.arange(runs.size), np.maximum(action, 0)]
-    learner.advice_heard[runs] += was_heard
-    learner.advice_followed[runs] += followed
-    learner.hearing_failures[runs] += about_this & (heard.failure[runs] != 0)
-    learner.advice_correct[runs] += followed & heard.correct[runs]
+    followed = was_heard & afforded[np.arange(len(action)), np.maximum(action, 0)]
+    learner.advice_heard[pick] += was_heard
+    learner.advice_followed[pick] += followed
+    learner.hearing_failures[pick] += about_this & (heard.failure[pick] != 0)
+    learner.advice_correct[pick] += followed & heard.correct[pick]
     return np.where(followed, action, choice)
 
 

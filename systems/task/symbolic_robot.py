@@ -27,14 +27,14 @@ def execute_commands(observation: Observation, executed: np.ndarray,
     reset = new & (action == RESET)
     act = new & (action >= 0)
     nxt = np.where(act, TRANSITIONS[observation.state, np.maximum(action, 0)], NOT_AFFORDED)
-    succeeded = np.where(act, nxt != NOT_AFFORDED, observation.succeeded) | reset
-    state = np.where(act & (nxt != NOT_AFFORDED), nxt, observation.state)
-    state = np.where(reset, START, state)
-    reached_final = act & (state == FINAL)
+    moved = nxt != NOT_AFFORDED  # only where an action was carried out
+    succeeded = np.where(act, moved, observation.succeeded) | reset
+    state = np.where(reset, START, np.where(moved, nxt, observation.state))
+    at_final = state == FINAL
     return Observation(
         state=state,
-        reward=np.where(new, np.where(reached_final, 1.0, 0.0), observation.reward),
-        terminated=np.where(new, state == FINAL, observation.terminated),
+        reward=np.where(new, act & at_final, observation.reward),
+        terminated=np.where(new, at_final, observation.terminated),
         succeeded=succeeded,
         step=observation.step + new,
     ), np.where(new, command.sequence, executed)

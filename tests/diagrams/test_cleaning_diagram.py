@@ -30,6 +30,17 @@ def test_a_run_does_not_depend_on_its_batch():
     assert np.array_equal(together.episode_actions[2], alone.episode_actions[0])
 
 
+def test_one_diagram_simulated_twice_gives_the_same_runs():
+    # The learner's state shares arrays between Drake's copies until one is written: a second
+    # Simulator on the same Diagram must start from untouched initial values.
+    config = load_config(overrides=["episodes=6", "hearing.mode=channel"])
+    cleaning = MakeCleaningDiagram(config, "irl_pro1_1m", range(3))
+    first = SimulateUntilDone(cleaning)
+    second = SimulateUntilDone(cleaning)
+    assert np.array_equal(first.episode_actions, second.episode_actions)
+    assert np.array_equal(first.q, second.q) and first.q is not second.q
+
+
 def test_the_wrong_advice_teacher_runs_through_the_diagram():
     config = load_config(overrides=["episodes=10", "teacher.inconsistency=wrong_advice",
                                     "teacher.consistency=0.5"])

@@ -132,3 +132,33 @@ def test_stale_observations_and_finished_runs_are_not_acted_on():
     acted = sarsa_decide(learner, params, observe([0, 0], [0, 0]), affordances([0, 0]),
                          heard([-1, -1], [0, 0]))
     assert acted.size == 0 and np.array_equal(sequence, learner.command_sequence)
+
+
+def _walk(learner, params, steps):
+    """Drive ``learner`` through ``steps`` fresh observations of the start state."""
+    state = np.full(len(learner.keys), task.START)
+    for step in range(steps):
+        sarsa_decide(learner, params, observe(state, np.full(len(state), step)),
+                     affordances(state), heard(np.full(len(state), -1), np.zeros(len(state))))
+
+
+@pytest.mark.parametrize("built", ["initial", "field by field"])
+def test_a_copy_and_its_original_never_see_each_others_writes(built):
+    import copy
+
+    params = SarsaParameters(episodes=3)
+    learner = SarsaState.initial(run_keys(0, "t", range(3)), 3)
+    if built == "field by field":  # no counter block: make_writable copies every field
+        learner = SarsaState(**{name: getattr(learner, name).copy()
+                                for name in learner.__dataclass_fields__})
+    _walk(learner, params, 2)
+    twin = copy.deepcopy(learner)
+    frozen = {name: getattr(learner, name).copy() for name in learner.__dataclass_fields__}
+    _walk(twin, params, 4)       # writes to the copy leave the original alone ...
+    for name, value in frozen.items():
+        assert np.array_equal(getattr(learner, name), value), name
+    again = copy.deepcopy(learner)
+    _walk(learner, params, 4)    # ... and writes to the original leave a copy alone
+    assert np.array_equal(again.command_sequence, frozen["command_sequence"])
+    assert np.array_equal(learner.command_sequence, twin.command_sequence)
+    assert np.array_equal(learner.q, twin.q)

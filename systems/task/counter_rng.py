@@ -35,7 +35,8 @@ def run_keys(seed: int, label: str, run_indices: np.ndarray | list[int]) -> np.n
     """
     label_entropy = [ord(ch) for ch in label]
     keys = [
-        np.random.SeedSequence([int(seed), int(run), *label_entropy]).generate_state(1, np.uint64)[0]
+        np.random.SeedSequence([int(seed), int(run), *label_entropy]).generate_state(
+            1, np.uint64)[0]
         for run in run_indices
     ]
     return np.asarray(keys, dtype=np.uint64)

@@ -8,6 +8,7 @@ is checked by ``validate`` before anything runs, with an error that names the fi
 
 
 import dataclasses
+import math
 import typing
 from pathlib import Path
 
@@ -156,8 +157,28 @@ def _check_probability(field: str, value) -> None:
            "a probability between 0 and 1")
 
 
+def _numbers(data, name: str = ""):
+    """Every float of a config (its dataclasses and lists) as (field name, value)."""
+    if dataclasses.is_dataclass(data):
+        for field in dataclasses.fields(data):
+            yield from _numbers(getattr(data, field.name),
+                                f"{name}.{field.name}" if name else field.name)
+    elif isinstance(data, list):
+        for index, item in enumerate(data):
+            yield from _numbers(item, f"{name}[{index}]")
+    elif isinstance(data, float):
+        yield name, data
+
+
+def _check_finite(config: ExperimentConfig) -> None:
+    """No NaN or infinity anywhere: Drake and the learner assume finite numbers."""
+    for field, value in _numbers(config):
+        _check(math.isfinite(value), field, value, "a finite number")
+
+
 def validate(config: ExperimentConfig) -> ExperimentConfig:
     """Check every field; raise ConfigError naming the first bad one. Returns ``config``."""
+    _check_finite(config)
     _check(config.runs >= 1, "runs", config.runs, "at least 1")
     _check(config.episodes >= 1, "episodes", config.episodes, "at least 1")
     _check(config.seed >= 0, "seed", config.seed, "a non-negative integer")
@@ -165,6 +186,10 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
     _check(config.max_actions_per_episode >= 13, "max_actions_per_episode",
            config.max_actions_per_episode, "at least 13 (the shortest solution)")
     _check(config.runs_per_task >= 1, "runs_per_task", config.runs_per_task, "at least 1")
+    _check(config.robot != "baxter" or min(config.runs, config.runs_per_task) == 1,
+           "runs_per_task", config.runs_per_task,
+           "1 with robot = baxter (one physical robot runs one run at a time: add "
+           "--set runs_per_task=1)")
     _check(0.0 < config.learner.alpha <= 1.0, "learner.alpha", config.learner.alpha,
            "in (0, 1]")
     _check(0.0 <= config.learner.gamma <= 1.0, "learner.gamma", config.learner.gamma,
@@ -236,14 +261,54 @@ def load_config(scenario_file: str | Path | None = None,
         path = Path(scenario_file)
         if not path.is_file():
             raise ConfigError(f"scenario file {str(path)!r} does not exist")
-        config = _load_yaml_text(path.read_text(), config, f"scenario file {path}")
+        config = _load_yaml_text(_read_text(path), config, f"scenario file {path}")
     for text in overrides:
         config = _load_yaml_text(yaml.safe_dump(parse_override(text)), config,
                                  f"override {text!r}")
     return validate(config)
 
 
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(f"scenario file {path}: not UTF-8 text (byte {error.start}); save "
+                          f"it as UTF-8") from None
+    except OSError as error:
+        raise ConfigError(f"scenario file {path}: cannot be read ({error.strerror})") from None
+
+
+def _check_sections(data, schema, origin: str, where: str = "") -> None:
+    """YAML data for the dataclass ``schema`` must be a mapping, and so must each section and
+    each element of a list of sections inside it (Drake's loader asserts rather than saying
+    which). Unknown keys are left to Drake's loader, which names them."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{origin}: {where or 'the file'} must be a mapping of fields "
+                          f"(field: value), not {data!r}")
+    hints = typing.get_type_hints(schema)
+    for key, value in data.items():
+        hint = hints.get(key)
+        name = f"{where}.{key}" if where else str(key)
+        if dataclasses.is_dataclass(hint):
+            _check_sections(value, hint, origin, name)
+        elif typing.get_origin(hint) is list and dataclasses.is_dataclass(typing.get_args(hint)[0]):
+            if not isinstance(value, list):
+                raise ConfigError(f"{origin}: {name} must be a list, not {value!r}")
+            for index, element in enumerate(value):
+                _check_sections(element, typing.get_args(hint)[0], origin, f"{name}[{index}]")
+
+
 def _load_yaml_text(text: str, defaults: ExperimentConfig, origin: str) -> ExperimentConfig:
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        where = getattr(error, "problem_mark", None)
+        at = f" at line {where.line + 1}, column {where.column + 1}" if where else ""
+        problem = getattr(error, "problem", None) or type(error).__name__
+        raise ConfigError(f"{origin}: not valid YAML{at} ({problem})") from None
+    if data is None:
+        return defaults
+    _check_sections(data, ExperimentConfig, origin)
     try:
         return yaml_load_typed(schema=ExperimentConfig, data=text, defaults=defaults)
     except (RuntimeError, ValueError, TypeError) as error:

@@ -76,7 +76,7 @@ def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
     """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
     # Load the affordance weights once here, so a bad file is one clear error before any work.
     load_affordance_model(config.affordance.model, config.affordance.weights)
-    folder = RunFolder(out)
+    folder = RunFolder(out, "reproduce")
     folder.claim(dump_config(config))
     names = [setup.name for setup in config.setups]
     tasks = plan_tasks(config, names)

@@ -2,6 +2,8 @@
 
 Layout of ``--out``::
 
+    command.txt               which command owns the folder (e.g. ``apprentice reproduce``);
+                              another command refuses the folder, touching nothing
     config.yaml               the resolved config; a rerun must match it
     parts/<setup>/runs_<first>-<last>.npz
                               one file per finished task, written whole or not at all
@@ -18,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import io
 import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +30,8 @@ from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import UsageError
 
 CONFIG_FILE = "config.yaml"
+COMMAND_FILE = "command.txt"
+"""Names the command that owns a run folder, so no command writes into another's results."""
 
 
 def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
@@ -49,20 +54,35 @@ class Task:
 
 
 class RunFolder:
-    """The output folder of one experiment (see the module docstring)."""
+    """The output folder of one experiment (see the module docstring), owned by ``command``
+    (the subcommand's name, e.g. ``reproduce``)."""
 
-    def __init__(self, root: str | Path):
+    def __init__(self, root: str | Path, command: str):
         self.root = Path(root)
+        self.command = command
 
     def claim(self, config_text: str) -> None:
-        """Make the folder ours: create it with ``config_text``, or check that it matches.
+        """Make the folder ours: create it with ``config_text``, or check that it is this
+        command's and that its config matches.
 
-        Raises UsageError, touching nothing, when the folder holds results of another config.
+        Raises UsageError, touching nothing, when the folder belongs to another command, holds
+        results of another config, or cannot be created.
         """
         config_path = self.root / CONFIG_FILE
         if self.root.exists() and not self.root.is_dir():
             raise UsageError(f"--out {self.root} is a file, not a folder; choose another --out")
+        owner = self.owner()
+        if owner is not None and owner != self.command:
+            raise UsageError(
+                f"--out {self.root} holds the results of `apprentice {owner}` (see its "
+                f"{COMMAND_FILE}); `apprentice {self.command}` will not write there: use "
+                f"another --out, or delete {self.root} to start afresh")
         if config_path.exists():
+            if owner is None:
+                raise UsageError(
+                    f"--out {self.root} holds a {CONFIG_FILE} but no {COMMAND_FILE}, so "
+                    f"nothing says which command wrote it; use another --out, or delete "
+                    f"{self.root} to start afresh")
             existing = config_path.read_text()
             if existing != config_text:
                 raise UsageError(
@@ -71,10 +91,31 @@ class RunFolder:
                     f"delete {self.root} to start afresh")
             self._remove_stale_temporaries()
             return
-        if self.root.exists() and any(self.root.iterdir()):
+        if self.root.exists() and {path.name for path in self.root.iterdir()} - {COMMAND_FILE}:
             raise UsageError(f"--out {self.root} is not empty and holds no {CONFIG_FILE}; "
                              f"use an empty or new folder")
+        self._create()
+        # The owner first: a kill between the two writes leaves a folder this command resumes.
+        write_atomically(self.root / COMMAND_FILE, f"{self.command}\n")
         write_atomically(config_path, config_text)
+
+    def owner(self) -> str | None:
+        """The command named in the folder's ``command.txt``, or None when there is none."""
+        try:
+            return (self.root / COMMAND_FILE).read_text().strip() or None
+        except (FileNotFoundError, NotADirectoryError):
+            return None
+
+    def _create(self) -> None:
+        """Create the folder, or say in one line why it cannot be."""
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            existing = next(p for p in (self.root, *self.root.parents) if p.exists())
+            why = (f"{existing} is a file, not a folder" if not existing.is_dir()
+                   else error.strerror or type(error).__name__)
+            raise UsageError(f"--out {self.root} cannot be created ({why}); choose a folder "
+                             f"you can write to") from None
 
     def _remove_stale_temporaries(self) -> None:
         """Delete what a run killed in the middle of a write left: our own temporary files."""
@@ -85,16 +126,23 @@ class RunFolder:
         return self.root / "parts" / task.part_name
 
     def load_part(self, task: Task) -> dict[str, np.ndarray] | None:
-        """The saved arrays of a finished task, or None where it is missing or unreadable."""
+        """The saved arrays of a finished task, or None where it is missing or damaged
+        (empty, truncated, not an .npz, or not holding one row per run of the task): such a
+        task is computed again."""
         path = self.part_path(task)
         if not path.exists():
             return None
         try:
-            with np.load(path) as data:
+            data = np.load(path)
+            if not isinstance(data, np.lib.npyio.NpzFile):
+                return None
+            with data:
                 arrays = {name: data[name] for name in data.files}
-        except (OSError, ValueError, zipfile.BadZipFile):
+        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error):
             return None
         if tuple(arrays.get("runs", ())) != task.runs:
+            return None
+        if any(array.ndim == 0 or len(array) != len(task.runs) for array in arrays.values()):
             return None
         return arrays
 

@@ -3,6 +3,7 @@ backend, each finished task kept on disk, then the tables and figures.
 
 Layout of ``--out``::
 
+    command.txt           ``sweep``: the command that owns the folder (and each point's)
     config.yaml           the base config (scenario, --set, --runs/--episodes/--seed; only the
                           swept set-up); a rerun must match it
     grid.yaml             the swept set-up and the axes; a rerun must match it
@@ -35,7 +36,7 @@ from tqdm import tqdm
 from apprentice.backends import Backend, Failure, Job, run_jobs
 from apprentice.diagrams.config import ExperimentConfig, dump_config
 from apprentice.grid import Grid, Point, format_value
-from apprentice.results import CONFIG_FILE, RunFolder
+from apprentice.results import COMMAND_FILE, CONFIG_FILE, RunFolder
 from apprentice.runner import plan_tasks
 from apprentice.sweep_plots import curves_png, heatmap_png
 from apprentice.sweep_summary import point_measures, summary_csv
@@ -71,7 +72,7 @@ def claim_folder(out: str | Path, base: ExperimentConfig, grid: Grid,
 
     Raises UsageError, touching nothing more, when ``out`` holds another config or grid.
     """
-    top = RunFolder(out)
+    top = RunFolder(out, "sweep")
     top.claim(dump_config(base))
     grid_path, grid_text = top.root / GRID_FILE, grid.describe()
     if grid_path.exists():
@@ -80,14 +81,14 @@ def claim_folder(out: str | Path, base: ExperimentConfig, grid: Grid,
                              f"{GRID_FILE}); use another --out, or delete {top.root} to start "
                              f"afresh")
     else:
-        others = sorted(path.name for path in top.root.iterdir() if path.name != CONFIG_FILE)
+        others = sorted(path.name for path in top.root.iterdir() if path.name not in (CONFIG_FILE, COMMAND_FILE))
         if others:
             raise UsageError(f"--out {top.root} holds results that are not a sweep's (no "
                              f"{GRID_FILE}, but {', '.join(others[:3])}); use another --out")
         write_atomically(grid_path, grid_text)
     folders = {}
     for point in points:
-        folders[point.index] = RunFolder(top.root / "points" / f"{point.index:03d}")
+        folders[point.index] = RunFolder(top.root / "points" / f"{point.index:03d}", "sweep")
         folders[point.index].claim(point.config_text)
     return folders
 

@@ -52,13 +52,25 @@ def resolve_config(args: argparse.Namespace):
         if value is not None:
             overrides.append(f"{field}={value}")
     config = load_config(args.scenario, overrides)
-    if getattr(args, "setups", None):
-        names = [name.strip() for name in args.setups.split(",") if name.strip()]
-        config.setups = [config.setup(name) for name in names]
+    if getattr(args, "setups", None) is not None:
+        config.setups = [config.setup(name) for name in parse_setups(args.setups)]
     if config.hearing.mode == "speech":
         from apprentice.diagrams.speech_settings import check_speech_hearing
         check_speech_hearing(config)
     return config
+
+
+def parse_setups(text: str) -> list[str]:
+    """``--setups a,b``: the names in order; none, or one named twice, is a UsageError."""
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    if not names:
+        raise UsageError(f"--setups {text!r} names no set-up; give comma-separated names "
+                         f"such as rl,irl_pro1_1m, or leave --setups out for all")
+    twice = sorted({name for name in names if names.count(name) > 1})
+    if twice:
+        raise UsageError(f"--setups {text!r} names {', '.join(twice)} more than once; name "
+                         f"each set-up once")
+    return names
 
 
 def resolve_workers(args: argparse.Namespace) -> int:

@@ -128,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
         # Claim the folder before any work: one holding another config's results is refused.
         from apprentice.diagrams.config import dump_config
         from apprentice.results import RunFolder
-        RunFolder(args.out).claim(dump_config(config))
+        RunFolder(args.out, NAME).claim(dump_config(config))
     meshcat = None
     if args.robot == "baxter" and not args.no_viewer:
         from pydrake.geometry import Meshcat

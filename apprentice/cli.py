@@ -46,6 +46,11 @@ def main(argv: list[str] | None = None) -> int:
     except ApprenticeError as error:
         print(f"apprentice {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as interrupt:
+        # A command may say what it kept and how to resume, as the interrupt's message.
+        note = f": {interrupt}" if str(interrupt) else ""
+        print(f"\napprentice {args.command}: interrupted{note}", file=sys.stderr)
+        return 130
 
 
 def build_parser_for(argv: list[str]) -> argparse.ArgumentParser:

@@ -107,6 +107,9 @@ def run(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     try:
         summary = reproduce(config, args.out, workers, progress=not args.quiet)
+    except KeyboardInterrupt:
+        from apprentice.results import interrupted_note
+        raise KeyboardInterrupt(interrupted_note(args.out)) from None
     except TasksFailed as failed:
         print(f"apprentice reproduce: {failed}\nthe finished tasks are kept in {args.out}/; "
               f"rerun the same command to try the failed ones again", file=sys.stderr)

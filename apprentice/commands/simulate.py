@@ -8,6 +8,8 @@ Policies: ``learn`` (SARSA with the set-up's teacher, the full learning Diagram)
 
 import argparse
 import time
+import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -77,6 +79,8 @@ def _config(args):
 
 
 def _qtable_values(args) -> np.ndarray:
+    """The chosen run's Q-table from ``--qtable``: a UsageError naming the file for anything
+    but a finite, not all-zero float table of the shape `apprentice reproduce` saves."""
     if not args.qtable:
         raise UsageError("--policy qtable needs --qtable FILE (the qtables.npz of a run "
                          "folder of `apprentice reproduce`)")
@@ -84,19 +88,39 @@ def _qtable_values(args) -> np.ndarray:
     if not path.is_file():
         raise UsageError(f"--qtable {args.qtable!r} does not exist; run `apprentice reproduce` "
                          "and give its qtables.npz")
-    with np.load(path) as tables:
-        if args.qtable_setup not in tables:
-            raise UsageError(f"--qtable-setup {args.qtable_setup!r} is not in {path}; it "
-                             f"holds: {', '.join(tables.files)}")
-        q = tables[args.qtable_setup]
-    if q.ndim != 3 or q.shape[1:] != (NUM_STATES, NUM_ACTIONS):
-        raise UsageError(f"{path}[{args.qtable_setup!r}] has shape {q.shape}; Q-tables of "
-                         f"`apprentice reproduce` have shape (runs, {NUM_STATES}, "
+    try:
+        if not zipfile.is_zipfile(path):
+            raise ValueError("not an .npz archive, or a truncated one")
+        with np.load(path) as tables:
+            if args.qtable_setup not in tables:
+                raise UsageError(f"--qtable-setup {args.qtable_setup!r} is not in {path}; it "
+                                 f"holds: {', '.join(tables.files) or 'nothing'}")
+            q = tables[args.qtable_setup]
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as error:
+        raise UsageError(f"--qtable {path} cannot be read as the qtables.npz of `apprentice "
+                         f"reproduce` ({_first_line(error)}); give that file") from None
+    where = f"{path}[{args.qtable_setup!r}]"
+    if q.ndim != 3 or q.shape[1:] != (NUM_STATES, NUM_ACTIONS) or q.dtype.kind not in "fiu":
+        raise UsageError(f"{where} is a {q.dtype} array of shape {q.shape}; Q-tables of "
+                         f"`apprentice reproduce` are numbers of shape (runs, {NUM_STATES}, "
                          f"{NUM_ACTIONS})")
     if not 0 <= args.qtable_run < len(q):
         raise UsageError(f"--qtable-run {args.qtable_run} is out of range: {path} holds "
                          f"runs 0..{len(q) - 1} of {args.qtable_setup}")
-    return q[args.qtable_run]
+    values = q[args.qtable_run].astype(float)
+    if not np.isfinite(values).all():
+        raise UsageError(f"{where} run {args.qtable_run} holds NaN or infinite values; give "
+                         f"the Q-tables of a finished `apprentice reproduce` run")
+    if not values.any():
+        raise UsageError(f"{where} run {args.qtable_run} is all zeros (a learner that never "
+                         f"learned): its greedy policy repeats one action and never cleans "
+                         f"the table; give the Q-tables of a finished run")
+    return values
+
+
+def _first_line(error: BaseException) -> str:
+    lines = str(error).strip().splitlines()
+    return lines[0] if lines else type(error).__name__
 
 
 def _run_policy(config, values, meshcat, on_start):

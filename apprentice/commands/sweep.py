@@ -92,8 +92,12 @@ def run(args: argparse.Namespace) -> int:
     curves = parse_curves(args.curves, grid.size)
     make_backend = backend_factory(args)
     started = time.perf_counter()
-    result = run_sweep(base, grid, args.out, make_backend, progress=not args.quiet,
-                       curves=curves)
+    try:
+        result = run_sweep(base, grid, args.out, make_backend, progress=not args.quiet,
+                           curves=curves)
+    except KeyboardInterrupt:
+        from apprentice.results import interrupted_note
+        raise KeyboardInterrupt(interrupted_note(args.out)) from None
     print(format_table(result.rows, [point.label for point in result.points]))
     total = result.tasks_run + result.tasks_done_before
     print(f"\n{len(result.points)} points x {base.runs} runs x {base.episodes} episodes "

@@ -10,6 +10,7 @@ same way on every backend. Ray is an optional dependency: ``pip install -e ".[ra
 from __future__ import annotations
 
 import logging
+import socket
 
 from apprentice import worker
 from apprentice.backends import Arrays, Job, Outcome, error_line
@@ -21,6 +22,10 @@ INSTALL_HINT = ('Ray is not installed here; install the optional extra with '
 
 IN_FLIGHT_PER_CPU = 2
 """Jobs kept submitted per cluster CPU, so a worker never idles while the driver submits."""
+
+CONNECT_TIMEOUT_S = 10.0
+"""How long ``check_address`` waits for a cluster's port to answer (ray.init itself retries
+for minutes against a port where nothing listens)."""
 
 LOCAL_OBJECT_STORE_BYTES = 256 * 1024 ** 2
 """Object store of a local Ray: results are a few kilobytes a task, so keep shared memory
@@ -34,6 +39,23 @@ def import_ray():
     except ImportError:
         raise UsageError(INSTALL_HINT) from None
     return ray
+
+
+def check_address(address: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
+    """A UsageError, within ``timeout`` seconds, when nothing answers at a ``HOST:PORT`` or
+    ``ray://HOST:PORT`` address (``auto`` is left to Ray)."""
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    if not host or not port.isdigit():
+        if address == "auto":
+            return
+        raise UsageError(f"--address {address}: give auto, HOST:PORT or ray://HOST:PORT")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except OSError as error:
+        why = (f"no answer within {timeout:g} s" if isinstance(error, TimeoutError)
+               else error.strerror or str(error))
+        raise UsageError(f"--address {address}: no Ray cluster answers there ({why}); start one with `ray start --head`, or leave "
+                         f"--address out for a local Ray") from None
 
 
 def _run_on_worker(config_text: str, task: Task) -> Arrays:

@@ -70,9 +70,11 @@ def backend_factory(args: argparse.Namespace):
             raise UsageError("--address joins a Ray cluster; add --backend ray")
         from apprentice.backends import LocalBackend
         return functools.partial(LocalBackend, resolve_workers(args))
-    from apprentice.ray_backend import RayBackend, import_ray
+    from apprentice.ray_backend import RayBackend, check_address, import_ray
 
     import_ray()
+    if args.address:
+        check_address(args.address)
     if args.address and args.workers is not None:
         raise UsageError("--workers sizes the local pool or a local Ray; with --address the "
                          "cluster's CPUs decide, so leave --workers out")

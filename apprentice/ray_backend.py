@@ -43,12 +43,10 @@ def import_ray():
 
 def check_address(address: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
     """A UsageError, within ``timeout`` seconds, when nothing answers at a ``HOST:PORT`` or
-    ``ray://HOST:PORT`` address (``auto`` is left to Ray)."""
+    ``ray://HOST:PORT`` address (other forms, such as ``auto``, are left to Ray)."""
     host, _, port = address.removeprefix("ray://").rpartition(":")
     if not host or not port.isdigit():
-        if address == "auto":
-            return
-        raise UsageError(f"--address {address}: give auto, HOST:PORT or ray://HOST:PORT")
+        return
     try:
         socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
     except OSError as error:

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from apprentice.systems.atomic_file import write_atomically
+from apprentice.systems.atomic_file import is_temporary_name, write_atomically
 from apprentice.systems.errors import UsageError
 
 CONFIG_FILE = "config.yaml"
@@ -118,9 +118,11 @@ class RunFolder:
                              f"you can write to") from None
 
     def _remove_stale_temporaries(self) -> None:
-        """Delete what a run killed in the middle of a write left: our own temporary files."""
+        """Delete what a run killed in the middle of a write left: the temporary files of
+        ``write_atomically`` (``.<name>.apprentice-XXXXXXXX.tmp``), and no other file."""
         for stale in self.root.rglob(".*.tmp"):
-            stale.unlink(missing_ok=True)
+            if is_temporary_name(stale.name) and stale.is_file():
+                stale.unlink(missing_ok=True)
 
     def part_path(self, task: Task) -> Path:
         return self.root / "parts" / task.part_name

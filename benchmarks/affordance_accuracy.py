@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 import torch
+from calibration import print_calibration
 
 from apprentice.systems.affordance.common import accuracy, all_pairs
 from apprentice.systems.affordance.dmlp import DmlpPredictor, fit_dmlp
@@ -72,6 +73,7 @@ def main() -> None:
     parser.add_argument("--draws", type=int, default=10,
                         help="single Nguyen-Widrow draws to fit with LM (0: skip)")
     args = parser.parse_args()
+    print_calibration()
     torch.set_num_threads(1)
     states, actions, targets = all_pairs()
 

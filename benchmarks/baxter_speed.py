@@ -18,6 +18,8 @@ import itertools
 import statistics
 import time
 
+from calibration import print_calibration
+
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.task.task_model import optimal_plan
@@ -29,6 +31,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=10)
     parser.add_argument("--meshcat", action="store_true", help="with a Meshcat visualizer")
     args = parser.parse_args()
+    print_calibration()
     config = ExperimentConfig().baxter
     meshcat = None
     if args.meshcat:

@@ -18,6 +18,7 @@ import time
 from collections import deque
 
 import numpy as np
+from calibration import print_calibration
 
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
@@ -40,6 +41,7 @@ def main() -> int:
     parser.add_argument("--random-walk", type=int, default=0, metavar="N",
                         help="then N random afforded actions in a row")
     args = parser.parse_args()
+    print_calibration()
     skills = MakeBaxterStation(ExperimentConfig().baxter)
     world = skills.world
     snapshots = {START: world.snapshot()}

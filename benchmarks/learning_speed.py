@@ -16,6 +16,8 @@ import sys
 import tempfile
 import time
 
+from calibration import print_calibration
+
 from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import load_config
 from apprentice.reference_loop import RunReferenceLoop
@@ -37,6 +39,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-reproduce", action="store_true")
     args = parser.parse_args()
+    print_calibration()
     config = load_config(overrides=[f"runs={args.runs}"])
     runs = range(args.runs)
     print(f"hearing: {config.hearing.mode}; {args.runs} runs stepped together in one process")

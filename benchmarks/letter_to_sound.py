@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import random
 
+from calibration import print_calibration
 from rapidfuzz.distance import Levenshtein
 
 from apprentice.systems.speech.phonetic_matcher import phoneme_string
@@ -24,6 +25,7 @@ def main() -> None:
     parser.add_argument("--words", type=int, default=5000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
+    print_calibration()
     words = sorted(w for w in _cmudict() if w.isalpha() and w.isascii())
     sample = random.Random(args.seed).sample(words, args.words)
     edits = length = exact = 0

@@ -24,6 +24,7 @@ import tempfile
 import time
 
 import numpy as np
+from calibration import print_calibration
 
 from apprentice.diagrams.config import load_config
 from apprentice.diagrams.speech_settings import _cache, speech_settings
@@ -113,6 +114,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--skip-reproduce", action="store_true")
     args = parser.parse_args()
+    print_calibration()
     settings = speech_settings(load_config(overrides=["hearing.mode=speech"]).hearing)
     synthesizer = Synthesizer(settings.instructions)
     print("decoding (generic LM, 10-best, one core):", decoding_rtf(settings, synthesizer,

@@ -18,6 +18,8 @@ from __future__ import annotations
 import argparse
 import time
 
+from calibration import print_calibration
+
 from apprentice.backends import LocalBackend, run_jobs
 from apprentice.diagrams.config import load_config
 from apprentice.grid import parse_grid
@@ -45,6 +47,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=default_workers())
     parser.add_argument("--repeats", type=int, default=2, help="timed passes per backend")
     args = parser.parse_args()
+    print_calibration()
     config = load_config(args.scenario, [f"runs={args.runs}", f"episodes={args.episodes}",
                                          f"runs_per_task={args.runs_per_task}"])
     setup = config.setups[0].name

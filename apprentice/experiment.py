@@ -18,6 +18,7 @@ from apprentice.diagrams.config import ExperimentConfig, dump_config
 from apprentice.plots import fig11_png
 from apprentice.results import RunFolder, Task, npz_bytes
 from apprentice.runner import plan_tasks, run_tasks_locally
+from apprentice.size_plan import Block, check_fits
 from apprentice.summary import summarise_setup
 from apprentice.systems.affordance.models import load_affordance_model
 from apprentice.systems.atomic_file import write_atomically
@@ -76,6 +77,10 @@ def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
     """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
     # Load the affordance weights once here, so a bad file is one clear error before any work.
     load_affordance_model(config.affordance.model, config.affordance.weights)
+    size = Block(config.runs, config.episodes, config.runs_per_task)
+    check_fits([size] * len(config.setups), workers,
+               f"{len(config.setups)} set-up(s) x {config.runs} runs x {config.episodes} "
+               f"episodes")
     folder = RunFolder(out, "reproduce")
     folder.claim(dump_config(config))
     names = [setup.name for setup in config.setups]

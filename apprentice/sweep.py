@@ -38,6 +38,7 @@ from apprentice.diagrams.config import ExperimentConfig, dump_config
 from apprentice.grid import Grid, Point, format_value
 from apprentice.results import COMMAND_FILE, CONFIG_FILE, RunFolder
 from apprentice.runner import plan_tasks
+from apprentice.size_plan import Block, check_fits
 from apprentice.sweep_plots import curves_png, heatmap_png
 from apprentice.sweep_summary import point_measures, summary_csv
 from apprentice.systems.atomic_file import write_atomically
@@ -215,10 +216,14 @@ def curve_of(point: Point, arrays: dict[str, np.ndarray]) -> dict:
 
 def run_sweep(base: ExperimentConfig, grid: Grid, out: str | Path,
               make_backend: typing.Callable[[], Backend], progress: bool = True,
-              curves: typing.Sequence[int] | None = None) -> SweepResult:
+              curves: typing.Sequence[int] | None = None, workers: int = 1) -> SweepResult:
     """Run (or finish) the sweep of ``grid`` over ``base`` in ``out``; write its tables and
-    figures from every finished task, and return what it did and found."""
+    figures from every finished task, and return what it did and found. ``workers``: the
+    worker processes on this machine, for the memory check (0 for a remote Ray cluster)."""
     points = grid.points(base)
+    check_fits([Block(p.config.runs, p.config.episodes, p.config.runs_per_task)
+                for p in points], workers,
+               f"{len(points)} point(s) x {base.runs} runs x {base.episodes} episodes")
     folders = claim_folder(out, base, grid, points)
     jobs = plan_jobs(grid, points)
     failures, ran = run_missing(jobs, folders, make_backend, progress)

@@ -140,6 +140,9 @@ def _run_learning(config, meshcat, on_start):
 
 def run(args: argparse.Namespace) -> int:
     config = _config(args)
+    from apprentice.size_plan import Block, check_fits
+    check_fits([Block(1, config.episodes, 1)], 1, f"1 run x {config.episodes} episodes",
+               remedy="use fewer --episodes")
     if args.html and (args.robot != "baxter" or args.no_viewer):
         raise UsageError("--html records the Meshcat scene: it needs --robot baxter and "
                          "the viewer (drop --no-viewer)")

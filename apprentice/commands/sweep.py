@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     try:
         result = run_sweep(base, grid, args.out, make_backend, progress=not args.quiet,
-                           curves=curves)
+                           curves=curves, workers=0 if args.address else resolve_workers(args))
     except KeyboardInterrupt:
         from apprentice.results import interrupted_note
         raise KeyboardInterrupt(interrupted_note(args.out)) from None

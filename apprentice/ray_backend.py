@@ -52,8 +52,9 @@ def check_address(address: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
     except OSError as error:
         why = (f"no answer within {timeout:g} s" if isinstance(error, TimeoutError)
                else error.strerror or str(error))
-        raise UsageError(f"--address {address}: no Ray cluster answers there ({why}); start one with `ray start --head`, or leave "
-                         f"--address out for a local Ray") from None
+        raise UsageError(f"--address {address}: no Ray cluster answers there ({why}); start "
+                         f"one with `ray start --head`, or leave --address out for a local "
+                         f"Ray") from None
 
 
 def _run_on_worker(config_text: str, task: Task) -> Arrays:

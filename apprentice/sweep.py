@@ -82,7 +82,8 @@ def claim_folder(out: str | Path, base: ExperimentConfig, grid: Grid,
                              f"{GRID_FILE}); use another --out, or delete {top.root} to start "
                              f"afresh")
     else:
-        others = sorted(path.name for path in top.root.iterdir() if path.name not in (CONFIG_FILE, COMMAND_FILE))
+        others = sorted(path.name for path in top.root.iterdir()
+                        if path.name not in (CONFIG_FILE, COMMAND_FILE))
         if others:
             raise UsageError(f"--out {top.root} holds results that are not a sweep's (no "
                              f"{GRID_FILE}, but {', '.join(others[:3])}); use another --out")

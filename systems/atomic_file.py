@@ -12,7 +12,6 @@ import re
 import tempfile
 from pathlib import Path
 
-
 TEMPORARY_MARK = ".apprentice-"
 """What every temporary name of ``write_atomically`` holds: ``.<name>.apprentice-XXXXXXXX.tmp``
 (``XXXXXXXX``: ``tempfile``'s eight random characters), so that a cleanup deletes our own

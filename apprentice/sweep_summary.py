@@ -77,12 +77,18 @@ def format_cell(value) -> str:
     return str(value)
 
 
+def field_column(field: str) -> str:
+    """The summary.csv column of a swept field: its name, or ``grid.<name>`` where a measure
+    column has that name (``--grid runs=...``: the planned runs beside the finished ``runs``)."""
+    return f"grid.{field}" if field in SUMMARY_COLUMNS else field
+
+
 def summary_csv(rows: typing.Sequence[dict], fields: typing.Sequence[str]) -> str:
     """``summary.csv``: one row per point (``rows`` hold ``point``, the swept ``values`` by
-    field, ``setup`` and the measures)."""
+    field, ``setup`` and the measures); every column name appears once."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["point", *fields, "setup", *SUMMARY_COLUMNS])
+    writer.writerow(["point", *map(field_column, fields), "setup", *SUMMARY_COLUMNS])
     for row in rows:
         writer.writerow([row["point"], *(format_value(row["values"][f]) for f in fields),
                          row["setup"],

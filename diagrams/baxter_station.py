@@ -15,6 +15,7 @@ Two levels:
 """
 
 import dataclasses
+from pathlib import Path
 from time import perf_counter
 
 import numpy as np
@@ -49,6 +50,7 @@ from apprentice.models.drake_models import (
     add_table,
     register_models,
 )
+from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.baxter.action_executor import ActionExecutor, ActionSkills
 from apprentice.systems.baxter.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner, PlanningError
 from apprentice.systems.baxter.dirt_wiper import DirtWiper
@@ -196,8 +198,7 @@ class BaxterWorld:
                                "is no recording to save")
         self.visualizer.StopRecording()
         self.visualizer.PublishRecording()
-        with open(path, "w") as stream:
-            stream.write(self.meshcat.StaticHtml())
+        write_atomically(Path(path), self.meshcat.StaticHtml())
 
 
 def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:

@@ -2,8 +2,10 @@
 
 Trains the paper's DMLP (Levenberg-Marquardt) and our one-hot classifier on all 368
 state-action pairs, measures each on all pairs and on pairs held out by k-fold
-cross-validation, and writes ``dmlp.pt``, ``onehot.pt`` and ``report.json`` to ``--out``
-(by default the shipped ``models/affordance`` folder the learner loads from).
+cross-validation, and writes ``dmlp.pt``, ``onehot.pt`` and ``report.json`` to ``--out``,
+by default to ``affordance/`` in the user's cache folder (``~/.cache/apprentice``, see
+``apprentice.user_cache``). Only ``--into-package`` replaces the shipped weights under the
+package's ``models/affordance``, the ones the learner loads when ``affordance.weights`` is empty.
 """
 
 from __future__ import annotations
@@ -16,15 +18,19 @@ from apprentice.systems.errors import UsageError
 from apprentice.systems.task import task_model
 
 NAME = "train-affordances"
-HELP = "Train the affordance networks and save their weights under models/."
+HELP = "Train the affordance networks and save their weights (default: the user cache)."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of every initialisation and of the folds (default 0)")
     parser.add_argument("--out", default="",
-                        help="folder for dmlp.pt, onehot.pt and report.json "
-                             "(default: the package's models/affordance)")
+                        help="folder for dmlp.pt, onehot.pt and report.json (default: "
+                             "affordance/ in the user cache, ~/.cache/apprentice or "
+                             "$XDG_CACHE_HOME/apprentice)")
+    parser.add_argument("--into-package", action="store_true",
+                        help="replace the shipped weights in the package's models/affordance "
+                             "(what the learner loads by default) instead")
     parser.add_argument("--folds", type=int, default=5,
                         help="folds of the held-out cross-validation (default 5)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -37,8 +43,27 @@ def _validate(args: argparse.Namespace) -> None:
     if not 2 <= args.folds <= pairs:
         raise UsageError(f"--folds {args.folds} must be between 2 and {pairs} (the number of "
                          f"state-action pairs)")
+    if args.out and args.into_package:
+        raise UsageError("--out and --into-package both choose where the weights go; give one")
     if args.out and pathlib.Path(args.out).exists() and not pathlib.Path(args.out).is_dir():
         raise UsageError(f"--out {args.out} is a file; give a folder")
+    if args.out:
+        from apprentice.results import COMMAND_FILE, RunFolder
+        owner = RunFolder(args.out, NAME).owner()
+        if owner is not None:
+            raise UsageError(f"--out {args.out} holds the results of `apprentice {owner}` "
+                             f"(see its {COMMAND_FILE}); write the weights to another --out")
+
+
+def weights_folder(args: argparse.Namespace) -> pathlib.Path:
+    """``--out``, the shipped folder with ``--into-package``, else the user cache's."""
+    if args.out:
+        return pathlib.Path(args.out)
+    if args.into_package:
+        from apprentice.systems.affordance.models import shipped_weights_folder
+        return shipped_weights_folder()
+    from apprentice.user_cache import user_cache_dir
+    return user_cache_dir() / "affordance"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -46,14 +71,16 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from apprentice.systems.affordance.common import accuracy, all_pairs
-    from apprentice.systems.affordance.models import (
-        MODELS,
-        shipped_weights_folder,
-        weights_file_name,
-    )
+    from apprentice.systems.affordance.models import MODELS, weights_file_name
     from apprentice.systems.affordance.training import accuracy_table, cross_validate, train_model
+    from apprentice.systems.atomic_file import write_atomically
 
-    out = pathlib.Path(args.out) if args.out else shipped_weights_folder()
+    out = weights_folder(args)
+    try:  # before the training, so that a folder we cannot write is said at once
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise UsageError(f"cannot create {out} ({error.strerror}); give a writable --out") \
+            from None
     states, actions, targets = all_pairs()
     bar = tqdm(total=len(MODELS) * (1 + args.folds), unit="fit", disable=args.quiet,
                desc="training")
@@ -77,14 +104,15 @@ def run(args: argparse.Namespace) -> int:
         }
     bar.close()
 
-    out.mkdir(parents=True, exist_ok=True)
     for name, model in trained.items():
         model.save(out / weights_file_name(name))
-    partial = out / "report.json.partial"
-    partial.write_text(json.dumps(report, indent=2) + "\n")
-    partial.replace(out / "report.json")
+    write_atomically(out / "report.json", json.dumps(report, indent=2) + "\n")
 
     print(f"affordance accuracy (seed {args.seed}; held out: {args.folds}-fold cross-validation)")
     print(accuracy_table(report["models"]))
     print(f"wrote {', '.join(weights_file_name(n) for n in trained)} and report.json to {out}")
+    if not args.into_package:
+        dmlp, onehot = (out / weights_file_name(name) for name in ("dmlp", "onehot"))
+        print(f"the learner uses them with --set affordance.weights={dmlp} (or "
+              f"--set affordance.model=onehot --set affordance.weights={onehot})")
     return 0

@@ -14,11 +14,13 @@ A weights file is ``torch.save`` of a plain dict ``{"format", "model", "state_di
 from __future__ import annotations
 
 import abc
+import io
 import pathlib
 
 import numpy as np
 import torch
 
+from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import UsageError
 from apprentice.systems.task import task_model
 
@@ -127,13 +129,11 @@ class AffordanceModel(abc.ABC):
 
     def save(self, path: str | pathlib.Path) -> None:
         """Write the weights file (see the module docstring), creating its folder."""
-        path = pathlib.Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
         payload = {"format": WEIGHTS_FORMAT, "model": self.NAME,
                    "state_dict": self.state_dict(), "metadata": self.metadata}
-        partial = path.with_name(path.name + ".partial")
-        torch.save(payload, partial)
-        partial.replace(path)
+        buffer = io.BytesIO()
+        torch.save(payload, buffer)
+        write_atomically(pathlib.Path(path), buffer.getvalue())
 
     @classmethod
     def load(cls, path: str | pathlib.Path) -> AffordanceModel:

@@ -30,6 +30,10 @@ from apprentice.systems.atomic_file import is_temporary_name, write_atomically
 from apprentice.systems.errors import UsageError
 
 CONFIG_FILE = "config.yaml"
+RESULT_FIELDS = ("episode_actions", "episode_rewards", "q", "advice_heard", "advice_followed",
+                 "advice_correct", "hearing_failures", "decisions")
+"""The per-run arrays of a SarsaState that a task returns and a part file keeps (with
+``runs``)."""
 COMMAND_FILE = "command.txt"
 """Names the command that owns a run folder, so no command writes into another's results."""
 
@@ -129,8 +133,8 @@ class RunFolder:
 
     def load_part(self, task: Task) -> dict[str, np.ndarray] | None:
         """The saved arrays of a finished task, or None where it is missing or damaged
-        (empty, truncated, not an .npz, or not holding one row per run of the task): such a
-        task is computed again."""
+        (empty, truncated, not an .npz, or not holding every result field with one row per run
+        of the task): such a task is computed again."""
         path = self.part_path(task)
         if not path.exists():
             return None
@@ -142,7 +146,7 @@ class RunFolder:
                 arrays = {name: data[name] for name in data.files}
         except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error):
             return None
-        if tuple(arrays.get("runs", ())) != task.runs:
+        if tuple(arrays.get("runs", ())) != task.runs or not set(RESULT_FIELDS) <= set(arrays):
             return None
         if any(array.ndim == 0 or len(array) != len(task.runs) for array in arrays.values()):
             return None

@@ -13,12 +13,8 @@ import numpy as np
 
 from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import ExperimentConfig, load_config_text
-from apprentice.results import Task
+from apprentice.results import RESULT_FIELDS, Task
 from apprentice.systems.learning.sarsa import SarsaState
-
-RESULT_FIELDS = ("episode_actions", "episode_rewards", "q", "advice_heard", "advice_followed",
-                 "advice_correct", "hearing_failures", "decisions")
-"""The per-run arrays of a SarsaState that a task returns and a part file keeps."""
 
 
 def simulate_task(config: ExperimentConfig, task: Task) -> dict[str, np.ndarray]:

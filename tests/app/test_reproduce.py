@@ -42,7 +42,8 @@ def test_same_seed_same_files_whatever_the_workers(tmp_path):
     assert contents(tmp_path / "one") == contents(tmp_path / "two")
 
 
-def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, monkeypatch):
+def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, monkeypatch,
+                                                                   capsys):
     out = tmp_path / "run"
     real_save = experiment.RunFolder.save_part
     saved = []
@@ -54,13 +55,15 @@ def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, mo
         saved.append(task)
 
     monkeypatch.setattr(experiment.RunFolder, "save_part", save_then_die)
-    with pytest.raises(KeyboardInterrupt):
-        reproduce(out, "--workers", "1")
+    assert reproduce(out, "--workers", "1") == 130   # Ctrl-C: what is kept, how to resume
+    error = capsys.readouterr().err.strip().splitlines()
+    assert error == [f"apprentice reproduce: interrupted: 2 finished task(s) are kept in "
+                     f"{out}/; rerun the same command to run only the rest"]
     parts = sorted((out / "parts").rglob("*.npz"))
     assert len(parts) == 2 and not (out / "episodes.csv").exists()
     kept = {path: path.stat().st_mtime_ns for path in parts}
     monkeypatch.setattr(experiment.RunFolder, "save_part", real_save)
-    stale = out / "parts" / "rl" / ".runs_0002-0003.npz.abc123.tmp"   # a write cut short
+    stale = out / "parts" / "rl" / ".runs_0002-0003.npz.apprentice-abc12345.tmp"  # cut short
     stale.write_bytes(b"half")
     assert reproduce(out, "--workers", "1") == 0
     assert not stale.exists()

@@ -95,7 +95,7 @@ def test_same_results_whatever_the_workers(tmp_path):
     assert outputs(tmp_path / "one") == outputs(tmp_path / "two")
 
 
-def test_a_killed_sweep_reruns_only_the_missing_tasks(tmp_path, monkeypatch):
+def test_a_killed_sweep_reruns_only_the_missing_tasks(tmp_path, monkeypatch, capsys):
     out = tmp_path / "s"
     real_save = RunFolder.save_part
     saved = []
@@ -107,8 +107,10 @@ def test_a_killed_sweep_reruns_only_the_missing_tasks(tmp_path, monkeypatch):
         saved.append(task)
 
     monkeypatch.setattr(RunFolder, "save_part", save_then_die)
-    with pytest.raises(KeyboardInterrupt):
-        run_sweep(out, *GRID, "--workers", "2")
+    assert run_sweep(out, *GRID, "--workers", "2") == 130   # Ctrl-C: what is kept, how to go on
+    error = capsys.readouterr().err.strip().splitlines()
+    assert error[-1] == (f"apprentice sweep: interrupted: 3 finished task(s) are kept in "
+                         f"{out}/; rerun the same command to run only the rest")
     kept = {path: path.stat().st_mtime_ns for path in parts(out)}
     assert len(kept) == 3 and not (out / "episodes.csv").exists()
     monkeypatch.setattr(RunFolder, "save_part", real_save)

@@ -1,0 +1,285 @@
+"""What a hostile user tried on the commands (issue 11): folders of another command, crafted
+files and values, damaged or foreign files in a run folder, sizes that cannot fit. Each is a
+one-line error and exit 2 that touches nothing, or a result computed again, never a traceback.
+"""
+
+import csv
+import subprocess
+import sys
+import types
+
+import numpy as np
+import pytest
+
+from apprentice import size_plan
+from apprentice.cli import main
+from apprentice.systems.atomic_file import is_temporary_name, write_atomically
+
+SMALL = ["--runs", "2", "--episodes", "3", "--quiet", "--set", "runs_per_task=1", "--workers",
+         "1"]
+
+
+def files(folder):
+    """Every file under ``folder`` and its bytes."""
+    return {path.relative_to(folder): path.read_bytes()
+            for path in sorted(folder.rglob("*")) if path.is_file()}
+
+
+def one_line_error(capsys, *named):
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1, error
+    for text in named:
+        assert text in error[0], error
+    return error[0]
+
+
+# Defect 1: a results folder belongs to one command.
+
+def test_a_sweep_folder_is_refused_by_reproduce_untouched(tmp_path, capsys):
+    out = tmp_path / "S"
+    assert main(["sweep", *SMALL, "--grid", "L=0,1", "--out", str(out)]) == 0
+    before = files(out)
+    capsys.readouterr()
+    # The same base config as the sweep's (its swept set-up alone), so only the owner differs.
+    assert main(["reproduce", *SMALL, "--setups", "irl_pro1_1m", "--out", str(out)]) == 2
+    one_line_error(capsys, f"--out {out}", "`apprentice sweep`", "another --out")
+    assert files(out) == before
+
+
+def test_a_reproduce_folder_is_refused_by_simulate_untouched(tmp_path, capsys):
+    out = tmp_path / "R"
+    assert main(["reproduce", "--runs", "1", "--episodes", "1", "--set", "runs_per_task=1",
+                 "--quiet", "--workers", "1", "--out", str(out)]) == 0
+    before = files(out)
+    capsys.readouterr()
+    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--out",
+                 str(out)]) == 2
+    one_line_error(capsys, f"--out {out}", "`apprentice reproduce`")
+    assert files(out) == before
+
+
+def test_a_folder_with_a_config_but_no_owner_is_refused(tmp_path, capsys):
+    out = tmp_path / "R"
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    (out / "command.txt").unlink()
+    before = files(out)
+    capsys.readouterr()
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 2
+    one_line_error(capsys, "command.txt")
+    assert files(out) == before
+
+
+# Defect 4: one line and exit 2, not a traceback.
+
+@pytest.fixture
+def crafted(tmp_path):
+    (tmp_path / "malformed.yaml").write_text("runs: [1\n")
+    (tmp_path / "latin1.yaml").write_bytes("runs: 2 # réglé\n".encode("latin-1"))
+    (tmp_path / "afile").write_text("a file, not a folder\n")
+    return tmp_path
+
+
+@pytest.mark.parametrize("arguments, named", [
+    (["--scenario", "{dir}/malformed.yaml"], "not valid YAML at line 2"),
+    (["--scenario", "{dir}/latin1.yaml"], "not UTF-8"),
+    (["--set", "learner=5"], "learner must be a mapping"),
+    (["--set", "setups=[5]"], "setups[0] must be a mapping"),
+    (["--out", "/proc/apprentice-x"], "--out /proc/apprentice-x cannot be created"),
+    (["--out", "{dir}/afile/sub"], "afile is a file"),
+    (["--set", "baxter.table_top_z=.nan"], "baxter.table_top_z = nan"),
+    (["--set", "learner.alpha=.inf"], "learner.alpha = inf"),
+    (["--set", "robot=baxter", "--set", "runs_per_task=2"], "runs_per_task = 2"),
+])
+def test_bad_input_is_one_line_and_exit_2_before_any_work(crafted, capsys, arguments, named):
+    arguments = [argument.replace("{dir}", str(crafted)) for argument in arguments]
+    out = crafted / "out"
+    assert main(["reproduce", *SMALL, "--out", str(out), *arguments]) == 2
+    one_line_error(capsys, named)
+    assert not out.exists()
+
+
+@pytest.mark.baxter
+def test_an_unreachable_table_top_is_one_line(capsys):
+    assert main(["simulate", "--robot", "baxter", "--no-viewer", "--set",
+                 "baxter.table_top_z=5"]) == 2
+    one_line_error(capsys, "baxter.home", "no IK solution")
+
+
+def _npz(arrays):
+    import io
+    buffer = io.BytesIO()
+    np.savez(buffer, allow_pickle=True, **arrays)
+    return buffer.getvalue()
+
+
+GOOD_NPZ = _npz({"rl": np.random.default_rng(0).random((2, 46, 8))})
+
+
+@pytest.mark.parametrize("content, named", [
+    (bytes(np.random.default_rng(1).integers(0, 256, 3000, dtype=np.uint8)), "not an .npz"),
+    (b"runs,q\n1,2\n", "not an .npz"),
+    (b"", "not an .npz"),
+    (GOOD_NPZ[:len(GOOD_NPZ) // 2], "truncated"),
+    (_npz({"rl": np.array([{"q": 1}] * 2, dtype=object)}), "Object arrays"),
+    (_npz({"rl": np.array(["a"] * 2 * 46 * 8).reshape(2, 46, 8)}), "<U1 array"),
+    (_npz({"rl": np.full((2, 46, 8), np.nan)}), "NaN"),
+    (_npz({"rl": np.zeros((2, 46, 8))}), "all zeros"),
+])
+def test_a_corrupt_or_meaningless_qtable_is_refused(tmp_path, capsys, content, named):
+    tables = tmp_path / "qtables.npz"
+    tables.write_bytes(content)
+    assert main(["simulate", "--robot", "symbolic", "--policy", "qtable", "--qtable",
+                 str(tables), "--qtable-setup", "rl", "--max-actions", "20"]) == 2
+    one_line_error(capsys, str(tables), named)
+
+
+def test_ray_address_where_nothing_listens_is_one_line_not_a_hang(tmp_path):
+    pytest.importorskip("ray")
+    out = tmp_path / "s"
+    command = [sys.executable, "-m", "apprentice.cli", "sweep", *SMALL, "--grid", "L=0,1",
+               "--backend", "ray", "--address", "127.0.0.1:1", "--out", str(out)]
+    # The timeout only stops a hang (ray.init retried for minutes before); it is no speed test.
+    finished = subprocess.run(command, capture_output=True, text=True, timeout=180)
+    assert finished.returncode == 2
+    error = finished.stderr.strip().splitlines()
+    assert len(error) == 1 and "--address 127.0.0.1:1" in error[0]
+    assert not out.exists()
+
+
+# Defect 5: a zero-length or otherwise damaged part file is computed again.
+
+def test_a_zero_length_or_damaged_part_file_is_computed_again(tmp_path):
+    out = tmp_path / "run"
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    results = {name: (out / name).read_bytes() for name in ("episodes.csv", "qtables.npz")}
+    parts = sorted((out / "parts").rglob("*.npz"))
+    parts[0].write_bytes(b"")
+    parts[1].write_bytes(b"PK\x03\x04" + bytes(40))
+    parts[2].write_bytes(_npz({"runs": np.array([0])}))   # an .npz holding a wrong task
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    assert all(path.stat().st_size > 100 for path in parts[:3])
+    assert {name: (out / name).read_bytes() for name in results} == results
+
+
+# Defect 6: the stale-temporary cleanup deletes only this project's temporary names.
+
+def test_the_stale_temporary_cleanup_deletes_only_our_own(tmp_path):
+    out = tmp_path / "run"
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    ours = out / "parts" / "rl" / ".runs_0000-0000.npz.apprentice-k3x_9q2z.tmp"
+    theirs = [out / ".notes.tmp", out / "parts" / "rl" / ".runs_0000-0000.npz.abc123.tmp",
+              out / "parts" / ".my draft.tmp"]
+    for path in [ours, *theirs]:
+        path.write_bytes(b"half")
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    assert not ours.exists()
+    assert all(path.read_bytes() == b"half" for path in theirs)
+
+
+def test_write_atomically_makes_only_names_the_cleanup_knows(tmp_path, monkeypatch):
+    import os
+    seen = []
+    real_replace = os.replace
+    monkeypatch.setattr(os, "replace", lambda src, dst: (seen.append(src), real_replace(src, dst)))
+    write_atomically(tmp_path / "episodes.csv", "a,b\n")
+    assert len(seen) == 1 and is_temporary_name(os.path.basename(seen[0]))
+    assert not is_temporary_name(".episodes.csv.tmp") and not is_temporary_name("x.tmp")
+
+
+# Defect 7: --setups edge cases.
+
+@pytest.mark.parametrize("setups, named", [
+    ("rl,rl", "--setups 'rl,rl' names rl more than once"),
+    ("rl, irl_pro1_1m ,rl", "names rl more than once"),
+    (",", "--setups ',' names no set-up"),
+    ("", "names no set-up"),
+])
+def test_setups_naming_none_or_one_twice_are_refused(tmp_path, capsys, setups, named):
+    out = tmp_path / "out"
+    assert main(["reproduce", *SMALL, "--setups", setups, "--out", str(out)]) == 2
+    one_line_error(capsys, named)
+    assert not out.exists()
+
+
+# Defect 8: plan for size.
+
+@pytest.mark.parametrize("command", [
+    ["reproduce", "--runs", "1000000000"],
+    ["reproduce", "--episodes", "1000000000"],
+    ["sweep", "--grid", "L=0,1", "--episodes", "1000000000"],
+    ["simulate", "--robot", "symbolic", "--episodes", "1000000000"],
+])
+def test_an_experiment_too_big_for_memory_is_refused_before_claiming(tmp_path, capsys, command):
+    out = tmp_path / "out"
+    assert main([*command, "--quiet" if command[0] != "simulate" else "--no-viewer",
+                 "--out", str(out)]) == 2
+    error = one_line_error(capsys, "would need about", "GiB of memory", "the limit is")
+    assert "1000000000" in error
+    assert not out.exists()
+
+
+def test_the_size_estimate_grows_with_runs_and_episodes_and_names_the_limit():
+    default = [size_plan.Block(100, 100, 50)] * 3
+    assert size_plan.check_fits(default, 2, "default", available=4 * 2**30).total < 2 * 2**30
+    bigger = size_plan.estimate([size_plan.Block(100, 1000, 50)] * 3, 2)
+    assert bigger.total > size_plan.estimate(default, 2).total
+    with pytest.raises(size_plan.UsageError, match=r"the limit is 0.8 GiB \(80% of the 1.0 GiB"):
+        size_plan.check_fits([size_plan.Block(10**6, 100, 50)] * 3, 2, "big", available=2**30)
+
+
+# Defect 9: one column per name, weights never into the package by default, atomic pages.
+
+def test_a_swept_runs_field_is_one_column_of_summary_csv(tmp_path):
+    out = tmp_path / "s"
+    assert main(["sweep", *SMALL, "--grid", "runs=1,2", "--out", str(out)]) == 0
+    with open(out / "summary.csv") as handle:
+        header = next(csv.reader(handle))
+        rows = list(csv.DictReader(open(out / "summary.csv")))
+    assert len(header) == len(set(header))
+    assert [row["grid.runs"] for row in rows] == ["1", "2"]
+    assert [row["runs"] for row in rows] == ["1", "2"]
+
+
+def test_train_affordances_writes_to_the_user_cache_not_the_package(tmp_path, monkeypatch):
+    from apprentice.systems.affordance import common, training
+    from apprentice.systems.affordance.dmlp import train_dmlp
+    from apprentice.systems.affordance.models import shipped_weights_folder
+    from apprentice.systems.affordance.onehot import train_onehot
+
+    monkeypatch.setitem(training.TRAINERS, "dmlp",
+                        lambda *a, **k: train_dmlp(*a, **k, restarts=1, max_epochs=2))
+    monkeypatch.setitem(training.TRAINERS, "onehot",
+                        lambda *a, **k: train_onehot(*a, **k, max_epochs=2))
+    saved = []
+    monkeypatch.setattr(common.AffordanceModel, "save",
+                        lambda self, path: saved.append(path))   # never touch the package
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    assert main(["train-affordances", "--folds", "2", "--quiet"]) == 0
+    folder = tmp_path / "cache" / "apprentice" / "affordance"
+    assert sorted(path.name for path in saved) == ["dmlp.pt", "onehot.pt"]
+    assert {path.parent for path in saved} == {folder} and (folder / "report.json").is_file()
+    saved.clear()
+    assert main(["train-affordances", "--folds", "2", "--quiet", "--out",
+                 str(tmp_path / "w")]) == 0
+    assert {path.parent for path in saved} == {tmp_path / "w"}
+    assert folder != shipped_weights_folder()
+
+
+def test_the_html_recording_is_written_whole_or_not_at_all(tmp_path):
+    from apprentice.diagrams.baxter_station import BaxterWorld
+
+    def page_that_fails():
+        raise RuntimeError("the page could not be made")
+
+    world = types.SimpleNamespace(
+        visualizer=types.SimpleNamespace(StopRecording=lambda: None,
+                                         PublishRecording=lambda: None),
+        meshcat=types.SimpleNamespace(StaticHtml=page_that_fails))
+    page = tmp_path / "episode.html"
+    page.write_text("the previous recording")
+    with pytest.raises(RuntimeError):
+        BaxterWorld.save_recording(world, page)
+    assert page.read_text() == "the previous recording"
+    world.meshcat.StaticHtml = lambda: "<!DOCTYPE html>new"
+    BaxterWorld.save_recording(world, page)
+    assert page.read_text() == "<!DOCTYPE html>new"

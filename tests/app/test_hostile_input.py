@@ -87,7 +87,7 @@ def crafted(tmp_path):
     (["--out", "/proc/apprentice-x"], "--out /proc/apprentice-x cannot be created"),
     (["--out", "{dir}/afile/sub"], "afile is a file"),
     (["--set", "baxter.table_top_z=.nan"], "baxter.table_top_z = nan"),
-    (["--set", "learner.alpha=.inf"], "learner.alpha = inf"),
+    (["--set", "baxter.planning_timeout=.inf"], "baxter.planning_timeout = inf"),
     (["--set", "robot=baxter", "--set", "runs_per_task=2"], "runs_per_task = 2"),
 ])
 def test_bad_input_is_one_line_and_exit_2_before_any_work(crafted, capsys, arguments, named):
@@ -124,7 +124,8 @@ GOOD_NPZ = _npz({"rl": np.random.default_rng(0).random((2, 46, 8))})
     (_npz({"rl": np.array(["a"] * 2 * 46 * 8).reshape(2, 46, 8)}), "<U1 array"),
     (_npz({"rl": np.full((2, 46, 8), np.nan)}), "NaN"),
     (_npz({"rl": np.zeros((2, 46, 8))}), "all zeros"),
-])
+], ids=["random-bytes", "text", "empty", "truncated", "object-array", "strings", "nan",
+        "all-zero"])
 def test_a_corrupt_or_meaningless_qtable_is_refused(tmp_path, capsys, content, named):
     tables = tmp_path / "qtables.npz"
     tables.write_bytes(content)

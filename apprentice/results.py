@@ -160,7 +160,7 @@ def interrupted_note(root: str | Path) -> str:
     """What an interrupted run kept in ``root`` (a run folder, or a sweep's) and how to go on."""
     kept = sum(1 for _ in Path(root).glob("**/parts/*/*.npz"))
     if not kept:
-        return "no task had finished, nothing is kept; rerun the same command to start again"
+        return "no task had finished yet; rerun the same command to run them"
     return (f"{kept} finished task(s) are kept in {root}/; rerun the same command to run only "
             f"the rest")
 

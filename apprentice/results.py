@@ -2,8 +2,8 @@
 
 Layout of ``--out``::
 
-    command.txt               which command owns the folder (e.g. ``apprentice reproduce``);
-                              another command refuses the folder, touching nothing
+    command.txt               the command that owns the folder (``reproduce``, ``sweep`` or
+                              ``simulate``); another command refuses it, touching nothing
     config.yaml               the resolved config; a rerun must match it
     parts/<setup>/runs_<first>-<last>.npz
                               one file per finished task, written whole or not at all
@@ -104,10 +104,11 @@ class RunFolder:
         write_atomically(config_path, config_text)
 
     def owner(self) -> str | None:
-        """The command named in the folder's ``command.txt``, or None when there is none."""
+        """The command named in the folder's ``command.txt``, or None when there is none (or it
+        cannot be read)."""
         try:
             return (self.root / COMMAND_FILE).read_text().strip() or None
-        except (FileNotFoundError, NotADirectoryError):
+        except (OSError, UnicodeDecodeError):
             return None
 
     def _create(self) -> None:

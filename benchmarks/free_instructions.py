@@ -28,10 +28,10 @@ from __future__ import annotations
 import argparse
 import gzip
 import json
-import os
-import platform
 import time
 from pathlib import Path
+
+from calibration import print_calibration
 
 from apprentice.systems.speech.instructions import load_instructions
 from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
@@ -44,19 +44,6 @@ DEFAULT_SET = Path(__file__).resolve().parent / "data" / "free_instructions_test
 VOICES = ("piper:joe", "flite:slt", "flite:rms", "flite:awb", "flite:kal16")
 SAVE_EVERY = 25
 """Decoded lists between two saves of the hypotheses cache (a killed run keeps the rest)."""
-
-
-def machine() -> str:
-    """One line naming the CPU, its cores and the load average."""
-    model = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as stream:
-            model = next(line.split(":", 1)[1].strip() for line in stream
-                         if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
-    return f"machine: {model}, {os.cpu_count()} cores, load average {load}"
 
 
 def percent(hits: int, total: int) -> str:
@@ -156,7 +143,7 @@ def main() -> None:
     parser.add_argument("--typed-only", action="store_true", help="skip the spoken part")
     parser.add_argument("--show-failures", action="store_true")
     args = parser.parse_args()
-    print(machine())
+    print_calibration()
     instructions = load_instructions()
     understanding = InstructionUnderstanding(instructions)
     items = load_free_instructions(args.set)

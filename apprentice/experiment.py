@@ -17,6 +17,7 @@ from apprentice.diagrams.cleaning_diagram import channel_accuracy
 from apprentice.diagrams.config import ExperimentConfig, dump_config
 from apprentice.results import RunFolder, Task, npz_bytes
 from apprentice.runner import plan_tasks, run_tasks_locally
+from apprentice.size_plan import Block, check_fits
 from apprentice.summary import summarise_setup
 from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.atomic_file import write_atomically
@@ -75,7 +76,11 @@ def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
     """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
     # Load the affordance weights once here, so a bad file is one clear error before any work.
     load_affordance_answers(config.affordance.model, config.affordance.weights)
-    folder = RunFolder(out)
+    size = Block(config.runs, config.episodes, config.runs_per_task)
+    check_fits([size] * len(config.setups), workers,
+               f"{len(config.setups)} set-up(s) x {config.runs} runs x {config.episodes} "
+               f"episodes")
+    folder = RunFolder(out, "reproduce")
     folder.claim(dump_config(config))
     names = [setup.name for setup in config.setups]
     tasks = plan_tasks(config, names)

@@ -26,7 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from learning_speed import machine
+from calibration import calibration_line
 
 CHECKOUT = Path(__file__).resolve().parent.parent
 COMPARED = ("episodes.csv", "summary.json", "summary.csv", "qtables.npz", "fig11.png")
@@ -55,7 +55,7 @@ def main() -> None:
                         help="the apprentice command and its options, after --")
     args = parser.parse_args()
     command = [part for part in args.command if part != "--"]
-    print(machine())
+    print(calibration_line())
     print(f"command: apprentice {' '.join(command)}")
     codes = {"this checkout": (None, CHECKOUT)}
     if args.compare:
@@ -79,7 +79,7 @@ def main() -> None:
     if len(medians) == 2:
         new, old = medians.values()
         print(f"old / new: {old / new:.2f}x")
-    print(machine())
+    print(calibration_line())
 
 
 if __name__ == "__main__":

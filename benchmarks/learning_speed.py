@@ -16,33 +16,19 @@ from __future__ import annotations
 
 import argparse
 import functools
-import os
-import platform
 import subprocess
 import sys
 import tempfile
 import time
 
 import numpy as np
+from calibration import print_calibration
 from learning_kernel import RunKernel
 
 from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import load_config
 from apprentice.reference_loop import RunReferenceLoop
 from apprentice.worker import RESULT_FIELDS
-
-
-def machine() -> str:
-    """One line naming the CPU, the cores and the load (the figures depend on all three)."""
-    model = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as cpuinfo:
-            model = next(line.split(":", 1)[1].strip() for line in cpuinfo
-                         if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    load = ", ".join(f"{value:.2f}" for value in os.getloadavg())
-    return f"machine: {model}, {os.cpu_count()} cores, load average {load}"
 
 
 def best_rate(runner, repeats: int):
@@ -70,7 +56,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-reproduce", action="store_true")
     args = parser.parse_args()
-    print(machine())
+    print_calibration()
     config = load_config()
     print(f"hearing: {config.hearing.mode} ({config.hearing.speech}); "
           f"{config.episodes} episodes; best of {args.repeats}")
@@ -102,7 +88,7 @@ def main() -> None:
                             "--quiet"], check=True, stdout=subprocess.DEVNULL)
             print(f"default `apprentice reproduce` (fresh --out, all cores): "
                   f"{time.perf_counter() - started:.1f} s wall")
-    print(machine())
+    print_calibration()
 
 
 if __name__ == "__main__":

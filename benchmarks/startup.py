@@ -20,7 +20,7 @@ import subprocess
 import sys
 import time
 
-from learning_speed import machine
+from calibration import calibration_line
 
 PROBE = """
 import sys
@@ -56,7 +56,7 @@ def main() -> None:
                              "checkout's package folder)")
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
-    print(machine())
+    print(calibration_line())
     codes = {"this checkout": None}
     if args.compare:
         codes[f"PYTHONPATH={args.compare}"] = args.compare
@@ -69,7 +69,7 @@ def main() -> None:
     for name, values in times.items():
         print(f"{name:<40} median {statistics.median(values):5.2f} s to the first decision "
               f"({notes[name]}; {', '.join(f'{v:.2f}' for v in values)} s)")
-    print(machine())
+    print(calibration_line())
 
 
 if __name__ == "__main__":

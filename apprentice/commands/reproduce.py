@@ -52,13 +52,25 @@ def resolve_config(args: argparse.Namespace):
         if value is not None:
             overrides.append(f"{field}={value}")
     config = load_config(args.scenario, overrides)
-    if getattr(args, "setups", None):
-        names = [name.strip() for name in args.setups.split(",") if name.strip()]
-        config.setups = [config.setup(name) for name in names]
+    if getattr(args, "setups", None) is not None:
+        config.setups = [config.setup(name) for name in parse_setups(args.setups)]
     if config.hearing.mode == "speech":
         from apprentice.diagrams.speech_settings import check_speech_hearing
         check_speech_hearing(config)
     return config
+
+
+def parse_setups(text: str) -> list[str]:
+    """``--setups a,b``: the names in order; none, or one named twice, is a UsageError."""
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    if not names:
+        raise UsageError(f"--setups {text!r} names no set-up; give comma-separated names "
+                         f"such as rl,irl_pro1_1m, or leave --setups out for all")
+    twice = sorted({name for name in names if names.count(name) > 1})
+    if twice:
+        raise UsageError(f"--setups {text!r} names {', '.join(twice)} more than once; name "
+                         f"each set-up once")
+    return names
 
 
 def resolve_workers(args: argparse.Namespace) -> int:
@@ -95,6 +107,9 @@ def run(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     try:
         summary = reproduce(config, args.out, workers, progress=not args.quiet)
+    except KeyboardInterrupt:
+        from apprentice.results import interrupted_note
+        raise KeyboardInterrupt(interrupted_note(args.out)) from None
     except TasksFailed as failed:
         print(f"apprentice reproduce: {failed}\nthe finished tasks are kept in {args.out}/; "
               f"rerun the same command to try the failed ones again", file=sys.stderr)

@@ -70,9 +70,11 @@ def backend_factory(args: argparse.Namespace):
             raise UsageError("--address joins a Ray cluster; add --backend ray")
         from apprentice.backends import LocalBackend
         return functools.partial(LocalBackend, resolve_workers(args))
-    from apprentice.ray_backend import RayBackend, import_ray
+    from apprentice.ray_backend import RayBackend, check_address, import_ray
 
     import_ray()
+    if args.address:
+        check_address(args.address)
     if args.address and args.workers is not None:
         raise UsageError("--workers sizes the local pool or a local Ray; with --address the "
                          "cluster's CPUs decide, so leave --workers out")
@@ -92,8 +94,12 @@ def run(args: argparse.Namespace) -> int:
     curves = parse_curves(args.curves, grid.size)
     make_backend = backend_factory(args)
     started = time.perf_counter()
-    result = run_sweep(base, grid, args.out, make_backend, progress=not args.quiet,
-                       curves=curves)
+    try:
+        result = run_sweep(base, grid, args.out, make_backend, progress=not args.quiet,
+                           curves=curves, workers=0 if args.address else resolve_workers(args))
+    except KeyboardInterrupt:
+        from apprentice.results import interrupted_note
+        raise KeyboardInterrupt(interrupted_note(args.out)) from None
     print(format_table(result.rows, [point.label for point in result.points]))
     total = result.tasks_run + result.tasks_done_before
     print(f"\n{len(result.points)} points x {base.runs} runs x {base.episodes} episodes "

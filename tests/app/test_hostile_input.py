@@ -4,6 +4,7 @@ one-line error and exit 2 that touches nothing, or a result computed again, neve
 """
 
 import csv
+import pathlib
 import subprocess
 import sys
 import types
@@ -251,9 +252,13 @@ def test_train_affordances_writes_to_the_user_cache_not_the_package(tmp_path, mo
                         lambda *a, **k: train_dmlp(*a, **k, restarts=1, max_epochs=2))
     monkeypatch.setitem(training.TRAINERS, "onehot",
                         lambda *a, **k: train_onehot(*a, **k, max_epochs=2))
-    saved = []
-    monkeypatch.setattr(common.AffordanceModel, "save",
-                        lambda self, path: saved.append(path))   # never touch the package
+    saved, real_save = [], common.AffordanceModel.save
+
+    def save(self, path):   # records where; the real save writes there (a temporary folder)
+        assert pathlib.Path(path).resolve().parent != shipped_weights_folder().resolve()
+        saved.append(path)
+        real_save(self, path)
+    monkeypatch.setattr(common.AffordanceModel, "save", save)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     assert main(["train-affordances", "--folds", "2", "--quiet"]) == 0
     folder = tmp_path / "cache" / "apprentice" / "affordance"

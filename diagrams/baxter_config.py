@@ -33,9 +33,17 @@ class BaxterStationConfig:
     ``planner``/``planning_timeout``: OMPL planner and its time limit (s) per ``go``.
     ``speed_fraction``: share of the joint velocity limits used by planned motions.
     ``cartesian_speed``: tip speed (m/s) of approach, retreat and wiping strokes.
-    ``suction_tolerance``: how close (m) the tip must be to an object's grasp point for the
-    suction to take hold. ``poll_period``: how often (s) the learner looks for a new
-    observation. ``realtime_rate``: 0 runs the physics as fast as it goes, 1 in real time.
+    ``suction_tolerance``: how far (m) sideways from an object's grasp point the tip may be for
+    the cup to seal on its top face; ``suction_range``: how far (m) above the face the cup
+    still takes hold (the cup's force and seal are the model's, ``models/drake_models.py``).
+    ``wipe_force``/``wipe_speed``/``wipe_time``: a dirt cell is wiped when it lies under the
+    sponge while the sponge presses on the table with at least ``wipe_force`` (N) and slides at
+    least ``wipe_speed`` (m/s), for ``wipe_time`` (s) in all.
+    ``press_force``: the normal force (N) ``clean`` presses the sponge down with before its
+    strokes; ``press_depth``: how far (m) below the sponge's resting height the tip may go
+    looking for that force before ``clean`` gives up. ``poll_period``: how often (s) the
+    learner looks for a new observation. ``realtime_rate``: 0 runs the physics as fast as it
+    goes, 1 in real time.
     """
 
     time_step: float = 0.004
@@ -53,6 +61,12 @@ class BaxterStationConfig:
     speed_fraction: float = 0.5
     cartesian_speed: float = 0.15
     suction_tolerance: float = 0.006
+    suction_range: float = 0.005
+    wipe_force: float = 1.0
+    wipe_speed: float = 0.02
+    wipe_time: float = 0.05
+    press_force: float = 4.0
+    press_depth: float = 0.015
     poll_period: float = 0.05
     realtime_rate: float = 0.0
 
@@ -102,6 +116,15 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
           "in (0, 0.5] m/s")
     check(0.001 <= config.suction_tolerance <= 0.02, "baxter.suction_tolerance",
           config.suction_tolerance, "between 0.001 and 0.02 m")
+    check(0.001 <= config.suction_range <= 0.02, "baxter.suction_range", config.suction_range,
+          "between 0.001 and 0.02 m (a vacuum cup acts within a few mm)")
+    check(config.wipe_force > 0, "baxter.wipe_force", config.wipe_force, "positive (N)")
+    check(config.wipe_speed > 0, "baxter.wipe_speed", config.wipe_speed, "positive (m/s)")
+    check(config.wipe_time > 0, "baxter.wipe_time", config.wipe_time, "positive (s)")
+    check(config.wipe_force <= config.press_force <= 30.0, "baxter.press_force",
+          config.press_force, f"between baxter.wipe_force = {config.wipe_force} and 30 N")
+    check(0.002 <= config.press_depth <= 0.03, "baxter.press_depth", config.press_depth,
+          "between 0.002 and 0.03 m")
     check(config.poll_period > 0, "baxter.poll_period", config.poll_period, "positive")
     check(config.realtime_rate >= 0, "baxter.realtime_rate", config.realtime_rate,
           "0 (as fast as possible) or a positive rate")

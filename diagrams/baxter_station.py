@@ -1,308 +1,185 @@
-"""The Baxter station: the cleaning task carried out by a simulated Baxter arm.
+"""The Baxter station: one Diagram with the physics, the skills and the arm's controllers.
 
-Two levels:
-- ``MakeBaxterWorld`` builds the physics: a discrete MultibodyPlant (SAP) with the Baxter, the
-  table, the sponge and the cup, contact properties that hold objects on the table, implicit PD
-  joint control towards a ``JointTrajectorySource`` with gravity compensation feed-forward
-  (``InverseDynamics`` on a control plant of the robot alone), suction as one weld constraint per
-  object (off until the tip touches that object), the ``DirtWiper``, the ``TaskStateEstimator``
-  and, given a Meshcat, a visualizer. It runs in its own Simulator: the suction welds are
-  switched with ``SetConstraintActiveStatus`` on the plant's context, which no system can do
-  from inside a Diagram's events, and the learner's clock (one tick per decision) is not the
-  physics clock (seconds of motion per action).
-- ``AddBaxterRobot`` puts an ``ActionExecutor`` driving that world into the learning Diagram,
-  with the robot interface of ``SymbolicTable``: input ``command``, output ``observation``.
+``MakeBaxterStation`` builds a ``BaxterStation`` (a Diagram, named "baxter_station"):
+
+    plant + SceneGraph, gravity compensation, implicit PD joint control  (baxter_plant.py)
+    SkillExecutor --desired_state--------------------> switch --desired_state--> plant
+                  --tip_command--> DifferentialIK ---> switch
+                  --arm_mode-----------------------> switch, DifferentialIK (its gate)
+                  --suction_on--> SuctionCup --applied_forces--> plant
+    plant state --> SuctionCup, DirtWiper, TaskStateEstimator, SkillExecutor, DifferentialIK
+    plant contact results --> DirtWiper --wiped_fraction--> TaskStateEstimator --task_state-->
+    SkillExecutor; DirtWiper --press_force--> SkillExecutor; SuctionCup --held--> SkillExecutor
+    (given a Meshcat) MeshcatVisualizer
+
+with the robot interface of ``SymbolicTable``: input ``command``, outputs ``observation`` and
+``busy``. It goes into the learning Diagram whole (``AddBaxterRobot``), so one Simulator
+advances the learner and the physics on one clock. ``RESET`` is the one thing no system can do
+inside it (the scene is teleported): the executor ends its event with a termination status,
+``AdvanceTo`` returns, and whoever owns the Simulator calls ``handle_termination`` on the
+Context (``BaxterDriver`` does, as do ``SimulateUntilDone`` and ``SimulatePolicy``).
 """
 
-import dataclasses
-from pathlib import Path
-from time import perf_counter
-
 import numpy as np
-from pydrake.geometry import (
-    Box,
-    CollisionFilterDeclaration,
-    GeometrySet,
-    MeshcatVisualizer,
-    MeshcatVisualizerParams,
-    Role,
-    SceneGraphConfig,
-)
-from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import (
-    AddMultibodyPlant,
-    CoulombFriction,
-    MultibodyPlant,
-    MultibodyPlantConfig,
-)
-from pydrake.multibody.tree import PdControllerGains
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.controllers import InverseDynamics
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import PortSwitch
 
+from apprentice.diagrams.baxter_plant import AddBaxterPlant, grasp_pose_in_body
+from apprentice.diagrams.baxter_recording import AddBaxterVisualizer, Recording
 from apprentice.diagrams.config import ConfigError
-from apprentice.models.drake_models import (
-    CUP_URL,
-    GRASP_HEIGHTS,
-    SPONGE_URL,
-    add_baxter,
-    add_table,
-    register_models,
-)
-from apprentice.systems.atomic_file import write_atomically
-from apprentice.systems.baxter.action_executor import ActionExecutor, ActionSkills
-from apprentice.systems.baxter.arm_planner import ARM_DOF, LEFT_ARM_PARK, ArmPlanner, PlanningError
+from apprentice.models.drake_models import GRASP_HEIGHTS, add_baxter, register_models
+from apprentice.systems.baxter.arm_planner import ARM_DOF, ArmPlanner, PlanningError
+from apprentice.systems.baxter.differential_ik import DifferentialIK
 from apprentice.systems.baxter.dirt_wiper import DirtWiper
-from apprentice.systems.baxter.joint_trajectory_source import (
-    JointTrajectorySource,
-    TimedTrajectory,
-    hold,
-)
+from apprentice.systems.baxter.skill_executor import SkillExecutor
+from apprentice.systems.baxter.skills import SkillPlanner
+from apprentice.systems.baxter.suction_cup import SuctionCup
 from apprentice.systems.baxter.task_state_estimator import TaskStateEstimator
 
-OBJECTS = ("sponge", "cup")
-FLOOR_Z = -0.924
-CAMERA_POSITION, CAMERA_TARGET, CAMERA_ZOOM = [1.75, -1.55, 0.55], [0.5, -0.45, -0.12], 1.3
-# Implicit PD gains (N m / rad, N m s / rad) of s0, s1, e0, e1, w0, w1, w2.
-KP = np.array([1500.0, 1500.0, 800.0, 800.0, 200.0, 200.0, 100.0])
-KD = np.array([80.0, 80.0, 40.0, 40.0, 8.0, 8.0, 4.0])
 
+class BaxterStation(Diagram):
+    """The station Diagram and handles to its systems (see the module's docstring)."""
 
-def _contact_config() -> SceneGraphConfig:
-    """SPEC 6: the default point stiffness lets a 50 g sponge sink through the table."""
-    config = SceneGraphConfig()
-    props = config.default_proximity_properties
-    props.point_stiffness = 1e5
-    props.hunt_crossley_dissipation = 20.0
-    props.static_friction = 0.8
-    props.dynamic_friction = 0.6
-    return config
+    def __init__(self, config, planner: ArmPlanner, key: int, meshcat=None):
+        super().__init__()
+        self.config = config
+        self.planner = planner
+        start_arm = planner.hover_q("home", config.home)
+        builder = DiagramBuilder()
+        physics = AddBaxterPlant(builder, config)
+        plant = physics.plant
+        self.physics = physics
+        self.plant = plant
+        state_port = plant.get_state_output_port()
+        switch = builder.AddNamedSystem("arm_switch", PortSwitch(4 * ARM_DOF))
+        joint_port = switch.DeclareInputPort("joint_trajectory").get_index()
+        pose_port = switch.DeclareInputPort("differential_ik").get_index()
+        builder.Connect(switch.get_output_port(),
+                        plant.get_desired_state_input_port(physics.baxter))
 
+        control_plant = MultibodyPlant(0.0)
+        control_parser = Parser(control_plant)
+        register_models(control_parser)
+        add_baxter(control_plant, control_parser)
+        control_plant.Finalize()
+        diff_ik = builder.AddNamedSystem("differential_ik", DifferentialIK(
+            control_plant, pose_port, planner.velocity_limits))
+        builder.Connect(plant.get_state_output_port(physics.baxter),
+                        diff_ik.GetInputPort("robot_state"))
+        builder.Connect(diff_ik.GetOutputPort("desired_state"), switch.get_input_port(pose_port))
 
-@dataclasses.dataclass
-class BaxterWorld:
-    """The physics of the station and handles to what the executor reads and switches."""
+        X_OG = {name: grasp_pose_in_body(plant, body) for name, body in physics.bodies.items()}
+        suction = builder.AddNamedSystem("suction_cup", SuctionCup(
+            plant, physics.tip, physics.bodies, X_OG, config.suction_range,
+            config.suction_tolerance))
+        builder.Connect(state_port, suction.GetInputPort("plant_state"))
+        builder.Connect(suction.GetOutputPort("applied_forces"),
+                        plant.get_applied_spatial_force_input_port())
 
-    config: object
-    diagram: object
-    plant: MultibodyPlant
-    baxter: object
-    bodies: dict
-    welds: dict
-    source: JointTrajectorySource
-    wiper: DirtWiper
-    estimator: TaskStateEstimator
-    visualizer: object
-    meshcat: object
-    simulator: Simulator
-    start_arm: np.ndarray
-    control_plant: MultibodyPlant
-    physics_wall_time: float = 0.0
-    """Wall-clock seconds spent advancing the physics so far (for the speed benchmark)."""
+        wiper = builder.AddNamedSystem("dirt_wiper", DirtWiper(
+            config, plant, physics.bodies["sponge"], physics.table, meshcat))
+        builder.Connect(state_port, wiper.GetInputPort("plant_state"))
+        builder.Connect(plant.get_contact_results_output_port(),
+                        wiper.GetInputPort("contact_results"))
+        estimator = builder.AddNamedSystem("task_state_estimator", TaskStateEstimator(
+            config, plant, physics.tip, physics.bodies["sponge"], physics.bodies["cup"],
+            GRASP_HEIGHTS))
+        builder.Connect(state_port, estimator.GetInputPort("plant_state"))
+        builder.Connect(wiper.GetOutputPort("wiped_fraction"),
+                        estimator.GetInputPort("wiped_fraction"))
 
-    # --- contexts ------------------------------------------------------------------------
-    @property
-    def root_context(self):
-        return self.simulator.get_mutable_context()
+        executor = builder.AddNamedSystem("skill_executor", SkillExecutor(
+            SkillPlanner(config, planner, GRASP_HEIGHTS), plant, physics.tip,
+            {name: physics.bodies[name] for name in suction.names}, physics.baxter, start_arm,
+            key, joint_port, pose_port))
+        for source, sink in ((state_port, "plant_state"),
+                             (estimator.GetOutputPort("task_state"), "task_state"),
+                             (suction.GetOutputPort("held"), "held"),
+                             (wiper.GetOutputPort("press_force"), "press_force")):
+            builder.Connect(source, executor.GetInputPort(sink))
+        builder.Connect(executor.GetOutputPort("desired_state"),
+                        switch.get_input_port(joint_port))
+        builder.Connect(executor.GetOutputPort("tip_command"), diff_ik.GetInputPort("tip_command"))
+        builder.Connect(executor.GetOutputPort("arm_mode"), switch.get_port_selector_input_port())
+        builder.Connect(executor.GetOutputPort("arm_mode"), diff_ik.GetInputPort("arm_mode"))
+        builder.Connect(executor.GetOutputPort("suction_on"), suction.GetInputPort("suction_on"))
+        builder.ExportInput(executor.GetInputPort("command"), "command")
+        builder.ExportOutput(executor.GetOutputPort("observation"), "observation")
+        builder.ExportOutput(executor.GetOutputPort("busy"), "busy")
+        visualizer = None
+        if meshcat is not None:
+            visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat)
+        builder.BuildInto(self)
+        self.set_name("baxter_station")
+        self.executor, self.diff_ik, self.suction = executor, diff_ik, suction
+        self.wiper, self.estimator = wiper, estimator
+        self.recording = Recording(visualizer, meshcat, wiper)
+        self.start_arm = start_arm
+        self._start_state = physics.start_state(config, start_arm)
 
-    def _context(self, system):
-        """The (mutable) context of one of the world's systems."""
-        return system.GetMyMutableContextFromRoot(self.root_context)
+    # --- reading the scene (``context``: the root context, or this Diagram's) ----------------
+    def _sub(self, system, context):
+        return system.GetMyContextFromRoot(context)
 
-    @property
-    def time(self) -> float:
-        return self.root_context.get_time()
+    def plant_context(self, context):
+        return self._sub(self.plant, context)
 
-    # --- what the robot can read -----------------------------------------------------------
-    def arm_q(self) -> np.ndarray:
-        return self.plant.GetPositions(self._context(self.plant), self.baxter)[:ARM_DOF]
-
-    def tip_pose(self) -> RigidTransform:
-        return self.plant.GetFrameByName("right_suction_tip").CalcPoseInWorld(
-            self._context(self.plant))
-
-    def object_pose(self, name: str) -> RigidTransform:
-        return self.plant.EvalBodyPoseInWorld(self._context(self.plant), self.bodies[name])
-
-    def grasp_point(self, name: str) -> np.ndarray:
-        return self.object_pose(name).multiply([0.0, 0.0, GRASP_HEIGHTS[name]])
-
-    def task_state(self):
+    def task_state(self, context):
         """The estimator's reading of the scene (a ``TaskState``)."""
-        return self.estimator.get_output_port().Eval(self._context(self.estimator))
+        return self.estimator.GetOutputPort("task_state").Eval(self._sub(self.estimator, context))
 
-    def wiped(self) -> dict:
+    def wiped(self, context) -> dict:
         """Which dirt cells are wiped, ``{"left": bools, "right": bools}``."""
-        return self.wiper.wiped(self._context(self.wiper))
+        return self.wiper.wiped(self._sub(self.wiper, context))
 
-    def suction_on(self, name: str) -> bool:
-        return self.plant.GetConstraintActiveStatus(self._context(self.plant), self.welds[name])
+    def held(self, context) -> str | None:
+        """The object the suction cup holds, or None."""
+        index = self.suction.grip(self._sub(self.suction, context)).held
+        return self.suction.names[index] if index >= 0 else None
 
-    # --- what the robot can do ---------------------------------------------------------------
-    def set_suction(self, name: str, on: bool) -> None:
-        self.plant.SetConstraintActiveStatus(self._context(self.plant), self.welds[name], on)
+    def arm_q(self, context) -> np.ndarray:
+        return self.plant.GetPositions(self.plant_context(context), self.physics.baxter)[:ARM_DOF]
 
-    def run(self, trajectory, settle: float = 0.25) -> None:
-        """Track a right-arm joint trajectory from now to its end, then ``settle`` seconds."""
-        timed = TimedTrajectory(trajectory, self.time)
-        self.source.set_trajectory(self._context(self.source), timed)
-        self._advance_to(timed.end_time() + settle)
+    def tip_pose(self, context):
+        return self.plant.EvalBodyPoseInWorld(self.plant_context(context), self.physics.tip)
 
-    def wait(self, duration: float) -> None:
-        self._advance_to(self.time + duration)
+    def object_pose(self, context, name: str):
+        return self.plant.EvalBodyPoseInWorld(self.plant_context(context),
+                                              self.physics.bodies[name])
 
-    def _advance_to(self, time: float) -> None:
-        began = perf_counter()
-        self.simulator.AdvanceTo(time)
-        self.physics_wall_time += perf_counter() - began
+    def last_failure(self, context) -> str:
+        return self.executor.last_failure(self._sub(self.executor, context))
 
-    def reset(self, settle: float = 0.3) -> None:
-        """The start of an episode: arm at home, sponge at home, cup on the left, all dirty.
+    # --- the episode's start ---------------------------------------------------------------
+    def reset(self, context) -> None:
+        """The start of an episode, on a (mutable) Context: arm at home, sponge at home, cup
+        on the left zone, all at rest, suction off, all dirt back. Objects, dirt and arm are
+        put back directly (teleported), not carried back."""
+        self.plant.SetPositionsAndVelocities(self._sub(self.plant, context),
+                                             self._start_state)
+        self.suction.release(self._sub(self.suction, context))
+        self.wiper.reset(self._sub(self.wiper, context))
+        self.diff_ik.set_arm(self._sub(self.diff_ik, context), self.start_arm)
+        self.executor.finish_reset(self._sub(self.executor, context))
 
-        Objects, dirt and arm are put back directly (teleported), not carried back.
-        """
-        plant_context = self._context(self.plant)
-        for name in OBJECTS:
-            self.set_suction(name, False)
-        q = np.concatenate([self.start_arm, LEFT_ARM_PARK])
-        self.plant.SetPositions(plant_context, self.baxter, q)
-        for name, xy in (("sponge", self.config.home), ("cup", self.config.left_zone)):
-            self.plant.SetFreeBodyPose(plant_context, self.bodies[name],
-                                       RigidTransform([xy[0], xy[1], self.config.table_top_z]))
-        self.plant.SetVelocities(plant_context, np.zeros(self.plant.num_velocities()))
-        self.source.set_trajectory(self._context(self.source), hold(self.start_arm, self.time))
-        self.wiper.reset(self._context(self.wiper))
-        self.wait(settle)
-
-    def snapshot(self):
-        """A copy of the whole physical state (poses, suction, dirt, arm command)."""
-        return self.root_context.Clone()
-
-    def restore(self, snapshot) -> None:
-        """Go back to a ``snapshot`` (its time included)."""
-        self.root_context.SetTimeStateAndParametersFrom(snapshot)
-        self.simulator.Initialize()
-
-    # --- recording --------------------------------------------------------------------------
-    def start_recording(self) -> None:
-        """Record what Meshcat shows from now on (robot, objects and dirt)."""
-        if self.visualizer is not None:
-            self.visualizer.StartRecording()
-            self.wiper.redraw(self._context(self.wiper))
-
-    def save_recording(self, path) -> None:
-        """Write the Meshcat animation so far as a self-contained HTML page."""
-        if self.visualizer is None:
-            raise RuntimeError("the station was built without a Meshcat (meshcat=None): there "
-                               "is no recording to save")
-        self.visualizer.StopRecording()
-        self.visualizer.PublishRecording()
-        write_atomically(Path(path), self.meshcat.StaticHtml())
+    def handle_termination(self, context) -> bool:
+        """After ``AdvanceTo`` returned early: carry out a pending RESET on ``context`` (the
+        root context). Returns whether there was one."""
+        if not self.executor.reset_pending(self._sub(self.executor, context)):
+            return False
+        self.reset(context)
+        return True
 
 
-def MakeBaxterWorld(config, start_arm: np.ndarray, meshcat=None) -> BaxterWorld:
-    """Build and initialise the station's physics (``config`` is a ``BaxterStationConfig``).
-
-    ``start_arm`` is the right arm's home configuration (the planner's hover over home).
-    """
-    builder = DiagramBuilder()
-    plant_config = MultibodyPlantConfig(time_step=config.time_step,
-                                        discrete_contact_approximation="sap")
-    plant, scene_graph = AddMultibodyPlant(plant_config, _contact_config(), builder)
-    parser = Parser(plant)
-    register_models(parser)
-    baxter = add_baxter(plant, parser)
-    add_table(plant, parser, config)
-    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform([0, 0, FLOOR_Z - 0.05]),
-                                    Box(4.0, 4.0, 0.1), "floor", CoulombFriction(0.8, 0.6))
-    sponge = plant.GetBodyByName("sponge", parser.AddModelsFromUrl(SPONGE_URL)[0])
-    cup = plant.GetBodyByName("cup", parser.AddModelsFromUrl(CUP_URL)[0])
-    bodies = {"sponge": sponge, "cup": cup}
-    gripper = plant.GetBodyByName("right_suction_gripper")
-    tip = plant.GetBodyByName("right_suction_tip")
-    welds = {name: plant.AddWeldConstraint(tip, RigidTransform(), body,
-                                           plant.GetFrameByName("grasp", body.model_instance())
-                                           .GetFixedPoseInBodyFrame())
-             for name, body in bodies.items()}
-    for side in ("right", "left"):
-        for j, joint in enumerate(("s0", "s1", "e0", "e1", "w0", "w1", "w2")):
-            plant.GetJointActuatorByName(f"{side}_{joint}_motor").set_controller_gains(
-                PdControllerGains(p=KP[j], d=KD[j]))
-    plant.Finalize()
-    _filter_collisions(plant, scene_graph, baxter, gripper, bodies)
-
-    control_plant = MultibodyPlant(0.0)
-    control_parser = Parser(control_plant)
-    register_models(control_parser)
-    add_baxter(control_plant, control_parser)
-    control_plant.Finalize()
-    gravity = builder.AddNamedSystem("gravity_compensation", InverseDynamics(
-        control_plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation))
-    builder.Connect(plant.get_state_output_port(baxter), gravity.get_input_port_estimated_state())
-    builder.Connect(gravity.get_output_port_generalized_force(),
-                    plant.get_actuation_input_port(baxter))
-    source = builder.AddNamedSystem("joint_trajectory_source",
-                                    JointTrajectorySource(start_arm, LEFT_ARM_PARK))
-    builder.Connect(source.get_output_port(), plant.get_desired_state_input_port(baxter))
-    table = plant.GetBodyByName("table_top")
-    wiper = builder.AddNamedSystem("dirt_wiper", DirtWiper(config, sponge.index(),
-                                                           table.index(), meshcat))
-    builder.Connect(plant.get_body_poses_output_port(), wiper.GetInputPort("body_poses"))
-    builder.Connect(plant.get_contact_results_output_port(),
-                    wiper.GetInputPort("contact_results"))
-    estimator = builder.AddNamedSystem("task_state_estimator", TaskStateEstimator(
-        config, tip.index(), sponge.index(), cup.index(), GRASP_HEIGHTS))
-    builder.Connect(plant.get_body_poses_output_port(),
-                    estimator.GetInputPort("body_poses"))
-    builder.Connect(wiper.get_output_port(), estimator.GetInputPort("wiped_fraction"))
-    visualizer = None
-    if meshcat is not None:
-        _frame_the_view(meshcat)
-        visualizer = MeshcatVisualizer.AddToBuilder(
-            builder, scene_graph, meshcat,
-            MeshcatVisualizerParams(publish_period=1 / 30, role=Role.kIllustration))
-    diagram = builder.Build()
-    diagram.set_name("baxter_world")
-    simulator = Simulator(diagram)
-    simulator.set_target_realtime_rate(config.realtime_rate)
-    world = BaxterWorld(config=config, diagram=diagram, plant=plant, baxter=baxter,
-                        bodies=bodies, welds=welds, source=source, wiper=wiper,
-                        estimator=estimator, visualizer=visualizer, meshcat=meshcat,
-                        simulator=simulator, start_arm=np.asarray(start_arm, dtype=float),
-                        control_plant=control_plant)
-    simulator.Initialize()
-    world.reset()
-    return world
-
-
-def _frame_the_view(meshcat) -> None:
-    """Look at the robot and the table from the front right (for live viewers and pages)."""
-    meshcat.SetCameraPose(CAMERA_POSITION, CAMERA_TARGET)
-    meshcat.SetProperty("/Cameras/default/rotated/<object>", "zoom", CAMERA_ZOOM)
-
-
-def _filter_collisions(plant, scene_graph, baxter, gripper, bodies) -> None:
-    """No self-contact inside the robot (the planner keeps the arm clear of the torso, the
-    parked arm and its own links three or more joints apart), and none between the suction
-    gripper and the objects (a held object is welded to it)."""
-    robot = GeometrySet([g for body_index in plant.GetBodyIndices(baxter)
-                         for g in plant.GetCollisionGeometriesForBody(plant.get_body(body_index))])
-    objects = GeometrySet([g for body in bodies.values()
-                           for g in plant.GetCollisionGeometriesForBody(body)])
-    gripper_set = GeometrySet(plant.GetCollisionGeometriesForBody(gripper))
-    manager = scene_graph.collision_filter_manager()
-    manager.Apply(CollisionFilterDeclaration().ExcludeWithin(robot)
-                  .ExcludeBetween(gripper_set, objects))
-
-
-def MakeBaxterStation(config, meshcat=None, seed: int = 0) -> ActionSkills:
-    """The planner, the world and the skills of a station (``config``: BaxterStationConfig;
-    ``seed``: the experiment's seed, for the motion planner).
+def MakeBaxterStation(config, meshcat=None, key: int = 0) -> BaxterStation:
+    """The station of ``config`` (a BaxterStationConfig); ``key``: the run's counter_rng key,
+    which seeds each OMPL plan with the action's step.
 
     Raises ConfigError naming the spot whose hover pose the arm cannot reach.
     """
-    planner = ArmPlanner(config, seed)
+    planner = ArmPlanner(config)
     for spot in ("home", "left_zone", "right_zone"):
         try:
             planner.hover_q(spot, getattr(config, spot))
@@ -310,19 +187,18 @@ def MakeBaxterStation(config, meshcat=None, seed: int = 0) -> ActionSkills:
             raise ConfigError(f"baxter.{spot} = {getattr(config, spot)!r} is invalid: {error}; "
                               "move the spot within reach (SPEC 5) or change "
                               "baxter.hover_height") from None
-    world = MakeBaxterWorld(config, planner.hover_q("home", config.home), meshcat)
-    return ActionSkills(world, planner, GRASP_HEIGHTS)
+    return BaxterStation(config, planner, key, meshcat)
 
 
-def AddBaxterRobot(builder, config, meshcat=None):
+def AddBaxterRobot(builder, config, key: int, meshcat=None):
     """Add the Baxter station to ``builder`` as the robot of the learning Diagram.
 
-    ``config`` is the ExperimentConfig (its ``baxter`` section is used). Returns the
-    executor's "command" input port, its "observation" output port and the period at which
-    the learner should poll for fresh observations.
+    ``config`` is the ExperimentConfig (its ``baxter`` section is used); ``key`` the run's
+    counter_rng key. Returns the station's "command" input port, its "observation" output
+    port, the period at which the learner should poll for fresh observations, and the
+    station's ``handle_termination`` (for the Simulator's owner, see the module docstring).
     """
-    skills = MakeBaxterStation(config.baxter, meshcat, config.seed)
-    executor = builder.AddNamedSystem("baxter_station",
-                                      ActionExecutor(skills, config.baxter.poll_period))
-    return (executor.GetInputPort("command"), executor.GetOutputPort("observation"),
-            config.baxter.poll_period)
+    station = builder.AddSystem(MakeBaxterStation(config.baxter, meshcat, key))
+    return (station.GetInputPort("command"), station.GetOutputPort("observation"),
+            config.baxter.poll_period, station.handle_termination)
+

@@ -9,6 +9,7 @@ compensation's control plant, the planner's).
 
 from pathlib import Path
 
+import numpy as np
 from pydrake.math import RigidTransform
 
 PACKAGE_XML = Path(__file__).resolve().parent / "package.xml"
@@ -24,6 +25,24 @@ CUP_RADIUS, CUP_HEIGHT = 0.04, 0.10
 GRASP_HEIGHTS = {"sponge": SPONGE_SIZE[2], "cup": CUP_HEIGHT}
 """Height of each object's grasp point (the centre of its top, its SDF frame ``grasp``) above
 its model frame (the centre of its bottom)."""
+
+SUCTION_CUP_RADIUS = 0.02
+"""Radius (m) of the suction cup's lip: the end of the right suction gripper's cylinder in
+``baxter/baxter.urdf``, where frame ``right_suction_tip`` sits."""
+SUCTION_VACUUM = 30e3
+"""The cup's vacuum (Pa below ambient); with the lip's area it bounds the cup's force
+(pi 0.02^2 m^2 x 30 kPa = 37.7 N). Stated in ``baxter/baxter.urdf`` beside the gripper."""
+SUCTION_SEAL_STRETCH = 0.008
+"""How far (m) a held object's grasp point may be pulled from the lip before the seal breaks
+and the cup lets go."""
+SUCTION_SEAL_ANGLE = 0.2
+"""The largest angle (rad, about 11 degrees) between the cup's axis and a face's normal at
+which the lip's bellows still seal on it."""
+
+
+def suction_cup_force_limit() -> float:
+    """The most force (N) the cup can exert: its lip's area times its vacuum."""
+    return float(np.pi * SUCTION_CUP_RADIUS ** 2 * SUCTION_VACUUM)
 
 
 def register_models(parser) -> None:

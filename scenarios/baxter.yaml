@@ -25,5 +25,11 @@ baxter:
   speed_fraction: 0.5
   cartesian_speed: 0.15
   suction_tolerance: 0.006
+  suction_range: 0.005
+  wipe_force: 1.0
+  wipe_speed: 0.02
+  wipe_time: 0.05
+  press_force: 4.0
+  press_depth: 0.015
   poll_period: 0.05
   realtime_rate: 0.0

@@ -401,6 +401,10 @@
     <parent link="left_wrist"/>
     <child link="left_hand"/>
   </joint>
+  <!-- The suction cup (models/drake_models.py SUCTION_*): a lip of radius 0.02 m at the end of
+       the gripper cylinder (frame right_suction_tip), 30 kPa of vacuum, so at most
+       pi 0.02^2 x 30e3 = 37.7 N; it seals on a face within 0.2 rad of its axis and lets go
+       when the held object is pulled 8 mm from the lip. -->
   <link name="right_suction_gripper">
     <inertial>
       <origin xyz="0 0 0.04" rpy="0 0 0"/>

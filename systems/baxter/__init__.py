@@ -1,6 +1,9 @@
 """The physical robot: a simulated Baxter arm that carries out the learner's actions.
 
-``arm_planner`` (IK goals, OMPL paths, differential-IK strokes), ``action_executor``
-(actions to motions), ``joint_trajectory_source``, ``dirt_wiper`` (dirt on the zones),
-``task_state_estimator`` (the scene read back into the symbolic state the learner sees).
+``skill_executor`` (the skill state machine: command in, arm commands, suction and the
+observation out), ``skills`` (each action's steps), ``arm_planner`` (IK goals, OMPL paths),
+``differential_ik`` (tip poses to joint commands, in the loop), ``suction_cup`` (the vacuum cup
+on the plant's applied-force port), ``dirt_wiper`` (dirt on the zones, wiped by a pressed,
+sliding sponge), ``task_state_estimator`` (the scene read back into the symbolic state the
+learner sees), ``tip_command`` (the executor's pose message).
 """

@@ -1,17 +1,17 @@
-"""Motion planning for the Baxter's right arm: IK goals, OMPL paths, diff-IK strokes, timing.
+"""Motion planning for the Baxter's right arm: IK goals, OMPL paths, timing.
 
-A plain-Python core (no LeafSystem): the ``ActionExecutor`` asks it for joint trajectories and
-feeds them to the simulated arm. Everything is planned on a separate, arm-only planning plant
-(the Baxter, the table, and the objects added as collision shapes): SPEC 6 notes that
-``InverseKinematics`` enforces every weld constraint of a plant, and the simulation plant has
-the suction welds. The left arm is parked; only the right arm's seven joints are planned.
+A plain-Python core (no LeafSystem): the skill executor asks it for joint trajectories inside
+its event. Everything is planned on a separate, arm-only planning plant (the Baxter, the table,
+and the objects added as collision shapes), so the planner never sees the simulation's state.
+The left arm is parked; only the right arm's seven joints are planned.
 
 - ``go`` motions: OMPL (RRTConnect unless configured otherwise) in the 7-D joint space, with
   Drake's ``SceneGraphCollisionChecker`` as the validity test, the held object attached to the
   gripper, OMPL's path simplification, a dense re-check of every edge of the final path, and a
   time parameterisation within the joint velocity limits.
-- fine motions (approach, retreat, grasp, drop, wipe): differential IK along straight tip
-  paths, integrated offline into joint waypoints.
+
+Fine motions (approach, retreat, grasp, drop, wipe) are not planned here: the skill executor
+commands the tip pose and ``DifferentialIK`` follows it in the loop.
 """
 
 import time
@@ -22,13 +22,7 @@ from ompl import geometric as og
 from ompl import util as ou
 from pydrake.geometry import Box, Cylinder
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
-from pydrake.multibody.inverse_kinematics import (
-    DifferentialInverseKinematicsParameters,
-    DifferentialInverseKinematicsStatus,
-    DoDifferentialInverseKinematics,
-    InverseKinematics,
-)
-from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 from pydrake.solvers import Solve
 from pydrake.trajectories import PiecewisePolynomial
@@ -51,7 +45,6 @@ R_TIP_DOWN = RotationMatrix(RollPitchYaw(np.pi, 0.0, 0.0))
 """Tip orientation for every task pose: z straight down, x along the base's x."""
 IK_SEED = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
 """A right-arm posture with the tip pointing down over the table (SPEC 5's second oracle)."""
-DIFF_IK_STEP = 0.02
 EDGE_STEP = 0.01
 """Joint-space step (rad) of the dense re-check of a final path (Drake, in C++)."""
 OMPL_STEP = 0.04
@@ -77,12 +70,9 @@ def object_shape(name: str):
 class ArmPlanner:
     """Plans right-arm motions on an arm-only plant that mirrors the station's table."""
 
-    _ompl_seeded = False
-
-    def __init__(self, config, seed: int = 0):
-        """``config``: a BaxterStationConfig; ``seed``: the experiment's seed, which seeds
-        OMPL's random generator (OMPL has one per process, seeded once: the first planner of
-        a process decides it)."""
+    def __init__(self, config):
+        """``config``: a BaxterStationConfig. OMPL's random generator is per process, not in
+        a Context (SPEC 6.1): ``plan`` takes the seed of each plan."""
         self.config = config
         builder = RobotDiagramBuilder(time_step=0.0)
         plant = builder.plant()
@@ -105,9 +95,6 @@ class ArmPlanner:
         self._hover_cache = {}
         self.last_planning_time = 0.0
         """Wall time (s) of the last ``plan``: OMPL, simplification and dense re-check."""
-        if not ArmPlanner._ompl_seeded:
-            ou.RNG.setSeed(seed + 1)  # OMPL rejects 0
-            ArmPlanner._ompl_seeded = True
         ou.setLogLevel(ou.LOG_WARN)
 
     # --- configurations ---------------------------------------------------------------
@@ -176,8 +163,16 @@ class ArmPlanner:
                                                   X_WC)
 
     # --- go: OMPL in joint space ----------------------------------------------------------
-    def plan(self, q_start: np.ndarray, q_goal: np.ndarray) -> np.ndarray:
-        """A collision-free joint path (rows are waypoints) from ``q_start`` to ``q_goal``."""
+    def plan(self, q_start: np.ndarray, q_goal: np.ndarray, seed: int = 1) -> np.ndarray:
+        """A collision-free joint path (rows are waypoints) from ``q_start`` to ``q_goal``.
+
+        OMPL's generator is seeded with ``seed`` (1 .. 2**31 - 1) first, so the same seed gives
+        the same path (the executor derives it from the run's key and the action's step)."""
+        if not 1 <= seed < 2 ** 31:
+            raise ValueError(f"OMPL seed {seed} is out of range: 1 .. 2**31 - 1 (OMPL rejects 0)")
+        ou.setLogLevel(ou.LOG_NONE)  # reseeding once sampling began is logged as an error,
+        ou.RNG.setSeed(int(seed))   # yet each new planner's generator follows the new seed
+        ou.setLogLevel(ou.LOG_WARN)
         for label, q in (("start", q_start), ("goal", q_goal)):
             if not self.is_free(q):
                 raise PlanningError(f"the {label} configuration is in collision")
@@ -224,46 +219,3 @@ class ArmPlanner:
             times.append(times[-1] + max(0.05, 1.5 * float(np.max(np.abs(b - a) / limits))))
         return PiecewisePolynomial.CubicHermite(np.array(times), path.T,
                                                 np.zeros_like(path.T))
-
-    # --- fine motions: differential IK -----------------------------------------------------
-    def cartesian_path(self, q_start: np.ndarray, targets: list) -> PiecewisePolynomial:
-        """Joints moving the tip along straight lines through the poses ``targets``.
-
-        Differential IK (Drake's QP with joint position and velocity limits) integrated at
-        20 ms steps; each step aims at the next point of the line, so no drift accumulates.
-        """
-        params = DifferentialInverseKinematicsParameters(ARM_DOF, ARM_DOF)
-        params.set_time_step(DIFF_IK_STEP)
-        params.set_joint_position_limits((self.lower, self.upper))
-        params.set_joint_velocity_limits((-self.velocity_limits, self.velocity_limits))
-        params.set_nominal_joint_position(IK_SEED)
-        params.set_joint_centering_gain(0.05 * np.eye(ARM_DOF))
-        q = np.array(q_start, dtype=float)
-        samples = [q.copy()]
-        speed = self.config.cartesian_speed
-        for X_target in targets:
-            X_start = self.tip_pose(q)
-            distance = np.linalg.norm(X_target.translation() - X_start.translation())
-            steps = max(2, int(np.ceil(distance / (speed * DIFF_IK_STEP))))
-            for k in range(1, steps + 4):
-                s = min(1.0, k / steps)
-                p_des = (1 - s) * X_start.translation() + s * X_target.translation()
-                X_now = self.tip_pose(q)
-                R_err = X_target.rotation() @ X_now.rotation().inverse()
-                angle_axis = R_err.ToAngleAxis()
-                V = np.concatenate([angle_axis.axis() * angle_axis.angle(),
-                                    p_des - X_now.translation()]) / DIFF_IK_STEP
-                J = self.plant.CalcJacobianSpatialVelocity(
-                    self.context, JacobianWrtVariable.kV, self.tip, [0, 0, 0],
-                    self.plant.world_frame(), self.plant.world_frame())[:, :ARM_DOF]
-                result = DoDifferentialInverseKinematics(q, np.zeros(ARM_DOF), V, J, params)
-                if result.status == DifferentialInverseKinematicsStatus.kNoSolutionFound:
-                    raise PlanningError("differential IK found no joint velocity")
-                q = q + result.joint_velocities.reshape(-1) * DIFF_IK_STEP
-                samples.append(q.copy())
-            error = np.linalg.norm(self.tip_pose(q).translation() - X_target.translation())
-            if error > 2e-3:
-                raise PlanningError(f"differential IK ended {error * 1000:.1f} mm from the "
-                                    "target (out of reach?)")
-        times = DIFF_IK_STEP * np.arange(len(samples))
-        return PiecewisePolynomial.FirstOrderHold(times, np.array(samples).T)

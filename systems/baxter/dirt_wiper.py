@@ -1,11 +1,14 @@
-"""Dirt on the two table zones, wiped off where the sponge passes in contact.
+"""Dirt on the two table zones, wiped off where the sponge is pressed on them and slides.
 
-The core, ``DirtField``, is a grid of small dirt cells per zone and a rule: a cell is wiped
-when its centre lies under the sponge's bottom face while the sponge touches the table and lies
-flat on it. ``DirtWiper`` applies the rule every ``PERIOD`` seconds of simulated time, with
-"touches" read from the plant's contact results (a contact between the sponge and the table
-body), reports each zone's wiped share, and shows the remaining dirt in Meshcat (recorded into
-the Meshcat animation too).
+The core, ``DirtField``, is a grid of small dirt cells per zone and a rule: a cell under the
+sponge's contact patch (its bottom face, lying flat) is rubbed while the sponge presses on the
+table with a normal force of at least ``wipe_force`` and slides at least ``wipe_speed``; once a
+cell has been rubbed for ``wipe_time`` in all it is wiped. A sponge lying still, or hovering a
+hair above the table, wipes nothing. ``DirtWiper`` applies the rule every ``PERIOD`` seconds of
+simulated time, with the normal force read from the plant's contact results (the sponge-table
+contacts) and the sponge's pose and velocity from the plant's state, reports each zone's wiped
+share and the sponge's pressing force (``press_force``, what ``clean`` presses until), and shows
+the remaining dirt in Meshcat (recorded into the Meshcat animation too).
 """
 
 import numpy as np
@@ -18,15 +21,17 @@ from pydrake.systems.framework import LeafSystem
 from apprentice.models.drake_models import SPONGE_SIZE
 
 ZONES = ("left", "right")
-CONTACT_GAP = 0.002
-"""Without contact results (the plain core): the sponge touches when its bottom is this close
-to the table top."""
 PERIOD = 0.02
+NEAR_TABLE = 0.01
+"""Contact results are read only while the sponge's bottom is this close (m) to the table."""
 DIRT_COLOR = Rgba(0.35, 0.22, 0.08, 1.0)
 
 
 class DirtField:
-    """Cell centres of both zones and the wiping rule (plain numpy, no Drake state)."""
+    """Cell centres of both zones and the wiping rule (plain numpy, no Drake state).
+
+    The dirt's state is ``{zone: array of seconds rubbed}``; a cell is wiped once its time
+    reaches ``wipe_time``."""
 
     def __init__(self, config, sponge_half_extent=(SPONGE_SIZE[0] / 2, SPONGE_SIZE[1] / 2)):
         self.table_top_z = config.table_top_z
@@ -36,53 +41,64 @@ class DirtField:
         self.centers = {zone: grid + np.asarray(getattr(config, f"{zone}_zone"))
                         for zone in ZONES}
         self.half = np.asarray(sponge_half_extent)
+        self.wipe_force = config.wipe_force
+        self.wipe_speed = config.wipe_speed
+        self.wipe_time = config.wipe_time
 
     def fresh(self) -> dict:
-        """Every cell dirty: ``{zone: bool array, True = wiped}``."""
-        return {zone: np.zeros(len(c), dtype=bool) for zone, c in self.centers.items()}
+        """Every cell dirty, rubbed for 0 s."""
+        return {zone: np.zeros(len(c)) for zone, c in self.centers.items()}
 
-    def wipe(self, wiped: dict, X_WS: RigidTransform, touching: bool | None = None) -> dict:
-        """The cells wiped once the sponge (model frame at its bottom centre) is at ``X_WS``.
-
-        ``touching``: whether the sponge is in contact with the table; None decides it from
-        the height of the sponge's bottom (within ``CONTACT_GAP`` of the table top).
-        """
+    def under(self, X_WS: RigidTransform) -> dict:
+        """Per zone, the cells under the bottom face of a sponge at ``X_WS`` lying flat
+        (model frame at its bottom centre); none where it is tilted."""
         R = X_WS.rotation().matrix()
+        if R[2, 2] < 0.98:
+            return {zone: np.zeros(len(c), dtype=bool) for zone, c in self.centers.items()}
         p = X_WS.translation()
-        if touching is None:
-            touching = p[2] <= self.table_top_z + CONTACT_GAP
-        if R[2, 2] < 0.98 or not touching:
-            return wiped
-        result = {}
-        for zone, centers in self.centers.items():
-            local = (centers - p[:2]) @ R[:2, :2]
-            under = np.all(np.abs(local) <= self.half, axis=1)
-            result[zone] = wiped[zone] | under
-        return result
+        return {zone: np.all(np.abs((centers - p[:2]) @ R[:2, :2]) <= self.half, axis=1)
+                for zone, centers in self.centers.items()}
 
-    @staticmethod
-    def fractions(wiped: dict) -> np.ndarray:
+    def rub(self, rubbed: dict, X_WS: RigidTransform, normal_force: float,
+            sliding_speed: float, duration: float) -> dict:
+        """The dirt after ``duration`` s of the sponge at ``X_WS`` pressing on the table with
+        ``normal_force`` (N) and sliding at ``sliding_speed`` (m/s)."""
+        if normal_force < self.wipe_force or sliding_speed < self.wipe_speed:
+            return rubbed
+        under = self.under(X_WS)
+        return {zone: rubbed[zone] + duration * under[zone] for zone in ZONES}
+
+    def wiped(self, rubbed: dict) -> dict:
+        """``{zone: bool array, True = wiped}``."""
+        return {zone: seconds >= self.wipe_time - 1e-9 for zone, seconds in rubbed.items()}
+
+    def fractions(self, rubbed: dict) -> np.ndarray:
+        wiped = self.wiped(rubbed)
         return np.array([wiped[zone].mean() for zone in ZONES])
 
 
 class DirtWiper(LeafSystem):
-    """Inputs ``body_poses`` and ``contact_results`` (the plant's); output ``wiped_fraction``
-    [left, right]."""
+    """Inputs ``plant_state`` and ``contact_results`` (the plant's); outputs ``wiped_fraction``
+    [left, right] and ``press_force`` (N, the sponge's normal force on the table now)."""
 
-    def __init__(self, config, sponge_body_index, table_body_index, meshcat=None):
+    def __init__(self, config, plant, sponge_body, table_body, meshcat=None):
         super().__init__()
         self.field = DirtField(config)
-        self._sponge = int(sponge_body_index)
-        self._pair = {int(sponge_body_index), int(table_body_index)}
+        self._plant = plant
+        self._scratch = plant.CreateDefaultContext()
+        self._sponge = sponge_body
+        self._pair = {int(sponge_body.index()), int(table_body.index())}
         self._meshcat = meshcat
         self._shown = None
-        self._poses = self.DeclareAbstractInputPort("body_poses", Value([RigidTransform()]))
+        self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._contacts = self.DeclareAbstractInputPort("contact_results",
                                                        Value(ContactResults()))
         self._state = self.DeclareAbstractState(Value(self.field.fresh()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
         self.DeclareVectorOutputPort("wiped_fraction", 2, self._calc_fraction,
                                      prerequisites_of_calc={self.xa_ticket()})
+        self.DeclareVectorOutputPort("press_force", 1, self._calc_press_force,
+                                     prerequisites_of_calc={self._contacts.ticket()})
         if meshcat is not None:
             self.DeclarePeriodicPublishEvent(PERIOD, 0.0, self._draw)
             self.DeclareForcedPublishEvent(self._draw)
@@ -97,34 +113,47 @@ class DirtWiper(LeafSystem):
                 self._meshcat.SetTransform(
                     path, RigidTransform([x, y, self.field.table_top_z + 0.0012]))
 
-    def wiped(self, context) -> dict:
+    def rubbed(self, context) -> dict:
         return context.get_abstract_state(self._state).get_value()
+
+    def wiped(self, context) -> dict:
+        """Which cells are wiped, ``{"left": bools, "right": bools}``."""
+        return self.field.wiped(self.rubbed(context))
 
     def reset(self, context) -> None:
         """All dirt back (a new episode)."""
         context.get_mutable_abstract_state(self._state).set_value(self.field.fresh())
 
-    def _sponge_touches_table(self, context) -> bool:
+    def normal_force(self, context) -> float:
+        """The sponge's normal force (N) on the table, from the plant's contact results."""
         contacts = self._contacts.Eval(context)
+        total = 0.0
         for i in range(contacts.num_point_pair_contacts()):
             info = contacts.point_pair_contact_info(i)
             if {int(info.bodyA_index()), int(info.bodyB_index())} == self._pair:
-                return True
-        return False
+                total += abs(float(info.contact_force() @ info.point_pair().nhat_BA_W))
+        return total
 
     def _update(self, context, state) -> None:
-        X_WS = self._poses.Eval(context)[self._sponge]
-        wiped = self.field.wipe(self.wiped(context), X_WS, self._sponge_touches_table(context))
-        state.get_mutable_abstract_state(self._state).set_value(wiped)
+        self._plant.SetPositionsAndVelocities(self._scratch, self._state_in.Eval(context))
+        X_WS = self._plant.EvalBodyPoseInWorld(self._scratch, self._sponge)
+        if X_WS.translation()[2] > self.field.table_top_z + NEAR_TABLE:
+            return
+        v = self._plant.EvalBodySpatialVelocityInWorld(self._scratch, self._sponge)
+        rubbed = self.field.rub(self.rubbed(context), X_WS, self.normal_force(context),
+                                float(np.linalg.norm(v.translational()[:2])), PERIOD)
+        state.get_mutable_abstract_state(self._state).set_value(rubbed)
 
     def _calc_fraction(self, context, output) -> None:
-        output.SetFromVector(DirtField.fractions(self.wiped(context)))
+        output.SetFromVector(self.field.fractions(self.rubbed(context)))
 
-    def redraw(self, context) -> None:
-        """Draw every cell now (e.g. when a Meshcat recording starts, so that the animation
-        holds the dirt's state at its first frame, not only its later changes)."""
+    def _calc_press_force(self, context, output) -> None:
+        output.SetAtIndex(0, self.normal_force(context))
+
+    def redraw_on_next_publish(self) -> None:
+        """Draw every cell at the next publish, not only those that changed (a Meshcat
+        recording starts: its first frame must hold the dirt's whole state)."""
         self._shown = None
-        self._draw(context)
 
     def _draw(self, context) -> None:
         """Show or hide each cell whose state changed since the last drawing."""

@@ -54,24 +54,25 @@ def estimate_state(config, X_WT: RigidTransform, X_WSponge: RigidTransform,
 
 
 class TaskStateEstimator(LeafSystem):
-    """Inputs ``body_poses`` and ``wiped_fraction``; output ``task_state`` (a TaskState)."""
+    """Inputs ``plant_state`` (the plant's full state) and ``wiped_fraction``; output
+    ``task_state`` (a TaskState). Kinematics on a scratch context of its own (SPEC 6.1)."""
 
-    def __init__(self, config, tip_body_index, sponge_body_index, cup_body_index,
-                 grasp_heights: dict):
+    def __init__(self, config, plant, tip_body, sponge_body, cup_body, grasp_heights: dict):
         super().__init__()
         self._config = config
-        self._tip = int(tip_body_index)
-        self._sponge = int(sponge_body_index)
-        self._cup = int(cup_body_index)
+        self._plant = plant
+        self._scratch = plant.CreateDefaultContext()
+        self._bodies = (tip_body, sponge_body, cup_body)
         self._grasp_heights = dict(grasp_heights)
-        self._poses = self.DeclareAbstractInputPort("body_poses", Value([RigidTransform()]))
+        self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._wiped = self.DeclareVectorInputPort("wiped_fraction", 2)
         self.DeclareAbstractOutputPort(
             "task_state", lambda: Value(TaskState()), self._calc,
-            prerequisites_of_calc={self._poses.ticket(), self._wiped.ticket()})
+            prerequisites_of_calc={self._state_in.ticket(), self._wiped.ticket()})
 
     def _calc(self, context, output) -> None:
-        poses = self._poses.Eval(context)
-        output.set_value(estimate_state(self._config, poses[self._tip], poses[self._sponge],
-                                        poses[self._cup], self._wiped.Eval(context),
-                                        self._grasp_heights))
+        self._plant.SetPositionsAndVelocities(self._scratch, self._state_in.Eval(context))
+        X_WT, X_WSponge, X_WCup = (self._plant.EvalBodyPoseInWorld(self._scratch, body)
+                                   for body in self._bodies)
+        output.set_value(estimate_state(self._config, X_WT, X_WSponge, X_WCup,
+                                        self._wiped.Eval(context), self._grasp_heights))

@@ -1,0 +1,181 @@
+"""The Baxter's skills as lists of steps: what each symbolic action does with the arm.
+
+A plain-Python core (no Drake state): ``plan_action`` turns an action, the estimated task state
+and what stands on the table into the steps the ``SkillExecutor`` walks, or a reason why the
+action cannot be done. It decides nothing from the task model; only the executor's walking of
+the steps (and the physics) decides whether an action takes effect.
+
+- ``go X``: an OMPL joint-space path to the hover pose over X (the held object attached, the
+  objects on the table as obstacles). Fails if the hand is already there or no path is found.
+- ``get O``: the tip straight down over the current spot to just above the top of whatever
+  stands there (or O's grasp height), suction on, a check that the cup holds O, straight back
+  up. Fails with a busy suction cup, or when the cup did not seal on O.
+- ``drop O``: only O's own places (the sponge's is home, the cup's the two zones); down until
+  O is just above the table, suction off, back up.
+- ``clean``: with the sponge over a zone the cup does not stand on: down to the zone's first
+  stroke, press until the sponge pushes on the table with ``press_force``, then wiping strokes
+  at that depth that cover the zone, then back up.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.trajectories import PiecewisePolynomial
+
+from apprentice.models.drake_models import SPONGE_SIZE
+from apprentice.systems.baxter.arm_planner import R_TIP_DOWN, PlanningError
+from apprentice.systems.task.task_model import (
+    CLEAN,
+    DROP_CUP,
+    DROP_SPONGE,
+    GET_CUP,
+    GET_SPONGE,
+    GO_HOME,
+    GO_LEFT,
+    GO_RIGHT,
+)
+
+SPOTS = {"home": "home", "left": "left_zone", "right": "right_zone"}
+OBJECT_PLACES = {"sponge": ("home",), "cup": ("left", "right")}
+APPROACH_GAP = 0.002
+RELEASE_GAP = 0.003
+STANDING_RADIUS = 0.05
+PRESS_START = 0.005
+"""How far (m) above the sponge's resting height the press begins."""
+PRESS_SPEED = 0.02
+"""How fast (m/s) the tip goes down while pressing."""
+STROKE_LIFT = 0.06
+"""Height (m) of the tip above the table when it enters and leaves the strokes."""
+
+
+def wiping_strokes(xy, zone_size: float) -> list:
+    """The sponge's path over a square zone centred at ``xy``: the (x, y) ends of strokes along
+    y, back and forth, at most a sponge's width apart in x so that together they cover the
+    zone (three strokes for an 18 cm zone), each running past the zone's edges."""
+    sponge_x = SPONGE_SIZE[0]
+    span_x = max(0.0, zone_size - sponge_x)
+    rows = int(np.ceil(span_x / sponge_x - 1e-9)) + 1
+    half_y = max(0.0, zone_size / 2 - 0.02)
+    strokes = []
+    for k, dx in enumerate(np.linspace(-span_x / 2, span_x / 2, rows)):
+        ys = (-half_y, half_y) if k % 2 == 0 else (half_y, -half_y)
+        strokes += [np.asarray(xy) + (dx, ys[0]), np.asarray(xy) + (dx, ys[1])]
+    return strokes
+
+
+@dataclasses.dataclass(frozen=True)
+class Step:
+    """One step of a skill (immutable: the executor's state shares them between copies).
+
+    kinds: ``joints`` (follow ``trajectory``), ``line`` (the tip straight to ``target`` at
+    ``speed``), ``stroke`` (to ``xy`` at the pressed height), ``press`` (down at ``speed`` until
+    the sponge presses with ``force``, at most to ``target``'s height; ``force`` is then held
+    through the strokes), ``suction`` (switch to ``on``),
+    ``check_held`` (fail unless the cup holds ``name``). Each waits ``settle`` s after it.
+    ``cleanup`` steps run even after an earlier step failed (e.g. backing up)."""
+
+    kind: str
+    trajectory: PiecewisePolynomial | None = None
+    target: RigidTransform | None = None
+    xy: tuple | None = None
+    speed: float = 0.0
+    force: float = 0.0
+    on: bool = False
+    name: str = ""
+    settle: float = 0.0
+    cleanup: bool = False
+
+
+class SkillPlanner:
+    """Builds each action's steps (``config``: a BaxterStationConfig; ``planner``: an
+    ArmPlanner; ``grasp_heights``: each object's grasp height)."""
+
+    def __init__(self, config, planner, grasp_heights: dict):
+        self.config = config
+        self.planner = planner
+        self.grasp_heights = dict(grasp_heights)
+
+    def _xy(self, spot: str) -> np.ndarray:
+        return np.asarray(getattr(self.config, SPOTS[spot]), dtype=float)
+
+    def _pose(self, xy, height: float) -> RigidTransform:
+        return RigidTransform(R_TIP_DOWN, [xy[0], xy[1], self.config.table_top_z + height])
+
+    def _line(self, xy, height: float, settle: float = 0.15, cleanup: bool = False) -> Step:
+        return Step("line", target=self._pose(xy, height), speed=self.config.cartesian_speed,
+                    settle=settle, cleanup=cleanup)
+
+    def _back_up(self, spot: str) -> Step:
+        return self._line(self._xy(spot), self.config.hover_height, cleanup=True)
+
+    def plan_action(self, action: int, state, arm_q: np.ndarray, standing: dict,
+                    seed: int) -> tuple:
+        """``(steps, "")`` for ``action`` from the estimated ``state`` with the arm at
+        ``arm_q`` and the objects not held at ``standing`` (``{name: X_WO}``), or ``((),
+        reason)`` when it cannot be done. ``seed`` seeds OMPL (a ``go``)."""
+        if state.is_final:
+            return (), "the task is already done"
+        try:
+            if action in (GO_HOME, GO_LEFT, GO_RIGHT):
+                spot = {GO_HOME: "home", GO_LEFT: "left", GO_RIGHT: "right"}[action]
+                return self.go(spot, state, arm_q, standing, seed)
+            if action in (GET_SPONGE, GET_CUP):
+                return self.get("sponge" if action == GET_SPONGE else "cup", state, standing)
+            if action in (DROP_SPONGE, DROP_CUP):
+                return self.drop("sponge" if action == DROP_SPONGE else "cup", state)
+            if action == CLEAN:
+                return self.clean(state)
+        except PlanningError as error:
+            return (), str(error)
+        raise ValueError(f"unknown action {action}; actions are 0..7")
+
+    def go(self, target: str, state, arm_q, standing: dict, seed: int) -> tuple:
+        if state.hand == target:
+            return (), f"the hand is already at {target}"
+        self.planner.set_held_object(state.held if state.held != "free" else None)
+        self.planner.set_obstacles(standing)
+        goal = self.planner.hover_q(SPOTS[target], self._xy(target))
+        path = self.planner.plan(arm_q, goal, seed)
+        return (Step("joints", trajectory=self.planner.time_parameterize(path),
+                     settle=0.25),), ""
+
+    def get(self, name: str, state, standing: dict) -> tuple:
+        if state.held != "free":
+            return (), f"the suction cup already holds the {state.held}"
+        xy = self._xy(state.hand)
+        tops = [self.grasp_heights[n] for n, X in standing.items()
+                if np.linalg.norm(X.translation()[:2] - xy) < STANDING_RADIUS]
+        height = max(tops) if tops else self.grasp_heights[name]
+        return (self._line(xy, height + APPROACH_GAP),
+                Step("suction", on=True, settle=0.15),
+                Step("check_held", name=name),
+                self._back_up(state.hand)), ""
+
+    def drop(self, name: str, state) -> tuple:
+        if state.held != name:
+            return (), f"not holding the {name}"
+        if state.hand not in OBJECT_PLACES[name]:
+            return (), f"the {name} is not put down at {state.hand}"
+        return (self._line(self._xy(state.hand), self.grasp_heights[name] + RELEASE_GAP),
+                Step("suction", on=False, settle=0.2),
+                self._back_up(state.hand)), ""
+
+    def clean(self, state) -> tuple:
+        if state.held != "sponge" or state.hand not in ("left", "right"):
+            return (), "cleaning needs the sponge over a zone"
+        if state.cup == state.hand:
+            return (), f"the cup stands on the {state.hand} zone"
+        strokes = wiping_strokes(self._xy(state.hand), self.config.zone_size)
+        resting = self.grasp_heights["sponge"]
+        steps = [self._line(strokes[0], STROKE_LIFT, settle=0.0),
+                 self._line(strokes[0], resting + PRESS_START, settle=0.05),
+                 Step("press", target=self._pose(strokes[0], resting - self.config.press_depth),
+                      speed=PRESS_SPEED, force=self.config.press_force)]
+        steps += [Step("stroke", xy=tuple(p), speed=self.config.cartesian_speed,
+                       force=self.config.press_force) for p in strokes[1:]]
+        steps += [self._line(strokes[-1], STROKE_LIFT, settle=0.0, cleanup=True),
+                  self._back_up(state.hand)]
+        return tuple(steps), ""

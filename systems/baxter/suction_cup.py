@@ -1,0 +1,202 @@
+"""SuctionCup: the right gripper's vacuum cup, acting on the plant through its applied forces.
+
+Like Drake's ``examples/multibody/suction_gripper``, the cup is a force, not a constraint: its
+output goes to the plant's ``applied_spatial_force`` input. It is bounded as a real cup is:
+
+- **seal**: switched on, the cup takes hold of an object only when its lip is within
+  ``suction_range`` above the object's grasp face (the face's normal gap), within
+  ``suction_tolerance`` of the face's centre sideways, and its axis within
+  ``SUCTION_SEAL_ANGLE`` of the face's normal. Switched on anywhere else it does nothing: it
+  lifts nothing from afar and does not snap a misaligned object straight.
+- **hold**: it then pulls the face onto its lip and keeps the object at the angle at which it
+  met it, with a spring-damper weighted by the object's 6x6 spatial inertia about the grasp
+  point (every mode shares one natural frequency; a scalar gain made the sideways mode
+  unstable, SPEC 6.1) plus the object's weight. Forces on the plant are explicit in SAP, so the
+  frequency times the time step stays under 0.5 (SPEC 6.1): 80 rad/s at 4 ms.
+- **bound**: the force is at most the lip's area times the vacuum (``suction_cup_force_limit``,
+  37.7 N; the moment at most that times the lip's radius); the reaction acts on the gripper.
+- **release**: switched off, or pulled more than ``SUCTION_SEAL_STRETCH`` from the lip (the seal
+  breaks), the cup lets go.
+
+It reads the plant's state port and does its kinematics on a scratch context of its own (SPEC
+6.1: reading ``body_poses`` from Python converts every transform). Output ``held``: the index
+in ``names`` of the object held, or -1.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.math import SpatialForce
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
+from pydrake.systems.framework import LeafSystem
+
+from apprentice.models.drake_models import (
+    SUCTION_CUP_RADIUS,
+    SUCTION_SEAL_ANGLE,
+    SUCTION_SEAL_STRETCH,
+    suction_cup_force_limit,
+)
+
+NATURAL_FREQUENCY = 80.0
+"""rad/s of the hold's spring-damper (60-120 held within 0.2-0.6 mm at 4 ms, SPEC 6.1)."""
+DAMPING_RATIO = 1.0
+PERIOD = 0.01
+"""How often (s) the cup checks whether it seals or lets go."""
+GRAVITY = np.array([0.0, 0.0, -9.81])
+
+
+def seal_failure(X_WT: RigidTransform, X_WG: RigidTransform, suction_range: float,
+                 tolerance: float) -> str:
+    """Why a cup at ``X_WT`` (z along its axis, out of the lip) cannot seal on the face whose
+    frame is ``X_WG`` (origin at the face's centre, z into the object); "" when it can."""
+    axis = X_WT.rotation().matrix()[:, 2]
+    into_face = X_WG.rotation().matrix()[:, 2]
+    offset = X_WT.translation() - X_WG.translation()
+    gap = float(-offset @ into_face)  # height of the lip above the face, along its normal
+    sideways = float(np.linalg.norm(offset + gap * into_face))
+    angle = float(np.arccos(np.clip(axis @ into_face, -1.0, 1.0)))
+    if not -0.002 <= gap <= suction_range:
+        return f"the lip is {gap * 1000:.0f} mm from the face (range {suction_range * 1000:.0f} mm)"
+    if sideways > tolerance:
+        return f"the lip is {sideways * 1000:.0f} mm off the face's centre"
+    if angle > SUCTION_SEAL_ANGLE:
+        return f"the cup meets the face at {np.degrees(angle):.0f} degrees"
+    return ""
+
+
+def _rotation_vector(R: RotationMatrix) -> np.ndarray:
+    angle_axis = R.ToAngleAxis()
+    return angle_axis.axis() * angle_axis.angle()
+
+
+def _spatial_inertia_matrix(M_BG_B: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
+    """A 6x6 spatial inertia ([w; v] order) re-expressed from frame B to W."""
+    R = np.zeros((6, 6))
+    R[:3, :3] = R[3:, 3:] = R_WB
+    return R @ M_BG_B @ R.T
+
+
+@dataclasses.dataclass(frozen=True)
+class Grip:
+    """What the cup holds: the object's index (-1: nothing) and the face's orientation in the
+    lip's frame when it sealed."""
+
+    held: int = -1
+    R_TG: np.ndarray | None = None
+
+
+class SuctionCup(LeafSystem):
+    """Inputs ``plant_state`` (the plant's full state) and ``suction_on`` (1 = on); outputs
+    ``applied_forces`` (to the plant's applied spatial force input) and ``held``."""
+
+    def __init__(self, plant, tip_body, bodies: dict, X_OG: dict, suction_range: float,
+                 tolerance: float):
+        """``bodies``: the objects' bodies by name; ``X_OG``: each one's grasp frame in its
+        body frame; ``suction_range``, ``tolerance``: see ``seal_failure``."""
+        super().__init__()
+        self.names = tuple(bodies)
+        self._plant = plant
+        self._scratch = plant.CreateDefaultContext()
+        self._tip = tip_body
+        self._bodies = [bodies[n] for n in self.names]
+        self._X_OG = [X_OG[n] for n in self.names]
+        self._range, self._tolerance = suction_range, tolerance
+        self._force_limit = suction_cup_force_limit()
+        self._omega = min(NATURAL_FREQUENCY, 0.4 / plant.time_step())
+        self._M_G = []  # each object's spatial inertia about its grasp point, in its frame
+        self._mass, self._p_GCm = [], []
+        for body, X_OG in zip(self._bodies, self._X_OG):
+            M = body.default_spatial_inertia().Shift(X_OG.translation())
+            self._M_G.append(M.CopyToFullMatrix6())
+            self._mass.append(body.default_mass())
+            self._p_GCm.append(body.default_com() - X_OG.translation())
+        self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
+        self._on = self.DeclareVectorInputPort("suction_on", 1)
+        self._grip = self.DeclareAbstractState(Value(Grip()))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
+        self.DeclareAbstractOutputPort(
+            "applied_forces", lambda: Value([ExternallyAppliedSpatialForce()]),
+            self._calc_forces, prerequisites_of_calc={self._state_in.ticket(), self.xa_ticket()})
+        self.DeclareVectorOutputPort("held", 1, self._calc_held,
+                                     prerequisites_of_calc={self.xa_ticket()})
+
+    def grip(self, context) -> Grip:
+        return context.get_abstract_state(self._grip).get_value()
+
+    def release(self, context) -> None:
+        """Let go at once (a new episode: the scene is put back)."""
+        context.get_mutable_abstract_state(self._grip).set_value(Grip())
+
+    def _kinematics(self, context):
+        self._plant.SetPositionsAndVelocities(self._scratch, self._state_in.Eval(context))
+        return self._scratch
+
+    def _poses(self, scratch, index: int):
+        X_WT = self._plant.EvalBodyPoseInWorld(scratch, self._tip)
+        X_WO = self._plant.EvalBodyPoseInWorld(scratch, self._bodies[index])
+        return X_WT, X_WO, X_WO @ self._X_OG[index]
+
+    def _update(self, context, state) -> None:
+        grip = self.grip(context)
+        on = self._on.Eval(context)[0] > 0.5
+        if not on:
+            if grip.held >= 0:
+                state.get_mutable_abstract_state(self._grip).set_value(Grip())
+            return
+        scratch = self._kinematics(context)
+        if grip.held >= 0:
+            X_WT, _, X_WG = self._poses(scratch, grip.held)
+            if np.linalg.norm(X_WG.translation() - X_WT.translation()) > SUCTION_SEAL_STRETCH:
+                state.get_mutable_abstract_state(self._grip).set_value(Grip())
+            return
+        for index in range(len(self._bodies)):
+            X_WT, _, X_WG = self._poses(scratch, index)
+            if not seal_failure(X_WT, X_WG, self._range, self._tolerance):
+                R_TG = (X_WT.rotation().inverse() @ X_WG.rotation()).matrix()
+                state.get_mutable_abstract_state(self._grip).set_value(Grip(index, R_TG))
+                return
+
+    def _calc_held(self, context, output) -> None:
+        output.SetAtIndex(0, self.grip(context).held)
+
+    def _calc_forces(self, context, output) -> None:
+        grip = self.grip(context)
+        if grip.held < 0:
+            output.set_value([])
+            return
+        i = grip.held
+        scratch = self._kinematics(context)
+        X_WT, X_WO, X_WG = self._poses(scratch, i)
+        V_WT = self._plant.EvalBodySpatialVelocityInWorld(scratch, self._tip)
+        V_WO = self._plant.EvalBodySpatialVelocityInWorld(scratch, self._bodies[i])
+        p_WG = X_WG.translation()
+        R_WGd = X_WT.rotation() @ RotationMatrix(grip.R_TG)
+        error = np.concatenate([_rotation_vector(R_WGd @ X_WG.rotation().inverse()),
+                                X_WT.translation() - p_WG])
+        w_O, w_T = V_WO.rotational(), V_WT.rotational()
+        v_G = V_WO.translational() + np.cross(w_O, p_WG - X_WO.translation())
+        v_T = V_WT.translational() + np.cross(w_T, p_WG - X_WT.translation())
+        error_rate = np.concatenate([w_T - w_O, v_T - v_G])
+        R_WO = X_WO.rotation().matrix()
+        M = _spatial_inertia_matrix(self._M_G[i], R_WO)
+        omega = self._omega
+        F = M @ (omega ** 2 * error + 2 * DAMPING_RATIO * omega * error_rate)
+        weight = self._mass[i] * GRAVITY
+        F[:3] -= np.cross(R_WO @ self._p_GCm[i], weight)
+        F[3:] -= weight
+        scale = min(1.0, self._force_limit / max(np.linalg.norm(F[3:]), 1e-12),
+                    self._force_limit * SUCTION_CUP_RADIUS / max(np.linalg.norm(F[:3]), 1e-12))
+        F *= scale
+        on_object = ExternallyAppliedSpatialForce()
+        on_object.body_index = self._bodies[i].index()
+        on_object.p_BoBq_B = self._X_OG[i].translation()
+        on_object.F_Bq_W = SpatialForce(F[:3], F[3:])
+        on_gripper = ExternallyAppliedSpatialForce()
+        on_gripper.body_index = self._tip.index()
+        on_gripper.p_BoBq_B = X_WT.inverse().multiply(p_WG)
+        on_gripper.F_Bq_W = SpatialForce(-F[:3], -F[3:])
+        output.set_value([on_object, on_gripper])

@@ -74,15 +74,15 @@ class BaxterPlant:
     control_plant: MultibodyPlant
     """The Baxter alone, which the gravity compensation holds by reference (kept alive here)."""
 
-    def start_state(self, config, arm_q: np.ndarray) -> np.ndarray:
-        """The plant's state at an episode's start: the right arm at ``arm_q``, the left arm
-        parked, the sponge at home and the cup on the left zone, at rest."""
-        context = self.plant.CreateDefaultContext()
-        self.plant.SetPositions(context, self.baxter, np.concatenate([arm_q, LEFT_ARM_PARK]))
+    def set_start_as_default(self, config, arm_q: np.ndarray) -> np.ndarray:
+        """Make an episode's start the plant's default state (so a new Context begins there)
+        and return that state: the right arm at ``arm_q``, the left arm parked, the sponge at
+        home and the cup on the left zone, at rest."""
+        self.plant.SetDefaultPositions(self.baxter, np.concatenate([arm_q, LEFT_ARM_PARK]))
         for name, xy in (("sponge", config.home), ("cup", config.left_zone)):
-            self.plant.SetFreeBodyPose(context, self.bodies[name],
-                                       RigidTransform([xy[0], xy[1], config.table_top_z]))
-        return self.plant.GetPositionsAndVelocities(context)
+            self.plant.SetDefaultFloatingBaseBodyPose(self.bodies[name],
+                                              RigidTransform([xy[0], xy[1], config.table_top_z]))
+        return self.plant.GetPositionsAndVelocities(self.plant.CreateDefaultContext())
 
 
 def AddBaxterPlant(builder, config) -> BaxterPlant:

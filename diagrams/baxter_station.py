@@ -38,6 +38,9 @@ from apprentice.systems.baxter.skills import SkillPlanner
 from apprentice.systems.baxter.suction_cup import SuctionCup
 from apprentice.systems.baxter.task_state_estimator import TaskStateEstimator
 
+ACTION_TIME = 30.0
+"""Simulated seconds no action exceeds (a ``clean`` takes about 6 s, a ``go`` 1-2 s)."""
+
 
 class BaxterStation(Diagram):
     """The station Diagram and handles to its systems (see the module's docstring)."""
@@ -52,6 +55,7 @@ class BaxterStation(Diagram):
         plant = physics.plant
         self.physics = physics
         self.plant = plant
+        self._start_state = physics.set_start_as_default(config, start_arm)
         state_port = plant.get_state_output_port()
         switch = builder.AddNamedSystem("arm_switch", PortSwitch(4 * ARM_DOF))
         joint_port = switch.DeclareInputPort("joint_trajectory").get_index()
@@ -65,7 +69,7 @@ class BaxterStation(Diagram):
         add_baxter(control_plant, control_parser)
         control_plant.Finalize()
         diff_ik = builder.AddNamedSystem("differential_ik", DifferentialIK(
-            control_plant, pose_port, planner.velocity_limits))
+            control_plant, pose_port, planner.velocity_limits, start_arm))
         builder.Connect(plant.get_state_output_port(physics.baxter),
                         diff_ik.GetInputPort("robot_state"))
         builder.Connect(diff_ik.GetOutputPort("desired_state"), switch.get_input_port(pose_port))
@@ -117,7 +121,7 @@ class BaxterStation(Diagram):
         self.wiper, self.estimator = wiper, estimator
         self.recording = Recording(visualizer, meshcat, wiper)
         self.start_arm = start_arm
-        self._start_state = physics.start_state(config, start_arm)
+
 
     # --- reading the scene (``context``: the root context, or this Diagram's) ----------------
     def _sub(self, system, context):
@@ -190,15 +194,15 @@ def MakeBaxterStation(config, meshcat=None, key: int = 0) -> BaxterStation:
     return BaxterStation(config, planner, key, meshcat)
 
 
-def AddBaxterRobot(builder, config, key: int, meshcat=None):
+def AddBaxterRobot(builder, config, key: int, meshcat=None) -> tuple:
     """Add the Baxter station to ``builder`` as the robot of the learning Diagram.
 
     ``config`` is the ExperimentConfig (its ``baxter`` section is used); ``key`` the run's
     counter_rng key. Returns the station's "command" input port, its "observation" output
-    port, the period at which the learner should poll for fresh observations, and the
-    station's ``handle_termination`` (for the Simulator's owner, see the module docstring).
+    port, the period at which the learner should poll for fresh observations, the longest an
+    action takes (``ACTION_TIME``) and the station's ``handle_termination`` (for the
+    Simulator's owner, see the module docstring): the fields of ``RobotPorts``.
     """
     station = builder.AddSystem(MakeBaxterStation(config.baxter, meshcat, key))
     return (station.GetInputPort("command"), station.GetOutputPort("observation"),
-            config.baxter.poll_period, station.handle_termination)
-
+            config.baxter.poll_period, ACTION_TIME, station.handle_termination)

@@ -47,6 +47,8 @@ class CleaningDiagram:
     decision_period: float
     time_bound: float
     """A simulated time by which every run has surely finished (a bug if not)."""
+    on_termination: typing.Callable | None = None
+    """The robot's handler of an early return of ``AdvanceTo`` (``RobotPorts``)."""
 
 
 def sarsa_parameters(config: ExperimentConfig) -> SarsaParameters:
@@ -90,19 +92,38 @@ def _add_hearing(builder: DiagramBuilder, config: ExperimentConfig, setup: Setup
     return channel.GetInputPort("advice"), channel.GetOutputPort("heard")
 
 
-def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshcat):
+class RobotPorts(typing.NamedTuple):
+    """What a builder needs of the robot it added."""
+
+    command: typing.Any
+    """The robot's "command" input port."""
+    observation: typing.Any
+    """Its "observation" output port."""
+    period: float
+    """The decision period at which a learner or policy looks for fresh observations."""
+    action_time: float
+    """The longest an action can take (simulated s), for the runs' time bound."""
+    on_termination: typing.Callable | None = None
+    """Called with the root context when the robot ended ``AdvanceTo`` early (the Baxter's
+    RESET); returns whether it handled it. None for a robot that never does."""
+
+
+def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshcat,
+             keys: np.ndarray | None = None) -> RobotPorts:
     """Add the robot chosen by ``config.robot`` (the symbolic table, or the Baxter station for
-    one run); return its "command" input, "observation" output and the decision period at
-    which a learner or policy looks for fresh observations."""
+    one run, whose OMPL plans are seeded from ``keys[0]``, the run's key)."""
     if config.robot == "baxter":
         if runs != 1:
             raise ValueError(f"the Baxter station is one physical robot: it runs one run at a "
                              f"time, not {runs} (set runs_per_task: 1)")
         from apprentice.diagrams.baxter_station import AddBaxterRobot
-        return AddBaxterRobot(builder, config, meshcat=meshcat)
+        key = int(keys[0]) if keys is not None else int(
+            counter_rng.run_keys(config.seed, "baxter", [0])[0])
+        return RobotPorts(*AddBaxterRobot(builder, config, key, meshcat=meshcat))
     robot = builder.AddNamedSystem(
         "symbolic_table", SymbolicTable(runs, period=SYMBOLIC_PERIOD, offset=0.0))
-    return robot.GetInputPort("command"), robot.GetOutputPort("observation"), SYMBOLIC_PERIOD
+    return RobotPorts(robot.GetInputPort("command"), robot.GetOutputPort("observation"),
+                      SYMBOLIC_PERIOD, SYMBOLIC_PERIOD)
 
 
 def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
@@ -120,7 +141,8 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     run_indices = np.asarray(run_indices, dtype=np.int64)
     keys = setup_run_keys(config, setup, run_indices)
     builder = DiagramBuilder()
-    command_in, observation_out, period = AddRobot(builder, config, len(keys), meshcat)
+    robot = AddRobot(builder, config, len(keys), meshcat, keys)
+    command_in, observation_out, period = robot.command, robot.observation, robot.period
     if affordance_model is None:
         affordance_model = load_affordance_answers(config.affordance.model,
                                                    config.affordance.weights)
@@ -142,7 +164,9 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     return CleaningDiagram(diagram=diagram, learner=learner, setup=setup,
                            run_indices=run_indices, decision_period=period,
                            time_bound=episode_time_bound(config.episodes,
-                                                         config.max_actions_per_episode, period))
+                                                         config.max_actions_per_episode,
+                                                         robot.action_time),
+                           on_termination=robot.on_termination)
 
 
 def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
@@ -153,5 +177,5 @@ def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
     simulator = Simulator(cleaning.diagram)
     learner = cleaning.learner
     AdvanceUntilDone(simulator, learner, lambda context: learner.learner_state(context).done.all(),
-                     cleaning.time_bound)
+                     cleaning.time_bound, on_termination=cleaning.on_termination)
     return learner.learner_state(learner.GetMyContextFromRoot(simulator.get_context()))

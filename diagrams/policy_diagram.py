@@ -30,12 +30,15 @@ class PolicyDiagram:
     decision_period: float
     time_bound: float
     """A simulated time by which the driver has surely finished (a bug if not)."""
+    on_termination: typing.Callable | None = None
+    """The robot's handler of an early return of ``AdvanceTo`` (``RobotPorts``)."""
 
 
 def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram:
     """One run of ``config.episodes`` episodes of the greedy policy over ``values`` (46 x 8)."""
     builder = DiagramBuilder()
-    command_in, observation_out, period = AddRobot(builder, config, 1, meshcat)
+    robot = AddRobot(builder, config, 1, meshcat)
+    command_in, observation_out, period = robot.command, robot.observation, robot.period
     affordances = builder.AddNamedSystem("affordance_predictor", AffordancePredictor(
         load_affordance_answers(config.affordance.model, config.affordance.weights)))
     driver = builder.AddNamedSystem("policy", PolicyDriver(
@@ -49,7 +52,9 @@ def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram
     diagram.set_name("policy")
     return PolicyDiagram(diagram=diagram, driver=driver, decision_period=period,
                          time_bound=episode_time_bound(config.episodes,
-                                                       config.max_actions_per_episode, period))
+                                                       config.max_actions_per_episode,
+                                                       robot.action_time),
+                         on_termination=robot.on_termination)
 
 
 def SimulatePolicy(policy: PolicyDiagram,
@@ -63,6 +68,6 @@ def SimulatePolicy(policy: PolicyDiagram,
         on_start(policy.diagram)
     driver = policy.driver
     AdvanceUntilDone(simulator, driver, lambda context: driver.episodes(context).done,
-                     policy.time_bound)
+                     policy.time_bound, on_termination=policy.on_termination)
     record = driver.episodes(driver.GetMyContextFromRoot(simulator.get_context()))
     return np.array([record.episode_actions]), np.array([record.episode_rewards])

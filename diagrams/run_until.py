@@ -19,10 +19,14 @@ class SimulationDidNotFinish(RuntimeError):
 
 def AdvanceUntilDone(simulator: Simulator, system: System,
                      done: typing.Callable[[Context], bool], time_bound: float,
-                     on_step: typing.Callable[[Context], None] | None = None) -> None:
+                     on_step: typing.Callable[[Context], None] | None = None,
+                     on_termination: typing.Callable[[Context], bool] | None = None) -> None:
     """Advance ``simulator`` until ``done(context of system)`` holds, at most to ``time_bound``.
 
     ``on_step`` (if given) sees ``system``'s context after every step, e.g. to show progress.
+    ``on_termination`` (if given) is called with the root context when another system ended
+    ``AdvanceTo`` early (the Baxter station's RESET); when it returns True (it handled it) the
+    simulation goes on.
     """
     # The simulator keeps one root context, so the system's subcontext is looked up once.
     context = system.GetMyContextFromRoot(simulator.get_context())
@@ -39,7 +43,11 @@ def AdvanceUntilDone(simulator: Simulator, system: System,
         simulator.Initialize()
         if done(system.GetMyContextFromRoot(simulator.get_context())):
             return
-        simulator.AdvanceTo(time_bound)
+        while (simulator.get_context().get_time() < time_bound
+               and not done(system.GetMyContextFromRoot(simulator.get_context()))):
+            simulator.AdvanceTo(time_bound)
+            if on_termination is None or not on_termination(simulator.get_mutable_context()):
+                break
     finally:
         simulator.clear_monitor()
     if not done(system.GetMyContextFromRoot(simulator.get_context())):

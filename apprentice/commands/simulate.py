@@ -161,16 +161,16 @@ def run(args: argparse.Namespace) -> int:
         from pydrake.geometry import Meshcat
         meshcat = Meshcat()
         print(f"Meshcat: {meshcat.web_url()}", flush=True)
-    world = []
+    station = []
 
     def on_start(diagram):
         if args.graphviz:
             from apprentice.graphviz import write_graphviz
             print(f"Diagram: {write_graphviz(diagram, args.graphviz)}")
         if config.robot == "baxter":
-            world.append(diagram.GetSubsystemByName("baxter_station").skills.world)
+            station.append(diagram.GetSubsystemByName("baxter_station"))
             if args.html:
-                world[0].start_recording()
+                station[0].recording.start()
 
     started = time.perf_counter()
     if args.policy == "learn":
@@ -181,10 +181,10 @@ def run(args: argparse.Namespace) -> int:
     label = args.setup if args.policy == "learn" else args.policy
     for episode, (count, reward) in enumerate(zip(actions[0], rewards[0]), start=1):
         print(f"episode {episode}: {int(count)} actions, reward {reward:g}")
-    physics = f", {world[0].time:.1f} s simulated" if world else ""
+    physics = f", {station[0].executor.latest_time:.1f} s simulated" if station else ""
     print(f"{len(actions[0])} episode(s) on the {config.robot} robot in {wall:.1f} s{physics}")
     if args.html:
-        world[0].save_recording(args.html)
+        station[0].recording.save(args.html)
         print(f"recording: {args.html}")
     if args.out:
         from apprentice.experiment import episodes_csv

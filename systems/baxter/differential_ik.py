@@ -40,9 +40,11 @@ class DifferentialIK(LeafSystem):
     """Inputs ``robot_state`` (the Baxter's [q; v]), ``tip_command`` (TipCommand) and
     ``arm_mode`` (the switch's selected InputPortIndex); output ``desired_state``."""
 
-    def __init__(self, control_plant, pose_port: InputPortIndex, velocity_limits: np.ndarray):
+    def __init__(self, control_plant, pose_port: InputPortIndex, velocity_limits: np.ndarray,
+                 start_arm: np.ndarray):
         """``control_plant``: the Baxter alone (the gravity compensation's plant);
-        ``pose_port``: the switch input this system feeds (pose mode when selected)."""
+        ``pose_port``: the switch input this system feeds (pose mode when selected);
+        ``start_arm``: the arm's joints at an episode's start (the default command)."""
         super().__init__()
         self._plant = control_plant
         self._scratch = control_plant.CreateDefaultContext()
@@ -62,7 +64,8 @@ class DifferentialIK(LeafSystem):
         self._command = self.DeclareAbstractInputPort("tip_command", Value(TipCommand()))
         self._mode = self.DeclareAbstractInputPort("arm_mode", Value(InputPortIndex(0)))
         # [q at the last update (7), joint velocity since (7), time of the last update]
-        self._state = self.DeclareDiscreteState(2 * ARM_DOF + 1)
+        self._state = self.DeclareDiscreteState(
+            np.concatenate([start_arm, np.zeros(ARM_DOF), [0.0]]))
         self.DeclarePeriodicDiscreteUpdateEvent(PERIOD, 0.0, self._update)
         self.DeclareVectorOutputPort("desired_state", 4 * ARM_DOF, self._calc_desired,
                                      prerequisites_of_calc={self.time_ticket(),

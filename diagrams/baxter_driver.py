@@ -36,6 +36,7 @@ class BaxterDriver:
         self._sequence = 0
         self.wall_time = 0.0
         """Wall-clock seconds spent in ``AdvanceTo`` so far."""
+        station.GetInputPort("command").FixValue(self.context, ActionCommand.initial(1))
         self.station.reset(self.context)
         self.simulator.Initialize()
         self.observation = self.station.GetOutputPort("observation").Eval(self.context)

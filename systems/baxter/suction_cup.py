@@ -80,6 +80,19 @@ def _spatial_inertia_matrix(M_BG_B: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
     return R @ M_BG_B @ R.T
 
 
+def hold_wrench(M: np.ndarray, error: np.ndarray, error_rate: np.ndarray,
+                weight: np.ndarray, omega: float, force_limit: float) -> np.ndarray:
+    """The cup's wrench [torque; force] on a held object about its grasp point (world frame):
+    a spring-damper of natural frequency ``omega`` weighted by the object's spatial inertia
+    ``M`` about that point, plus what holds up its ``weight`` wrench, scaled down as a whole
+    so that the force is at most ``force_limit`` and the moment at most that times the lip's
+    radius."""
+    F = M @ (omega ** 2 * error + 2 * DAMPING_RATIO * omega * error_rate) - weight
+    scale = min(1.0, force_limit / max(np.linalg.norm(F[3:]), 1e-12),
+                force_limit * SUCTION_CUP_RADIUS / max(np.linalg.norm(F[:3]), 1e-12))
+    return F * scale
+
+
 @dataclasses.dataclass(frozen=True)
 class Grip:
     """What the cup holds: the object's index (-1: nothing) and the face's orientation in the
@@ -182,15 +195,10 @@ class SuctionCup(LeafSystem):
         v_T = V_WT.translational() + np.cross(w_T, p_WG - X_WT.translation())
         error_rate = np.concatenate([w_T - w_O, v_T - v_G])
         R_WO = X_WO.rotation().matrix()
-        M = _spatial_inertia_matrix(self._M_G[i], R_WO)
-        omega = self._omega
-        F = M @ (omega ** 2 * error + 2 * DAMPING_RATIO * omega * error_rate)
         weight = self._mass[i] * GRAVITY
-        F[:3] -= np.cross(R_WO @ self._p_GCm[i], weight)
-        F[3:] -= weight
-        scale = min(1.0, self._force_limit / max(np.linalg.norm(F[3:]), 1e-12),
-                    self._force_limit * SUCTION_CUP_RADIUS / max(np.linalg.norm(F[:3]), 1e-12))
-        F *= scale
+        F = hold_wrench(_spatial_inertia_matrix(self._M_G[i], R_WO), error, error_rate,
+                        np.concatenate([np.cross(R_WO @ self._p_GCm[i], weight), weight]),
+                        self._omega, self._force_limit)
         on_object = ExternallyAppliedSpatialForce()
         on_object.body_index = self._bodies[i].index()
         on_object.p_BoBq_B = self._X_OG[i].translation()

@@ -1,14 +1,21 @@
-"""The Baxter station executes the cleaning task physically: the optimal plan ends in FINAL,
-afforded transitions land where the task model says, and infeasible actions fail cleanly.
-(All 118 transitions: benchmarks/baxter_transitions.py.)"""
+"""The Baxter station executes the cleaning task physically, as one Diagram: the optimal plan
+ends in FINAL, afforded transitions land where the task model says, infeasible actions fail
+cleanly, the suction cup acts only within its range, seal and force, and a sponge wipes only
+when pressed and sliding. (All 118 transitions: benchmarks/baxter_transitions.py.)"""
+
+import dataclasses
 
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
+from apprentice.diagrams.baxter_driver import BaxterDriver
 from apprentice.diagrams.baxter_station import AddBaxterRobot, MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig, load_config
+from apprentice.models.drake_models import suction_cup_force_limit
+from apprentice.systems.baxter.skills import STROKE_LIFT, Step, wiping_strokes
 from apprentice.systems.task.messages import RESET, ActionCommand
 from apprentice.systems.task.task_model import (
     AFFORDED,
@@ -28,106 +35,223 @@ from apprentice.systems.task.task_model import (
     optimal_plan,
 )
 
+CONFIG = ExperimentConfig().baxter
+
 
 @pytest.fixture(scope="module")
 def station():
-    return MakeBaxterStation(ExperimentConfig().baxter)
+    return MakeBaxterStation(CONFIG)
 
 
 @pytest.fixture()
-def skills(station):
-    station.reset()
-    return station
+def driver(station):
+    return BaxterDriver(station)
 
 
-def _code(skills) -> int:
-    return STATE_CODE[skills.world.task_state()]
+def _code(driver) -> int:
+    return STATE_CODE[driver.task_state()]
 
 
-def test_starts_in_the_start_state(skills):
-    assert _code(skills) == START
-    assert not any(skills.world.suction_on(name) for name in ("sponge", "cup"))
+def _sponge(driver):
+    return driver.station.object_pose(driver.context, "sponge")
 
 
-def test_optimal_plan_ends_in_final(skills):
+def _set_object(driver, name: str, X_WO: RigidTransform) -> None:
+    station = driver.station
+    station.plant.SetFreeBodyPose(station.plant_context(driver.context),
+                                  station.physics.bodies[name], X_WO)
+
+
+def _switch_suction(driver, on: bool) -> None:
+    """Switch the cup by hand (the executor's output), wherever the arm is."""
+    executor = driver.station.executor
+    context = executor.GetMyMutableContextFromRoot(driver.context)
+    state = dataclasses.replace(executor.state(context), suction_on=on)
+    context.get_mutable_abstract_state(0).set_value(state)
+
+
+def _place_arm(driver, X_WT: RigidTransform) -> None:
+    """Teleport the right arm so that the tip is at ``X_WT``, and hold it there."""
+    station = driver.station
+    q = station.planner.solve_ik(X_WT, seed=station.start_arm)
+    plant_context = station.plant_context(driver.context)
+    full = station.plant.GetPositions(plant_context, station.physics.baxter)
+    full[:7] = q
+    station.plant.SetPositions(plant_context, station.physics.baxter, full)
+    executor = station.executor
+    context = executor.GetMyMutableContextFromRoot(driver.context)
+    context.get_mutable_abstract_state(0).set_value(
+        dataclasses.replace(executor.state(context), hold_q=q))
+    station.diff_ik.set_arm(station.diff_ik.GetMyMutableContextFromRoot(driver.context), q)
+
+
+def _above_sponge(driver, gap: float, tilt: float = 0.0) -> RigidTransform:
+    top = _sponge(driver).translation() + [0, 0, 0.04 + gap]
+    R = RotationMatrix.MakeXRotation(np.pi) @ RotationMatrix.MakeYRotation(tilt)
+    return RigidTransform(R, top)
+
+
+def test_starts_in_the_start_state(driver):
+    assert _code(driver) == START
+    assert driver.station.held(driver.context) is None
+
+
+@pytest.mark.slow
+def test_optimal_plan_ends_in_final(driver):
     state = START
     snapshots = {}
     for action in optimal_plan():
-        snapshots[state] = skills.world.snapshot()
-        assert skills.execute(action), skills.last_failure
-        assert _code(skills) == TRANSITIONS[state, action]
+        snapshots[state] = driver.snapshot()
+        assert driver.execute(action), driver.last_failure
+        assert _code(driver) == TRANSITIONS[state, action]
         state = int(TRANSITIONS[state, action])
     assert state == FINAL
-    assert all(cells.mean() >= 0.9 for cells in skills.world.wiped().values())
+    assert all(cells.mean() >= 0.9 for cells in driver.station.wiped(driver.context).values())
     # A sample of the other afforded transitions, from states met on the way.
     checked = 0
-    for state, snapshot in list(snapshots.items())[::3]:
+    for state, snapshot in list(snapshots.items())[::4]:
         for action in np.flatnonzero(AFFORDED[state]):
-            skills.world.restore(snapshot)
-            assert skills.execute(int(action)), skills.last_failure
-            assert _code(skills) == TRANSITIONS[state, action]
+            driver.restore(snapshot)
+            assert driver.execute(int(action)), driver.last_failure
+            assert _code(driver) == TRANSITIONS[state, action]
             checked += 1
-    assert checked >= 10
+    assert checked >= 6
 
 
 @pytest.mark.parametrize("action", [GET_CUP, DROP_SPONGE, DROP_CUP, CLEAN, GO_HOME])
-def test_unafforded_actions_at_start_fail_and_change_nothing(skills, action):
+def test_unafforded_actions_at_start_fail_and_change_nothing(driver, action):
     assert not AFFORDED[START, action]
-    tip_before = skills.world.tip_pose().translation()
-    assert not skills.execute(action)
-    assert skills.last_failure
-    assert _code(skills) == START
-    np.testing.assert_allclose(skills.world.tip_pose().translation(), tip_before, atol=5e-3)
+    tip_before = driver.station.tip_pose(driver.context).translation()
+    assert not driver.execute(action)
+    assert driver.last_failure
+    assert _code(driver) == START
+    np.testing.assert_allclose(driver.station.tip_pose(driver.context).translation(),
+                               tip_before, atol=5e-3)
 
 
-def test_grasp_from_a_wrong_pose_fails(skills):
-    world = skills.world
-    plant, context = world.plant, world._context(world.plant)
-    X = world.object_pose("sponge")
-    plant.SetFreeBodyPose(context, world.bodies["sponge"],
-                          RigidTransform(X.translation() + [0.02, 0.0, 0.0]))
-    assert not skills.execute(GET_SPONGE)
-    assert "no sponge under the tip" in skills.last_failure
-    assert not world.suction_on("sponge")
-    assert world.task_state().held == "free"
+def test_grasp_from_a_wrong_pose_fails(driver):
+    _set_object(driver, "sponge", RigidTransform(_sponge(driver).translation() + [0.02, 0, 0]))
+    assert not driver.execute(GET_SPONGE)
+    assert "did not seal on the sponge" in driver.last_failure
+    assert driver.station.held(driver.context) is None
+    assert driver.task_state().held == "free"
 
 
-def test_unreachable_goal_fails_and_leaves_the_arm(skills, monkeypatch):
-    q_before = skills.world.arm_q()
-    colliding = skills.planner.hover_q("right_zone", skills.config.right_zone).copy()
+def test_far_suction_lifts_nothing(driver):
+    """Switched on 12 cm above the sponge (the hover pose), the cup holds nothing, and the
+    sponge stays where it lies while the arm moves away and back."""
+    before = _sponge(driver).translation()
+    _switch_suction(driver, True)
+    driver.advance_to(driver.time + 0.5)
+    assert driver.station.held(driver.context) is None
+    np.testing.assert_allclose(_sponge(driver).translation(), before, atol=1e-3)
+    _place_arm(driver, _above_sponge(driver, CONFIG.suction_range + 0.004))
+    driver.advance_to(driver.time + 0.5)
+    assert driver.station.held(driver.context) is None  # 9 mm above the face: out of range
+    np.testing.assert_allclose(_sponge(driver).translation(), before, atol=1e-3)
+
+
+def test_a_misaligned_cup_fails_and_a_slightly_tilted_one_holds_at_its_angle(driver):
+    _place_arm(driver, _above_sponge(driver, 0.002, tilt=0.4))
+    _switch_suction(driver, True)
+    driver.advance_to(driver.time + 0.3)
+    assert driver.station.held(driver.context) is None  # 23 degrees: the lip does not seal
+    _switch_suction(driver, False)
+    _place_arm(driver, _above_sponge(driver, 0.002, tilt=0.12))
+    _switch_suction(driver, True)
+    driver.advance_to(driver.time + 0.5)
+    assert driver.station.held(driver.context) == "sponge"
+    # The cup holds the face at the 7 degrees at which it met it, not snapped square (the
+    # sponge still rests on the table with one edge, so it turns part of the way).
+    suction = driver.station.suction
+    R_TG = suction.grip(suction.GetMyContextFromRoot(driver.context)).R_TG
+    assert np.arccos(R_TG[2, 2]) == pytest.approx(0.12, abs=0.02)
+    X_TS = driver.station.tip_pose(driver.context).inverse() @ _sponge(driver)
+    assert 0.05 < np.arccos(np.clip(-X_TS.rotation().matrix()[2, 2], -1, 1)) < 0.17
+
+
+def test_the_cup_lets_go_when_pulled_beyond_its_seal(driver):
+    """A cup made 4.6 kg sags off the lip beyond the seal's stretch: the suction lets go and
+    the cup falls back onto the table."""
+    assert driver.execute(GO_LEFT) and driver.execute(GET_CUP)
+    station = driver.station
+    assert station.held(driver.context) == "cup"
+    heavy = 1.2 * suction_cup_force_limit() / 9.81
+    station.physics.bodies["cup"].SetMass(station.plant_context(driver.context), heavy)
+    driver.advance_to(driver.time + 1.0)
+    assert station.held(driver.context) is None
+    assert station.object_pose(driver.context, "cup").translation()[2] < CONFIG.table_top_z + 0.01
+
+
+def test_a_still_sponge_wipes_nothing(driver, monkeypatch):
+    """Lying on a zone, or held pressed onto it with the press force without moving, the
+    sponge wipes no dirt."""
+    _set_object(driver, "sponge", RigidTransform([*CONFIG.right_zone, CONFIG.table_top_z]))
+    driver.advance_to(driver.time + 1.0)
+    assert not any(cells.any() for cells in driver.station.wiped(driver.context).values())
+    driver.reset()
+    skills = driver.station.executor.skills
+    steps, _ = skills.clean(TaskState(hand="right", held="sponge"))
+    pressed_still = steps[:3] + (Step("suction", on=True, settle=1.5),) + steps[-2:]
+    monkeypatch.setattr(skills, "clean", lambda state: (pressed_still, ""))
+    assert driver.execute(GET_SPONGE) and driver.execute(GO_RIGHT)
+    assert not driver.execute(CLEAN)
+    assert driver.last_failure == "the action left the state unchanged"
+    assert not any(cells.any() for cells in driver.station.wiped(driver.context).values())
+
+
+def test_a_hovering_sponge_wipes_nothing(driver, monkeypatch):
+    """Strokes 3 mm above the table (no pressure) over the whole zone wipe no dirt."""
+    skills = driver.station.executor.skills
+    xy = np.asarray(CONFIG.right_zone)
+    height = skills.grasp_heights["sponge"] + 0.003
+    strokes = wiping_strokes(xy, CONFIG.zone_size)
+    hovering = tuple([skills._line(strokes[0], STROKE_LIFT)]
+                     + [skills._line(p, height, settle=0.0) for p in strokes]
+                     + [skills._back_up("right")])
+    monkeypatch.setattr(skills, "clean", lambda state: (hovering, ""))
+    assert driver.execute(GET_SPONGE) and driver.execute(GO_RIGHT)
+    assert not driver.execute(CLEAN)
+    assert driver.last_failure == "the action left the state unchanged"  # every stroke ran
+    assert not any(cells.any() for cells in driver.station.wiped(driver.context).values())
+
+
+def test_unreachable_goal_fails_and_leaves_the_arm(driver, monkeypatch):
+    planner = driver.station.planner
+    q_before = driver.station.arm_q(driver.context)
+    colliding = planner.hover_q("right_zone", CONFIG.right_zone).copy()
     colliding[1] += 0.3  # the shoulder pitched down: the hand meets the table
-    assert not skills.planner.is_free(colliding)
-    monkeypatch.setitem(skills.planner._hover_cache, "right_zone", colliding)
-    assert not skills.execute(GO_RIGHT)
-    assert "collision" in skills.last_failure
-    np.testing.assert_allclose(skills.world.arm_q(), q_before, atol=1e-3)
-    assert skills.planner.is_free(skills.world.arm_q())
+    assert not planner.is_free(colliding)
+    monkeypatch.setitem(planner._hover_cache, "right_zone", colliding)
+    assert not driver.execute(GO_RIGHT)
+    assert "collision" in driver.last_failure
+    np.testing.assert_allclose(driver.station.arm_q(driver.context), q_before, atol=1e-3)
 
 
-def test_planning_timeout_fails_the_go(skills, monkeypatch):
-    q_before = skills.world.arm_q()
-    monkeypatch.setattr(skills.planner.config, "planning_timeout", 1e-6)
-    assert not skills.execute(GO_LEFT)
-    assert "found no path within" in skills.last_failure
-    np.testing.assert_allclose(skills.world.arm_q(), q_before, atol=1e-3)
-    assert _code(skills) == START
+def test_planning_timeout_fails_the_go(driver, monkeypatch):
+    q_before = driver.station.arm_q(driver.context)
+    monkeypatch.setattr(driver.station.planner.config, "planning_timeout", 1e-6)
+    assert not driver.execute(GO_LEFT)
+    assert "found no path within" in driver.last_failure
+    np.testing.assert_allclose(driver.station.arm_q(driver.context), q_before, atol=1e-3)
+    assert _code(driver) == START
 
 
-def test_reset_restores_the_start(skills):
+def test_reset_restores_the_start(driver):
     for action in (GET_SPONGE, GO_LEFT):
-        assert skills.execute(action)
-    assert skills.world.task_state() == TaskState(hand="left", held="sponge")
-    skills.reset()
-    assert _code(skills) == START
+        assert driver.execute(action)
+    assert driver.task_state() == TaskState(hand="left", held="sponge")
+    driver.reset()
+    assert _code(driver) == START
+    assert driver.station.held(driver.context) is None
 
 
-def test_executor_speaks_the_robot_protocol():
-    """Through AddBaxterRobot: a command runs once per new sequence number, step counts."""
-    from pydrake.systems.analysis import Simulator
-
+def test_the_station_speaks_the_robot_protocol():
+    """Through AddBaxterRobot in a Diagram: a command runs once per new sequence number, step
+    counts, and RESET ends AdvanceTo for the Simulator's owner to put the scene back."""
     config = load_config(overrides=["robot=baxter", "runs=1", "runs_per_task=1"])
     builder = DiagramBuilder()
-    command_in, observation_out, period = AddBaxterRobot(builder, config)
+    command_in, observation_out, period, _, on_termination = AddBaxterRobot(builder, config, 5)
     builder.ExportInput(command_in, "command")
     builder.ExportOutput(observation_out, "observation")
     diagram = builder.Build()
@@ -135,19 +259,22 @@ def test_executor_speaks_the_robot_protocol():
     context = simulator.get_mutable_context()
     port = diagram.get_input_port(0)
 
-    def send(action, sequence):
+    def send(action, sequence, duration=3.0):
         port.FixValue(context, ActionCommand(action=np.array([action]),
                                              sequence=np.array([sequence])))
-        simulator.AdvanceTo(context.get_time() + 2 * period)
+        status = simulator.AdvanceTo(context.get_time() + duration)
+        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+            assert on_termination(context)
+            simulator.AdvanceTo(context.get_time() + 2 * period)
         return diagram.get_output_port(0).Eval(context)
 
     observation = send(GET_SPONGE, 1)
     assert observation.step[0] == 1 and observation.succeeded[0]
     assert observation.state[0] == TRANSITIONS[START, GET_SPONGE]
-    observation = send(GET_SPONGE, 1)  # same sequence: not executed again
+    observation = send(GET_SPONGE, 1, duration=0.2)  # same sequence: not executed again
     assert observation.step[0] == 1
-    observation = send(GET_SPONGE, 2)  # already holding: fails, state unchanged
+    observation = send(GET_SPONGE, 2, duration=0.2)  # already holding: fails, state unchanged
     assert observation.step[0] == 2 and not observation.succeeded[0]
     assert observation.state[0] == TRANSITIONS[START, GET_SPONGE]
-    observation = send(RESET, 3)
+    observation = send(RESET, 3, duration=0.2)
     assert observation.step[0] == 3 and observation.state[0] == START

@@ -1,5 +1,5 @@
-"""The plain cores of the Baxter station: dirt wiping, the task-state estimator, the arm
-planner, and the fixed-policy driver."""
+"""The plain cores of the Baxter station: dirt wiping, the suction cup's seal, the task-state
+estimator, the arm planner (keyed plans), and the fixed-policy driver."""
 
 import dataclasses
 
@@ -8,10 +8,12 @@ import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.models.drake_models import GRASP_HEIGHTS
-from apprentice.systems.baxter.action_executor import wiping_strokes
+from apprentice.models.drake_models import GRASP_HEIGHTS, suction_cup_force_limit
 from apprentice.systems.baxter.arm_planner import ArmPlanner, PlanningError
 from apprentice.systems.baxter.dirt_wiper import DirtField
+from apprentice.systems.baxter.skill_executor import plan_seed
+from apprentice.systems.baxter.skills import wiping_strokes
+from apprentice.systems.baxter.suction_cup import hold_wrench, seal_failure
 from apprentice.systems.baxter.task_state_estimator import estimate_state
 from apprentice.systems.learning.policy_driver import PolicyEpisodes, optimal_policy
 from apprentice.systems.task.messages import RESET, Observation
@@ -35,36 +37,77 @@ def _on_table(xy, lift=0.0):
     return RigidTransform([xy[0], xy[1], TOP + lift])
 
 
-def test_dirt_is_wiped_only_under_a_sponge_in_contact():
+PRESS, SLIDE, DT = CONFIG.press_force, 0.15, 0.02
+
+
+def test_dirt_is_wiped_only_under_a_sponge_pressed_and_sliding():
     field = DirtField(CONFIG)
-    wiped = field.fresh()
-    assert field.fractions(wiped).tolist() == [0.0, 0.0]
-    lifted = field.wipe(wiped, _on_table(CONFIG.right_zone, lift=0.01))
-    assert not lifted["right"].any()
-    assert not field.wipe(wiped, _on_table(CONFIG.right_zone), touching=False)["right"].any()
-    touching = field.wipe(wiped, _on_table(CONFIG.right_zone))
+    rubbed = field.fresh()
+    assert field.fractions(rubbed).tolist() == [0.0, 0.0]
+    on_zone = _on_table(CONFIG.right_zone)
+    long = 10 * CONFIG.wipe_time
+    # A still sponge, a sponge resting on its own weight, one hovering: nothing is wiped.
+    assert not field.wiped(field.rub(rubbed, on_zone, PRESS, 0.0, long))["right"].any()
+    assert not field.wiped(field.rub(rubbed, on_zone, 0.49, SLIDE, long))["right"].any()
+    assert not field.wiped(field.rub(rubbed, on_zone, 0.0, SLIDE, long))["right"].any()
+    # Pressed and sliding, but not for long enough: still dirty; long enough: wiped.
+    brief = field.rub(rubbed, on_zone, PRESS, SLIDE, CONFIG.wipe_time / 2)
+    assert not field.wiped(brief)["right"].any()
+    pressed = field.rub(brief, on_zone, PRESS, SLIDE, CONFIG.wipe_time / 2)
     n = CONFIG.dirt_cells
-    assert touching["right"].sum() == 4 and not touching["left"].any()  # the 4 centre cells
+    assert field.wiped(pressed)["right"].sum() == 4  # the 4 centre cells under the sponge
+    assert not field.wiped(pressed)["left"].any()
     tilted = RigidTransform(RotationMatrix.MakeXRotation(0.5), [*CONFIG.right_zone, TOP])
-    assert not field.wipe(wiped, tilted)["right"].any()
+    assert not field.wiped(field.rub(rubbed, tilted, PRESS, SLIDE, long))["right"].any()
     for dx in np.linspace(-0.055, 0.055, 3):
         for dy in np.linspace(-0.07, 0.07, 8):
             xy = np.asarray(CONFIG.left_zone) + (dx, dy)
-            touching = field.wipe(touching, _on_table(xy))
-    assert touching["left"].all() and len(touching["left"]) == n * n
+            pressed = field.rub(pressed, _on_table(xy), PRESS, SLIDE, CONFIG.wipe_time)
+    assert field.wiped(pressed)["left"].all() and len(pressed["left"]) == n * n
 
 
 @pytest.mark.parametrize("zone_size", [0.05, 0.12, 0.18, 0.22, 0.26, 0.3])
 @pytest.mark.parametrize("dirt_cells", [2, 4, 7, 12])
 def test_wiping_strokes_cover_the_zone(zone_size, dirt_cells):
+    """Strokes at the stroke speed, sampled every wiper period, rub every cell long enough."""
     config = dataclasses.replace(CONFIG, zone_size=zone_size, dirt_cells=dirt_cells)
     field = DirtField(config)
-    wiped = field.fresh()
+    rubbed = field.fresh()
     strokes = wiping_strokes(config.right_zone, zone_size)
     for a, b in zip(strokes[:-1], strokes[1:]):
-        for s in np.linspace(0, 1, 60):
-            wiped = field.wipe(wiped, _on_table((1 - s) * a + s * b))
-    assert wiped["right"].all()
+        steps = max(2, int(np.linalg.norm(b - a) / (config.cartesian_speed * DT)))
+        for s in np.linspace(0, 1, steps):
+            rubbed = field.rub(rubbed, _on_table((1 - s) * a + s * b), PRESS,
+                               config.cartesian_speed, DT)
+    assert field.wiped(rubbed)["right"].all()
+
+
+def test_the_suction_cup_seals_only_close_square_and_centred():
+    X_WG = RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0.5, -0.4, 0.0])  # z down
+    def tip(dz=0.0, dx=0.0, tilt=0.0):
+        R = RotationMatrix.MakeXRotation(np.pi) @ RotationMatrix.MakeYRotation(tilt)
+        return RigidTransform(R, [0.5 + dx, -0.4, dz])
+    rng, side = CONFIG.suction_range, CONFIG.suction_tolerance
+    assert seal_failure(tip(0.002), X_WG, rng, side) == ""
+    assert seal_failure(tip(0.004, 0.004, 0.15), X_WG, rng, side) == ""
+    assert "mm from the face" in seal_failure(tip(0.05), X_WG, rng, side)
+    assert "mm from the face" in seal_failure(tip(rng + 0.001), X_WG, rng, side)
+    assert "off the face's centre" in seal_failure(tip(0.002, 0.02), X_WG, rng, side)
+    assert "degrees" in seal_failure(tip(0.002, 0.0, 0.5), X_WG, rng, side)
+    assert suction_cup_force_limit() == pytest.approx(np.pi * 0.02 ** 2 * 30e3)
+
+
+def test_the_suction_cups_wrench_is_bounded_by_its_area_times_its_vacuum():
+    M = np.diag([1e-4, 1e-4, 1e-4, 0.2, 0.2, 0.2])
+    weight = np.array([0, 0, 0, 0, 0, -0.2 * 9.81])
+    limit = suction_cup_force_limit()
+    small = hold_wrench(M, np.zeros(6), np.zeros(6), weight, 80.0, limit)
+    np.testing.assert_allclose(small, [0, 0, 0, 0, 0, 0.2 * 9.81])  # holds the weight up
+    pulled = hold_wrench(M, np.array([0, 0, 0, 0, 0, 0.5]), np.zeros(6), weight, 80.0, limit)
+    assert np.linalg.norm(pulled[3:]) == pytest.approx(limit)
+    twisted = hold_wrench(np.eye(6), np.array([3.0, 0, 0, 0, 0, 0]), np.zeros(6), weight,
+                          80.0, limit)
+    assert np.linalg.norm(twisted[:3]) <= limit * 0.02 + 1e-9
 
 
 def test_estimator_reads_the_scene():
@@ -130,18 +173,17 @@ def test_planning_fails_for_a_goal_in_collision(planner):
         planner.plan(planner.hover_q("home", CONFIG.home), goal)
 
 
-def test_cartesian_path_follows_a_straight_line(planner):
+def test_a_plan_replays_from_its_seed(planner):
+    """OMPL is seeded per plan (from the run's key and the step): the same seed, the same
+    path, whatever was planned in between."""
     start = planner.hover_q("home", CONFIG.home)
-    target = planner.spot_pose(CONFIG.home, 0.05)
-    trajectory = planner.cartesian_path(start, [target])
-    for t in np.linspace(0, trajectory.end_time(), 20):
-        p = planner.tip_pose(trajectory.value(t).ravel()).translation()
-        np.testing.assert_allclose(p[:2], CONFIG.home, atol=2e-3)
-    np.testing.assert_allclose(planner.tip_pose(trajectory.value(trajectory.end_time())
-                                                .ravel()).translation(),
-                               target.translation(), atol=2e-3)
-    with pytest.raises(PlanningError):
-        planner.cartesian_path(start, [planner.spot_pose([1.5, -0.4], 0.05)])
+    goal = planner.hover_q("right_zone", CONFIG.right_zone)
+    first = planner.plan(start, goal, seed=plan_seed(7, 3))
+    planner.plan(start, goal, seed=plan_seed(8, 1))
+    np.testing.assert_array_equal(planner.plan(start, goal, seed=plan_seed(7, 3)), first)
+    assert plan_seed(7, 3) != plan_seed(7, 4) and plan_seed(7, 3) != plan_seed(8, 3)
+    with pytest.raises(ValueError, match="OMPL seed 0"):
+        planner.plan(start, goal, seed=0)
 
 
 def _observation(state, step, terminated=False):

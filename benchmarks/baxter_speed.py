@@ -1,75 +1,161 @@
-"""Speed of the Baxter station: real-time factor, OMPL time per ``go``, optimal-episode wall time.
+"""Speed of the one-Diagram Baxter station, against the bare plant in the same run.
 
-Goals (issue 4): real-time factor with the arm and objects at least 3, OMPL planning time per
-``go`` with a median of at most 50 ms, one optimal episode in at most 60 s.
+Goals (issue 10): the full station's real-time factor at least 0.7 of the bare plant's (the same
+plant, controller and objects, without the skill executor, differential IK, suction cup, dirt
+and estimator) and at least 2; OMPL time per ``go`` with a median of at most 50 ms; one optimal
+episode in at most 30 s of wall time.
 
-- episodes: ``--episodes`` optimal episodes (13 actions each), timed whole; the real-time
-  factor is simulated seconds over wall seconds, once for the whole episode (planning and
-  diff IK included) and once for the physics alone (the time inside the simulator).
+- episodes: ``--episodes`` optimal episodes (13 actions and a RESET each) on the full station
+  (``BaxterDriver``), timed whole: simulated seconds over wall seconds, planning included. The
+  arm's desired state is logged every 10 ms.
+- bare plant: the plant with gravity compensation and PD joint control, the sponge and the cup,
+  replaying the logged desired state (a C++ trajectory source), over the same simulated time.
 - planning: every ``go`` between the three spots, with nothing / the sponge / the cup held
-  (the other objects standing at their start places), ``--repeats`` times each (OMPL's
-  RRTConnect, simplification and dense re-check included).
+  (the other objects standing at their start places), ``--repeats`` times each, each plan
+  seeded as the executor seeds it (RRTConnect, simplification and dense re-check included).
+- ``--profile``: the Python functions that take the most time in one more episode (cProfile).
 
-    python benchmarks/baxter_speed.py [--episodes 3] [--repeats 10] [--meshcat]
+Prints a calibration line (CPU, cores, load average) first and between the parts: the machine
+is shared. Beside each wall-clock real-time factor it prints the same per CPU second of this
+process (what the run would take on a core of its own, whatever the other load).
+
+    python benchmarks/baxter_speed.py [--episodes 3] [--repeats 10] [--profile]
 """
 
 import argparse
+import cProfile
 import itertools
+import os
+import pstats
 import statistics
 import time
+from pathlib import Path
 
-from calibration import print_calibration
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 
+from apprentice.diagrams.baxter_driver import BaxterDriver
+from apprentice.diagrams.baxter_plant import AddBaxterPlant
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.systems.task.task_model import optimal_plan
+from apprentice.systems.baxter.skill_executor import plan_seed
+from apprentice.systems.task.messages import RESET
+from apprentice.systems.task.task_model import CLEAN, GET_SPONGE, GO_RIGHT, optimal_plan
+
+LOG_PERIOD = 0.01
+
+
+def calibration() -> str:
+    """The machine and its load now."""
+    model = next((line.split(":", 1)[1].strip() for line in
+                  Path("/proc/cpuinfo").read_text().splitlines()
+                  if line.startswith("model name")), "unknown CPU")
+    return (f"machine: {model}, {os.cpu_count()} cores, load average "
+            f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+
+def run_episodes(driver: BaxterDriver, episodes: int) -> list:
+    """(wall s, simulated s, CPU s, actions succeeded) per optimal episode."""
+    results = []
+    for _ in range(episodes):
+        sim_start, wall_start, cpu_start = driver.time, time.perf_counter(), time.process_time()
+        succeeded = sum(driver.execute(action) for action in optimal_plan())
+        final = driver.task_state().is_final
+        driver.execute(RESET)
+        results.append((time.perf_counter() - wall_start, driver.time - sim_start,
+                        time.process_time() - cpu_start, succeeded, final))
+    return results
+
+
+def bare_plant_speed(config, start_arm, log) -> tuple:
+    """(wall s, simulated s, CPU s) of the bare plant replaying the logged desired state."""
+    builder = DiagramBuilder()
+    physics = AddBaxterPlant(builder, config)
+    physics.set_start_as_default(config, start_arm)
+    times, values = log.sample_times(), log.data()
+    source = builder.AddSystem(TrajectorySource(
+        PiecewisePolynomial.FirstOrderHold(times - times[0], values)))
+    builder.Connect(source.get_output_port(),
+                    physics.plant.get_desired_state_input_port(physics.baxter))
+    simulator = Simulator(builder.Build())
+    simulator.Initialize()
+    duration = float(times[-1] - times[0])
+    began, cpu = time.perf_counter(), time.process_time()
+    simulator.AdvanceTo(duration)
+    return time.perf_counter() - began, duration, time.process_time() - cpu
+
+
+def planning_times(station, driver, repeats: int) -> list:
+    planner, config = station.planner, station.config
+    spots = {name: planner.hover_q(name, getattr(config, name))
+             for name in ("home", "left_zone", "right_zone")}
+    standing = {name: station.object_pose(driver.context, name) for name in ("sponge", "cup")}
+    times = []
+    for held in (None, "sponge", "cup"):
+        planner.set_held_object(held)
+        planner.set_obstacles({n: X for n, X in standing.items() if n != held})
+        for (_, qa), (_, qb) in itertools.permutations(spots.items(), 2):
+            for _ in range(repeats):
+                planner.plan(qa, qb, plan_seed(0, len(times)))
+                times.append(planner.last_planning_time)
+    planner.set_held_object(None)
+    return sorted(times)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=3)
     parser.add_argument("--repeats", type=int, default=10)
-    parser.add_argument("--meshcat", action="store_true", help="with a Meshcat visualizer")
+    parser.add_argument("--profile", action="store_true",
+                        help="profile one more episode and print the top Python functions")
     args = parser.parse_args()
-    print_calibration()
+    print(calibration())
     config = ExperimentConfig().baxter
-    meshcat = None
-    if args.meshcat:
-        from pydrake.geometry import Meshcat
-        meshcat = Meshcat()
     began = time.perf_counter()
-    skills = MakeBaxterStation(config, meshcat)
+    station = MakeBaxterStation(config, log_period=LOG_PERIOD)
+    driver = BaxterDriver(station)
     print(f"station built in {time.perf_counter() - began:.2f} s")
-    world = skills.world
-    for episode in range(args.episodes):
-        world.reset()
-        physics_start = world.physics_wall_time
-        sim_start, began = world.time, time.perf_counter()
-        results = [skills.execute(action) for action in optimal_plan()]
-        wall = time.perf_counter() - began
-        sim = world.time - sim_start
-        physics = world.physics_wall_time - physics_start
-        print(f"optimal episode {episode + 1}: {sum(results)}/13 actions succeeded, final "
-              f"{world.task_state().is_final}; wall {wall:.2f} s, simulated {sim:.1f} s, "
-              f"real-time factor {sim / wall:.2f} (physics alone {sim / physics:.2f})")
-    planner = skills.planner
-    spots = {name: planner.hover_q(name, getattr(config, name))
-             for name in ("home", "left_zone", "right_zone")}
-    times = []
-    world.reset()
-    standing = {name: world.object_pose(name) for name in ("sponge", "cup")}
-    for held in (None, "sponge", "cup"):
-        planner.set_held_object(held)
-        planner.set_obstacles({n: X for n, X in standing.items() if n != held})
-        for (a, qa), (b, qb) in itertools.permutations(spots.items(), 2):
-            for _ in range(args.repeats):
-                planner.plan(qa, qb)
-                times.append(planner.last_planning_time)
-    planner.set_held_object(None)
-    times.sort()
+    results = run_episodes(driver, args.episodes)
+    for episode, (wall, sim, cpu, succeeded, final) in enumerate(results, start=1):
+        print(f"optimal episode {episode}: {succeeded}/13 actions succeeded, final {final}; "
+              f"wall {wall:.2f} s (CPU {cpu:.2f} s), simulated {sim:.1f} s, real-time factor "
+              f"{sim / wall:.2f}")
+    wall, sim, cpu = (sum(r[i] for r in results) for i in range(3))
+    bare_wall, bare_sim, bare_cpu = bare_plant_speed(
+        config, station.start_arm, station.command_log.FindLog(driver.context))
+    print(f"real-time factor, simulated s per wall s (per CPU s): full station "
+          f"{sim / wall:.2f} ({sim / cpu:.2f}) over {sim:.1f} s simulated; bare plant (same "
+          f"plant, controller, objects and arm motion) {bare_sim / bare_wall:.2f} "
+          f"({bare_sim / bare_cpu:.2f}) over {bare_sim:.1f} s; station / bare "
+          f"{(sim / wall) / (bare_sim / bare_wall):.2f} ({(sim / cpu) / (bare_sim / bare_cpu):.2f})")
+    print(calibration())
+    times = planning_times(station, driver, args.repeats)
     print(f"OMPL {config.planner} per go: {len(times)} plans, median "
-          f"{1000 * statistics.median(times):.1f} ms, p90 {1000 * times[int(0.9 * len(times))]:.1f}"
-          f" ms, max {1000 * times[-1]:.1f} ms")
+          f"{1000 * statistics.median(times):.1f} ms, p90 "
+          f"{1000 * times[int(0.9 * len(times))]:.1f} ms, max {1000 * times[-1]:.1f} ms")
+    wipe = wipe_tracking(driver)
+    print(f"tip tracking along the table during the last clean's strokes: RMS "
+          f"{1000 * wipe.rms:.1f} mm, largest {1000 * wipe.largest:.1f} mm over "
+          f"{wipe.samples} samples")
+    if args.profile:
+        profiler = cProfile.Profile()
+        profiler.enable()
+        run_episodes(driver, 1)
+        profiler.disable()
+        pstats.Stats(profiler).sort_stats("tottime").print_stats(15)
+    print(calibration())
+
+
+def wipe_tracking(driver: BaxterDriver):
+    """The executor's tracking record of a fresh ``clean`` of the right zone."""
+    for action in (GET_SPONGE, GO_RIGHT, CLEAN):
+        driver.execute(action)
+    executor = driver.station.executor
+    record = executor.state(executor.GetMyContextFromRoot(driver.context)).tracking
+    driver.execute(RESET)
+    return record
 
 
 if __name__ == "__main__":

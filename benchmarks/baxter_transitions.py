@@ -13,13 +13,15 @@ the wall time.
 """
 
 import argparse
+import os
+import platform
 import sys
 import time
 from collections import deque
 
 import numpy as np
-from calibration import print_calibration
 
+from apprentice.diagrams.baxter_driver import BaxterDriver
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.task.task_model import (
@@ -41,10 +43,10 @@ def main() -> int:
     parser.add_argument("--random-walk", type=int, default=0, metavar="N",
                         help="then N random afforded actions in a row")
     args = parser.parse_args()
-    print_calibration()
-    skills = MakeBaxterStation(ExperimentConfig().baxter)
-    world = skills.world
-    snapshots = {START: world.snapshot()}
+    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+          f"load average {os.getloadavg()[0]:.2f}")
+    driver = BaxterDriver(MakeBaxterStation(ExperimentConfig().baxter))
+    snapshots = {START: driver.snapshot()}
     queue = deque([START])
     checked = mismatched = refused = 0
     began = time.perf_counter()
@@ -53,18 +55,18 @@ def main() -> int:
         for action in range(NUM_ACTIONS):
             if not AFFORDED[state, action] and not args.unafforded:
                 continue
-            world.restore(snapshots[state])
-            succeeded = skills.execute(action)
-            reached = STATE_CODE[world.task_state()]
+            driver.restore(snapshots[state])
+            succeeded = driver.execute(action)
+            reached = STATE_CODE[driver.task_state()]
             if AFFORDED[state, action]:
                 expected = int(TRANSITIONS[state, action])
                 checked += 1
                 if not succeeded or reached != expected:
                     mismatched += 1
                     print(f"MISMATCH {STATES[state].describe()} + {ACTIONS[action]}: got "
-                          f"{STATES[reached].describe()} ({skills.last_failure})")
+                          f"{STATES[reached].describe()} ({driver.last_failure})")
                 elif expected not in snapshots:
-                    snapshots[expected] = world.snapshot()
+                    snapshots[expected] = driver.snapshot()
                     queue.append(expected)
             else:
                 if succeeded or reached != state:
@@ -78,30 +80,29 @@ def main() -> int:
         print(f"unafforded pairs refused cleanly: {refused}")
     print(f"mismatches: {mismatched}; wall time {wall:.1f} s")
     if args.random_walk:
-        mismatched += random_walk(skills, args.random_walk)
+        mismatched += random_walk(driver, args.random_walk)
     return 1 if mismatched else 0
 
 
-def random_walk(skills, steps: int, seed: int = 0) -> int:
+def random_walk(driver, steps: int, seed: int = 0) -> int:
     """``steps`` random afforded actions in a row; returns how many went otherwise than the
     task model says."""
     rng = np.random.default_rng(seed)
-    world = skills.world
-    world.reset()
+    driver.reset()
     state, wrong, episodes = START, 0, 0
     began = time.perf_counter()
     for _ in range(steps):
         action = int(rng.choice(np.flatnonzero(AFFORDED[state])))
-        succeeded = skills.execute(action)
-        reached = STATE_CODE[world.task_state()]
+        succeeded = driver.execute(action)
+        reached = STATE_CODE[driver.task_state()]
         expected = int(TRANSITIONS[state, action])
         if not succeeded or reached != expected:
             wrong += 1
             print(f"WALK MISMATCH {STATES[state].describe()} + {ACTIONS[action]}: got "
-                  f"{STATES[reached].describe()} ({skills.last_failure})")
+                  f"{STATES[reached].describe()} ({driver.last_failure})")
         state = reached
         if state == FINAL:
-            world.reset()
+            driver.reset()
             state, episodes = START, episodes + 1
     print(f"random walk: {steps} actions, {episodes} episodes finished, {wrong} mismatches; "
           f"wall time {time.perf_counter() - began:.1f} s")

@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import PortSwitch
+from pydrake.systems.primitives import LogVectorOutput, PortSwitch
 
 from apprentice.diagrams.baxter_plant import AddBaxterPlant, grasp_pose_in_body
 from apprentice.diagrams.baxter_recording import AddBaxterVisualizer, Recording
@@ -45,7 +45,10 @@ ACTION_TIME = 30.0
 class BaxterStation(Diagram):
     """The station Diagram and handles to its systems (see the module's docstring)."""
 
-    def __init__(self, config, planner: ArmPlanner, key: int, meshcat=None):
+    def __init__(self, config, planner: ArmPlanner, key: int, meshcat=None,
+                 log_period: float | None = None):
+        """``log_period``: given, the arm's desired state (the switch's output) is logged at
+        that period into ``command_log`` (the speed benchmark replays it on the bare plant)."""
         super().__init__()
         self.config = config
         self.planner = planner
@@ -112,6 +115,9 @@ class BaxterStation(Diagram):
         builder.ExportInput(executor.GetInputPort("command"), "command")
         builder.ExportOutput(executor.GetOutputPort("observation"), "observation")
         builder.ExportOutput(executor.GetOutputPort("busy"), "busy")
+        self.command_log = None
+        if log_period is not None:
+            self.command_log = LogVectorOutput(switch.get_output_port(), builder, log_period)
         visualizer = None
         if meshcat is not None:
             visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat)
@@ -177,9 +183,10 @@ class BaxterStation(Diagram):
         return True
 
 
-def MakeBaxterStation(config, meshcat=None, key: int = 0) -> BaxterStation:
+def MakeBaxterStation(config, meshcat=None, key: int = 0,
+                      log_period: float | None = None) -> BaxterStation:
     """The station of ``config`` (a BaxterStationConfig); ``key``: the run's counter_rng key,
-    which seeds each OMPL plan with the action's step.
+    which seeds each OMPL plan with the action's step; ``log_period``: see BaxterStation.
 
     Raises ConfigError naming the spot whose hover pose the arm cannot reach.
     """
@@ -191,7 +198,7 @@ def MakeBaxterStation(config, meshcat=None, key: int = 0) -> BaxterStation:
             raise ConfigError(f"baxter.{spot} = {getattr(config, spot)!r} is invalid: {error}; "
                               "move the spot within reach (SPEC 5) or change "
                               "baxter.hover_height") from None
-    return BaxterStation(config, planner, key, meshcat)
+    return BaxterStation(config, planner, key, meshcat, log_period)
 
 
 def AddBaxterRobot(builder, config, key: int, meshcat=None) -> tuple:

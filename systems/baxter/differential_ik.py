@@ -26,7 +26,8 @@ from pydrake.systems.framework import BasicVector, InputPortIndex, LeafSystem
 from apprentice.systems.baxter.arm_planner import ARM_DOF, IK_SEED, LEFT_ARM_PARK
 from apprentice.systems.baxter.tip_command import TipCommand
 
-PERIOD = 0.01
+PERIOD = 0.02
+"""The QP's period (s): 50 Hz, as the offline integrator of the old design stepped."""
 
 
 def _pose_error(X_desired: RigidTransform, X_now: RigidTransform) -> np.ndarray:

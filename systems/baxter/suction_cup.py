@@ -68,6 +68,12 @@ def seal_failure(X_WT: RigidTransform, X_WG: RigidTransform, suction_range: floa
     return ""
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for 3-vectors (numpy's ``cross`` costs tens of microseconds a call)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def _rotation_vector(R: RotationMatrix) -> np.ndarray:
     angle_axis = R.ToAngleAxis()
     return angle_axis.axis() * angle_axis.angle()
@@ -100,6 +106,9 @@ class Grip:
 
     held: int = -1
     R_TG: np.ndarray | None = None
+
+    def __deepcopy__(self, memo):
+        return self  # immutable (its array is never written), so a copy may share it
 
 
 class SuctionCup(LeafSystem):
@@ -191,13 +200,13 @@ class SuctionCup(LeafSystem):
         error = np.concatenate([_rotation_vector(R_WGd @ X_WG.rotation().inverse()),
                                 X_WT.translation() - p_WG])
         w_O, w_T = V_WO.rotational(), V_WT.rotational()
-        v_G = V_WO.translational() + np.cross(w_O, p_WG - X_WO.translation())
-        v_T = V_WT.translational() + np.cross(w_T, p_WG - X_WT.translation())
+        v_G = V_WO.translational() + _cross(w_O, p_WG - X_WO.translation())
+        v_T = V_WT.translational() + _cross(w_T, p_WG - X_WT.translation())
         error_rate = np.concatenate([w_T - w_O, v_T - v_G])
         R_WO = X_WO.rotation().matrix()
         weight = self._mass[i] * GRAVITY
         F = hold_wrench(_spatial_inertia_matrix(self._M_G[i], R_WO), error, error_rate,
-                        np.concatenate([np.cross(R_WO @ self._p_GCm[i], weight), weight]),
+                        np.concatenate([_cross(R_WO @ self._p_GCm[i], weight), weight]),
                         self._omega, self._force_limit)
         on_object = ExternallyAppliedSpatialForce()
         on_object.body_index = self._bodies[i].index()

@@ -129,7 +129,8 @@ def main() -> None:
           f"{sim / wall:.2f} ({sim / cpu:.2f}) over {sim:.1f} s simulated; bare plant (same "
           f"plant, controller, objects and arm motion) {bare_sim / bare_wall:.2f} "
           f"({bare_sim / bare_cpu:.2f}) over {bare_sim:.1f} s; station / bare "
-          f"{(sim / wall) / (bare_sim / bare_wall):.2f} ({(sim / cpu) / (bare_sim / bare_cpu):.2f})")
+          f"{(sim / wall) / (bare_sim / bare_wall):.2f} "
+          f"({(sim / cpu) / (bare_sim / bare_cpu):.2f})")
     print(calibration())
     times = planning_times(station, driver, args.repeats)
     print(f"OMPL {config.planner} per go: {len(times)} plans, median "

@@ -278,3 +278,22 @@ def test_the_station_speaks_the_robot_protocol():
     assert observation.state[0] == TRANSITIONS[START, GET_SPONGE]
     observation = send(RESET, 3, duration=0.2)
     assert observation.step[0] == 3 and observation.state[0] == START
+
+
+def test_the_learner_and_the_plant_run_in_one_diagram_under_one_simulator():
+    """MakeCleaningDiagram with the Baxter: the plant is a subsystem of the learning Diagram,
+    one Simulator runs the learner, teacher and hearing against it on the physical clock, and
+    an episode cut short at 3 actions ends with a RESET done without a second Simulator."""
+    from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
+
+    config = load_config(overrides=["robot=baxter", "runs=1", "runs_per_task=1", "episodes=2",
+                                    "hearing.mode=channel"])
+    config.max_actions_per_episode = 2  # below the config's floor of 13, to keep the test short
+    cleaning = MakeCleaningDiagram(config, config.setups[0].name, [0])
+    station = cleaning.diagram.GetSubsystemByName("baxter_station")
+    assert station.GetSubsystemByName("plant").num_positions() > 14
+    names = {system.get_name() for system in cleaning.diagram.GetSystems()}
+    assert {"learner", "teacher", "affordance_predictor", "baxter_station"} <= names
+    state = SimulateUntilDone(cleaning)
+    assert state.episode_actions.tolist() == [[2, 2]]
+    assert station.executor.latest_time > 1.0  # seconds of physics, not decision ticks

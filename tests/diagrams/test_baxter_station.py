@@ -294,6 +294,8 @@ def test_the_learner_and_the_plant_run_in_one_diagram_under_one_simulator():
     assert station.GetSubsystemByName("plant").num_positions() > 14
     names = {system.get_name() for system in cleaning.diagram.GetSystems()}
     assert {"learner", "teacher", "affordance_predictor", "baxter_station"} <= names
+    drawing = cleaning.diagram.GetGraphvizString()  # what --graphviz draws
+    assert "name=plant" in drawing and "name=skill_executor" in drawing
     state = SimulateUntilDone(cleaning)
     assert state.episode_actions.tolist() == [[2, 2]]
     assert station.executor.latest_time > 1.0  # seconds of physics, not decision ticks

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from pydrake.geometry import Meshcat
 
+from apprentice.diagrams.baxter_driver import BaxterDriver
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.task.task_model import ACTIONS, CLEAN, GET_SPONGE, GO_RIGHT
@@ -37,13 +38,13 @@ def main() -> int:
         print("chromium not found: apt-get install -y chromium", file=sys.stderr)
         return 1
     meshcat = Meshcat()
-    skills = MakeBaxterStation(ExperimentConfig().baxter, meshcat)
+    driver = BaxterDriver(MakeBaxterStation(ExperimentConfig().baxter, meshcat))
     for action in (GET_SPONGE, GO_RIGHT, CLEAN):
-        if not skills.execute(action):
-            print(f"{ACTIONS[action]} failed ({skills.last_failure}): the scene would not be "
+        if not driver.execute(action):
+            print(f"{ACTIONS[action]} failed ({driver.last_failure}): the scene would not be "
                   "the one the picture shows", file=sys.stderr)
             return 1
-    skills.world.diagram.ForcedPublish(skills.world.root_context)
+    driver.station.ForcedPublish(driver.context)
     meshcat.SetProperty("/Grid", "visible", False)
     meshcat.SetProperty("/Axes", "visible", False)
     with tempfile.TemporaryDirectory() as tmp:

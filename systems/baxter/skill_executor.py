@@ -42,8 +42,9 @@ from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import NO_ACTION, RESET, ActionCommand, Observation
 from apprentice.systems.task.task_model import FINAL, START, STATE_CODE, TaskState
 
-PERIOD = 0.01
-"""How often (s) the executor looks at its command and its steps."""
+PERIOD = 0.012
+"""How often (s) the executor looks at its command and its steps (a multiple of the plant's
+default 4 ms step, so that its events fall on plant steps and add no Simulator steps)."""
 ADMITTANCE = 0.01
 """m/s of tip height per N of pressing-force error while pressing and wiping."""
 PLAN_STREAM = 200

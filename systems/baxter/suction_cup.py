@@ -29,7 +29,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import LeafSystem
@@ -44,8 +44,9 @@ from apprentice.models.drake_models import (
 NATURAL_FREQUENCY = 80.0
 """rad/s of the hold's spring-damper (60-120 held within 0.2-0.6 mm at 4 ms, SPEC 6.1)."""
 DAMPING_RATIO = 1.0
-PERIOD = 0.01
-"""How often (s) the cup checks whether it seals or lets go."""
+PERIOD = 0.012
+"""How often (s) the cup checks whether it seals or lets go (a multiple of the plant's default
+4 ms step, so that its events fall on plant steps)."""
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
@@ -74,9 +75,13 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      a[0] * b[1] - a[1] * b[0]])
 
 
-def _rotation_vector(R: RotationMatrix) -> np.ndarray:
-    angle_axis = R.ToAngleAxis()
-    return angle_axis.axis() * angle_axis.angle()
+def _log_rotation(R: np.ndarray) -> np.ndarray:
+    """The rotation vector (axis times angle) of a 3x3 rotation matrix, for angles below pi."""
+    w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    sine = float(np.sqrt(w @ w))
+    if sine < 1e-12:
+        return w
+    return w * (np.arctan2(sine, 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)) / sine)
 
 
 def _spatial_inertia_matrix(M_BG_B: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
@@ -126,6 +131,7 @@ class SuctionCup(LeafSystem):
         self._tip = tip_body
         self._bodies = [bodies[n] for n in self.names]
         self._X_OG = [X_OG[n] for n in self.names]
+        self._R_OG = [X.rotation().matrix() for X in self._X_OG]
         self._range, self._tolerance = suction_range, tolerance
         self._force_limit = suction_cup_force_limit()
         self._omega = min(NATURAL_FREQUENCY, 0.4 / plant.time_step())
@@ -191,29 +197,31 @@ class SuctionCup(LeafSystem):
             output.set_value([])
             return
         i = grip.held
-        scratch = self._kinematics(context)
-        X_WT, X_WO, X_WG = self._poses(scratch, i)
-        V_WT = self._plant.EvalBodySpatialVelocityInWorld(scratch, self._tip)
-        V_WO = self._plant.EvalBodySpatialVelocityInWorld(scratch, self._bodies[i])
-        p_WG = X_WG.translation()
-        R_WGd = X_WT.rotation() @ RotationMatrix(grip.R_TG)
-        error = np.concatenate([_rotation_vector(R_WGd @ X_WG.rotation().inverse()),
-                                X_WT.translation() - p_WG])
-        w_O, w_T = V_WO.rotational(), V_WT.rotational()
-        v_G = V_WO.translational() + _cross(w_O, p_WG - X_WO.translation())
-        v_T = V_WT.translational() + _cross(w_T, p_WG - X_WT.translation())
-        error_rate = np.concatenate([w_T - w_O, v_T - v_G])
-        R_WO = X_WO.rotation().matrix()
+        plant, scratch = self._plant, self._kinematics(context)
+        # Plain 3x3 and 3-vector numpy from here: each pydrake call costs microseconds.
+        X_WT = plant.EvalBodyPoseInWorld(scratch, self._tip)
+        X_WO = plant.EvalBodyPoseInWorld(scratch, self._bodies[i])
+        V_WT = plant.EvalBodySpatialVelocityInWorld(scratch, self._tip).get_coeffs()
+        V_WO = plant.EvalBodySpatialVelocityInWorld(scratch, self._bodies[i]).get_coeffs()
+        R_WT, p_WT = X_WT.rotation().matrix(), X_WT.translation()
+        R_WO, p_WO = X_WO.rotation().matrix(), X_WO.translation()
+        p_OG = self._X_OG[i].translation()
+        p_WG = p_WO + R_WO @ p_OG
+        R_WG = R_WO @ self._R_OG[i]
+        error = np.concatenate([_log_rotation(R_WT @ grip.R_TG @ R_WG.T), p_WT - p_WG])
+        v_G = V_WO[3:] + _cross(V_WO[:3], p_WG - p_WO)
+        v_T = V_WT[3:] + _cross(V_WT[:3], p_WG - p_WT)
+        error_rate = np.concatenate([V_WT[:3] - V_WO[:3], v_T - v_G])
         weight = self._mass[i] * GRAVITY
         F = hold_wrench(_spatial_inertia_matrix(self._M_G[i], R_WO), error, error_rate,
                         np.concatenate([_cross(R_WO @ self._p_GCm[i], weight), weight]),
                         self._omega, self._force_limit)
         on_object = ExternallyAppliedSpatialForce()
         on_object.body_index = self._bodies[i].index()
-        on_object.p_BoBq_B = self._X_OG[i].translation()
+        on_object.p_BoBq_B = p_OG
         on_object.F_Bq_W = SpatialForce(F[:3], F[3:])
         on_gripper = ExternallyAppliedSpatialForce()
         on_gripper.body_index = self._tip.index()
-        on_gripper.p_BoBq_B = X_WT.inverse().multiply(p_WG)
+        on_gripper.p_BoBq_B = R_WT.T @ (p_WG - p_WT)
         on_gripper.F_Bq_W = SpatialForce(-F[:3], -F[3:])
         output.set_value([on_object, on_gripper])

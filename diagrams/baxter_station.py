@@ -21,15 +21,13 @@ Context (``BaxterDriver`` does, as do ``SimulateUntilDone`` and ``SimulatePolicy
 """
 
 import numpy as np
-from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, PortSwitch
 
 from apprentice.diagrams.baxter_plant import AddBaxterPlant, grasp_pose_in_body
 from apprentice.diagrams.baxter_recording import AddBaxterVisualizer, Recording
 from apprentice.diagrams.config import ConfigError
-from apprentice.models.drake_models import GRASP_HEIGHTS, add_baxter, register_models
+from apprentice.models.drake_models import GRASP_HEIGHTS
 from apprentice.systems.baxter.arm_planner import ARM_DOF, ArmPlanner, PlanningError
 from apprentice.systems.baxter.differential_ik import DifferentialIK
 from apprentice.systems.baxter.dirt_wiper import DirtWiper
@@ -66,13 +64,8 @@ class BaxterStation(Diagram):
         builder.Connect(switch.get_output_port(),
                         plant.get_desired_state_input_port(physics.baxter))
 
-        control_plant = MultibodyPlant(0.0)
-        control_parser = Parser(control_plant)
-        register_models(control_parser)
-        add_baxter(control_plant, control_parser)
-        control_plant.Finalize()
         diff_ik = builder.AddNamedSystem("differential_ik", DifferentialIK(
-            control_plant, pose_port, planner.velocity_limits, start_arm))
+            physics.control_plant, pose_port, planner.velocity_limits, start_arm))
         builder.Connect(plant.get_state_output_port(physics.baxter),
                         diff_ik.GetInputPort("robot_state"))
         builder.Connect(diff_ik.GetOutputPort("desired_state"), switch.get_input_port(pose_port))

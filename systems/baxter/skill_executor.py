@@ -236,8 +236,8 @@ class SkillExecutor(LeafSystem):
     def _start_action(self, context, s: ExecutorState, action: int, time: float) -> None:
         s.failure, s.tracking = "", Tracking()
         s.before = self._task_state.Eval(context)
-        if action == NO_ACTION:
-            self._finish(context, s, ran=True, time=time)
+        if action == NO_ACTION:  # nothing to do: it succeeds without changing the state
+            self._finish(context, s, ran=True, time=time, expect_change=False)
             return
         scratch = self._kinematics(context)
         steps, reason = self.skills.plan_action(
@@ -326,9 +326,10 @@ class SkillExecutor(LeafSystem):
         step = np.clip(ADMITTANCE * (force - target), -PRESS_SPEED, PRESS_SPEED) * PERIOD
         s.pressed_height += float(step)
 
-    def _finish(self, context, s: ExecutorState, ran: bool, time: float) -> None:
+    def _finish(self, context, s: ExecutorState, ran: bool, time: float,
+                expect_change: bool = True) -> None:
         after = self._task_state.Eval(context)
-        if ran and s.before is not None and after == s.before and not s.failure:
+        if ran and expect_change and after == s.before and not s.failure:
             s.failure = "the action left the state unchanged"
         code = STATE_CODE[after]
         final = code == FINAL

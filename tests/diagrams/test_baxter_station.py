@@ -237,6 +237,18 @@ def test_planning_timeout_fails_the_go(driver, monkeypatch):
     assert _code(driver) == START
 
 
+def test_a_go_replays_identically_from_a_snapshot(driver):
+    """OMPL is seeded from the run's key and the step, so the same action from the same
+    snapshot plans the same path: the arm ends in exactly the same state at the same time."""
+    snapshot = driver.snapshot()
+    assert driver.execute(GO_RIGHT)
+    first = (driver.time, driver.station.arm_q(driver.context).copy())
+    driver.restore(snapshot)
+    assert driver.execute(GO_RIGHT)
+    assert driver.time == first[0]
+    np.testing.assert_array_equal(driver.station.arm_q(driver.context), first[1])
+
+
 def test_reset_restores_the_start(driver):
     for action in (GET_SPONGE, GO_LEFT):
         assert driver.execute(action)

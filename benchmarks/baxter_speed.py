@@ -7,7 +7,7 @@ episode in at most 30 s of wall time.
 
 - episodes: ``--episodes`` optimal episodes (13 actions and a RESET each) on the full station
   (``BaxterDriver``), timed whole: simulated seconds over wall seconds, planning included. The
-  arm's desired state is logged every 10 ms.
+  arm's desired state is logged every 20 ms.
 - bare plant: the plant with gravity compensation and PD joint control, the sponge and the cup,
   replaying the logged desired state (a C++ trajectory source), over the same simulated time.
 - planning: every ``go`` between the three spots, with nothing / the sponge / the cup held
@@ -44,7 +44,9 @@ from apprentice.systems.baxter.skill_executor import plan_seed
 from apprentice.systems.task.messages import RESET
 from apprentice.systems.task.task_model import CLEAN, GET_SPONGE, GO_RIGHT, optimal_plan
 
-LOG_PERIOD = 0.01
+LOG_PERIOD = 0.02
+"""The desired-state log's period (s): a multiple of the 4 ms plant step, so that logging adds
+no Simulator steps of its own."""
 
 
 def calibration() -> str:

@@ -4,7 +4,6 @@ recording), the other policies run, and bad input is a one-line usage error."""
 import csv
 
 import numpy as np
-import pytest
 
 from apprentice.cli import main
 from apprentice.systems.learning.policy_driver import optimal_policy
@@ -15,7 +14,6 @@ def _episodes(folder):
         return list(csv.DictReader(stream))
 
 
-@pytest.mark.slow
 def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
     html = tmp_path / "episode.html"
     assert main(["simulate", "--robot", "baxter", "--policy", "optimal", "--html", str(html),
@@ -30,7 +28,6 @@ def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
     assert (tmp_path / "config.yaml").read_text().count("robot: baxter") == 1
 
 
-@pytest.mark.slow
 def test_baxter_learning_episode_with_the_teacher(tmp_path):
     """A teacher that always speaks, heard perfectly, guides every action after the learner's
     own first one, so the Baxter cleans the table on a shortest path from there (13 actions,

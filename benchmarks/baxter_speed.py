@@ -15,9 +15,10 @@ episode in at most 30 s of wall time.
   seeded as the executor seeds it (RRTConnect, simplification and dense re-check included).
 - ``--profile``: the Python functions that take the most time in one more episode (cProfile).
 
-Prints a calibration line (CPU, cores, load average) first and between the parts: the machine
-is shared. Beside each wall-clock real-time factor it prints the same per CPU second of this
-process (what the run would take on a core of its own, whatever the other load).
+Prints the machine's calibration line (``benchmarks/calibration.py``) first and the load
+average between the parts: the machine is shared. Beside each wall-clock real-time factor it
+prints the same per CPU second of this process (what the run would take on a core of its own,
+whatever the other load).
 
     python benchmarks/baxter_speed.py [--episodes 3] [--repeats 10] [--profile]
 """
@@ -29,8 +30,8 @@ import os
 import pstats
 import statistics
 import time
-from pathlib import Path
 
+from calibration import print_calibration
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
@@ -47,15 +48,6 @@ from apprentice.systems.task.task_model import CLEAN, GET_SPONGE, GO_RIGHT, opti
 LOG_PERIOD = 0.02
 """The desired-state log's period (s): a multiple of the 4 ms plant step, so that logging adds
 no Simulator steps of its own."""
-
-
-def calibration() -> str:
-    """The machine and its load now."""
-    model = next((line.split(":", 1)[1].strip() for line in
-                  Path("/proc/cpuinfo").read_text().splitlines()
-                  if line.startswith("model name")), "unknown CPU")
-    return (f"machine: {model}, {os.cpu_count()} cores, load average "
-            f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 def run_episodes(driver: BaxterDriver, episodes: int) -> list:
@@ -113,7 +105,7 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true",
                         help="profile one more episode and print the top Python functions")
     args = parser.parse_args()
-    print(calibration())
+    print_calibration()
     config = ExperimentConfig().baxter
     began = time.perf_counter()
     station = MakeBaxterStation(config, log_period=LOG_PERIOD)
@@ -133,7 +125,7 @@ def main() -> None:
           f"({bare_sim / bare_cpu:.2f}) over {bare_sim:.1f} s; station / bare "
           f"{(sim / wall) / (bare_sim / bare_wall):.2f} "
           f"({(sim / cpu) / (bare_sim / bare_cpu):.2f})")
-    print(calibration())
+    print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     times = planning_times(station, driver, args.repeats)
     print(f"OMPL {config.planner} per go: {len(times)} plans, median "
           f"{1000 * statistics.median(times):.1f} ms, p90 "
@@ -148,7 +140,7 @@ def main() -> None:
         run_episodes(driver, 1)
         profiler.disable()
         pstats.Stats(profiler).sort_stats("tottime").print_stats(15)
-    print(calibration())
+    print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
 def wipe_tracking(driver: BaxterDriver):

@@ -13,13 +13,12 @@ the wall time.
 """
 
 import argparse
-import os
-import platform
 import sys
 import time
 from collections import deque
 
 import numpy as np
+from calibration import print_calibration
 
 from apprentice.diagrams.baxter_driver import BaxterDriver
 from apprentice.diagrams.baxter_station import MakeBaxterStation
@@ -43,8 +42,7 @@ def main() -> int:
     parser.add_argument("--random-walk", type=int, default=0, metavar="N",
                         help="then N random afforded actions in a row")
     args = parser.parse_args()
-    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"load average {os.getloadavg()[0]:.2f}")
+    print_calibration()
     driver = BaxterDriver(MakeBaxterStation(ExperimentConfig().baxter))
     snapshots = {START: driver.snapshot()}
     queue = deque([START])

@@ -18,7 +18,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
-from apprentice.diagrams.config import ExperimentConfig, SetupConfig
+from apprentice.diagrams.config import ConfigError, ExperimentConfig, SetupConfig
 from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
 from apprentice.models.paper_numbers import sentence_accuracy
 from apprentice.systems.affordance.common import AffordanceModel
@@ -114,7 +114,7 @@ def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshc
     one run, whose OMPL plans are seeded from ``keys[0]``, the run's key)."""
     if config.robot == "baxter":
         if runs != 1:
-            raise ValueError(f"the Baxter station is one physical robot: it runs one run at a "
+            raise ConfigError(f"the Baxter station is one physical robot: it runs one run at a "
                              f"time, not {runs} (set runs_per_task: 1)")
         from apprentice.diagrams.baxter_station import AddBaxterRobot
         key = int(keys[0]) if keys is not None else int(

@@ -8,11 +8,26 @@
 # Signal chain (apprentice.systems.microphone_model): the voice is scaled to a speech level at
 # 1 m from the mouth, played from the talker's position in a shoebox room simulated with
 # pyroomacoustics (image sources, reverberation time rt60_s), together with a background noise
-# source; the microphone, aimed at the talker, sees both through its polar pattern; then its
+# source; the microphone, aimed at the talker, sees both through its polar pattern (and, lying on
+# the table, with the pressure-zone gain of its mounting, below); then its
 # self-noise (A-weighted equivalent SPL, as spec sheets give it) is added, its frequency response
 # (Butterworth high-pass and low-pass) applied; the input gain is set once, as a user would, so
 # that speech at the microphone's normal placement records at recording_level_dbfs (RMS), and
 # kept at 1 m; the converter adds its own noise floor and quantises to 16 bits with clipping.
+#
+# Mounting: free_field (a capsule in the open air of the room) or boundary (a pressure-zone
+# microphone lying on the table, capsule a few mm above the table top). At a rigid boundary a wave
+# and its reflection from the surface arrive in phase (wavelengths much longer than the capsule's
+# height, i.e. the whole speech band), so the direct sound's pressure doubles: +6 dB against the
+# same capsule in free field. Reverberant sound arrives from every direction: the half above the
+# table is doubled in pressure, the half below is shadowed by the table, so the diffuse field's
+# mean-square pressure doubles: +3 dB (the energy density at a rigid wall, Waterhouse 1955). Net:
+# +3 dB direct-to-reverberant ratio over a free-field omni at the same place, and +6 dB of speech
+# over the capsule's electrical self-noise (the gain is then set 6 dB lower, so speech records at
+# recording_level_dbfs). The room noise gets the same +6 dB direct / +3 dB reverberant (its source
+# is above the table). Physics constants only (2 and sqrt 2 in pressure), nothing fitted.
+# Neglected: the doubling fades for wavelengths longer than the table (below ~100 Hz for a table
+# ~1 m across, under the recogniser's lowest filter at 133 Hz).
 #
 # Patterns: omni, subcardioid, cardioid, supercardioid, hypercardioid (first-order family).
 # Placements: `normal` is the device's usual working distance from the mouth; `1m` is 1 m.
@@ -30,16 +45,18 @@ microphones:
   snowflake:
     description: USB condenser desk microphone, cardioid
     pattern: cardioid
+    mounting: free_field
     low_cut_hz: 35.0
     high_cut_hz: 18000.0
     self_noise_dba: 18.0
     converter_noise_dbfs: -90.0
     normal_distance_m: 0.3
   ub1:
-    # Simplification: modelled as a free-field omni at mouth height; the pressure doubling
-    # (+6 dB direct sound) of a boundary microphone lying on a table is not simulated.
+    # Omni in the half-space above the table; the placement distance is the mouth-to-capsule
+    # distance, as for the others.
     description: USB boundary microphone, omnidirectional
     pattern: omni
+    mounting: boundary
     low_cut_hz: 50.0
     high_cut_hz: 16000.0
     self_noise_dba: 20.0
@@ -48,6 +65,7 @@ microphones:
   digital:
     description: digital (USB) handheld or desk microphone, supercardioid
     pattern: supercardioid
+    mounting: free_field
     low_cut_hz: 80.0
     high_cut_hz: 15000.0
     self_noise_dba: 24.0
@@ -56,6 +74,7 @@ microphones:
   headset:
     description: headset boom electret, unidirectional (cardioid), close to the mouth
     pattern: cardioid
+    mounting: free_field
     low_cut_hz: 100.0
     high_cut_hz: 10000.0
     self_noise_dba: 30.0
@@ -64,6 +83,7 @@ microphones:
   pro1:
     description: low-cost electret desk microphone, omnidirectional, built-in converter
     pattern: omni
+    mounting: free_field
     low_cut_hz: 150.0
     high_cut_hz: 7000.0
     self_noise_dba: 34.0

@@ -7,6 +7,24 @@ from a background noise source to the microphone aimed at the talker (pyroomacou
 sources, the microphone's first-order polar pattern); ``MicrophoneModel.capture`` then turns a
 clean 16 kHz waveform into the 16-bit signal the device would deliver, with noise drawn from a
 generator the caller seeds (so each noise draw is reproducible).
+
+A boundary microphone (``mounting: boundary``, the UB1) lies on the table with its capsule a few
+millimetres from the table top. The table is not part of the simulated room; its physics is
+applied to the impulse responses as the pressure-zone gain. At a rigid boundary every wave and
+its reflection from the boundary arrive in phase (for wavelengths much longer than the
+capsule's height above the surface, i.e. over the whole speech band), so the pressure of the
+direct sound doubles: +6 dB against the same capsule in free field. The reverberant sound comes
+from all directions: waves from the half-space above the table are doubled in pressure (4 x
+their power), those from below are shadowed by the table, so the diffuse field's mean-square
+pressure doubles (+3 dB, the energy density at a rigid wall; Waterhouse 1955). The boundary
+microphone thus gains 3 dB of direct-to-reverberant ratio over a free-field omni at the same
+place, and 6 dB of speech over its own electrical self-noise; the room noise gains the same
++6 dB (direct; its source stands above the table) and +3 dB (reverberant) as the speech. The
+user's input gain is set on the doubled speech level (``_input_gain``), so speech still records
+at the room's recording level. Neglected: the doubling fades for wavelengths longer than the
+table (under about 100 Hz for a table about 1 m across), below the recogniser's lowest filter
+(133 Hz); and the comb filtering a free-field microphone near a table would suffer (the free-field
+microphones are simulated without the table).
 """
 
 from __future__ import annotations
@@ -32,10 +50,16 @@ PATTERNS = {"omni": 1.0, "subcardioid": 0.7, "cardioid": 0.5, "supercardioid": 0
             "hypercardioid": 0.25}
 """First-order polar patterns as p in g(theta) = p + (1 - p) cos(theta)."""
 NOISE_COLOURS = ("pink", "white")
+MOUNTINGS = ("free_field", "boundary")
+BOUNDARY_DIRECT_GAIN = 2.0
+"""Pressure doubling of the direct sound at a rigid boundary (+6.02 dB)."""
+BOUNDARY_DIFFUSE_GAIN = np.sqrt(2.0)
+"""Amplitude gain of the reverberant sound at a rigid boundary: its mean-square pressure doubles
+(+3.01 dB)."""
 REFERENCE_PRESSURE_PA = 20e-6
 LEAD_IN_S = 0.3
 TAIL_S = 0.4
-RENDERER_VERSION = 1
+RENDERER_VERSION = 2
 """Bumped whenever the signal chain below changes what it produces (part of cache keys)."""
 
 
@@ -61,6 +85,7 @@ class MicrophoneProfile:
     name: str
     description: str
     pattern: str
+    mounting: str
     low_cut_hz: float
     high_cut_hz: float
     self_noise_dba: float
@@ -142,6 +167,9 @@ def _load_profiles(path: str) -> Profiles:
         if profile.pattern not in PATTERNS:
             raise MicrophoneError(f"{path}: microphones.{name}.pattern = {profile.pattern!r} "
                                   f"must be one of {', '.join(PATTERNS)}")
+        if profile.mounting not in MOUNTINGS:
+            raise MicrophoneError(f"{path}: microphones.{name}.mounting = "
+                                  f"{profile.mounting!r} must be one of {', '.join(MOUNTINGS)}")
         if not 0 < profile.low_cut_hz < profile.high_cut_hz:
             raise MicrophoneError(f"{path}: microphones.{name}: need 0 < low_cut_hz < "
                                   "high_cut_hz")
@@ -159,6 +187,13 @@ def microphone_key(microphone: str, placement: str, profiles: Profiles | None = 
     key, the microphone and the placement (``MicrophoneModel.key``, without simulating a
     room)."""
     return f"{(profiles or load_profiles()).content_key}/{microphone}/{placement}"
+
+
+def _boundary(full: np.ndarray, direct: np.ndarray) -> np.ndarray:
+    """An impulse response with the pressure-zone gain: the direct part doubled, the rest
+    (the reflections, the reverberant field) times sqrt(2)."""
+    direct = np.pad(direct, (0, max(len(full) - len(direct), 0)))[: len(full)]
+    return BOUNDARY_DIRECT_GAIN * direct + BOUNDARY_DIFFUSE_GAIN * (full - direct)
 
 
 def _spl_to_pa(level_db: float) -> float:
@@ -210,6 +245,18 @@ class MicrophoneModel:
         self._gain = self._input_gain()
 
     def _impulse_responses(self) -> tuple[np.ndarray, np.ndarray]:
+        """The impulse responses from the talker and from the noise source to the microphone
+        (pascal at the capsule per pascal at 1 m from the source), with the pressure-zone gain
+        of a boundary microphone (see the module docstring)."""
+        speech, noise = self._simulate(self.room.max_image_order)
+        if self.profile.mounting == "boundary":
+            # Order 0 is the direct path alone, through the same fractional-delay filter, so
+            # full - direct is exactly the reflected (reverberant) part.
+            direct_speech, direct_noise = self._simulate(0)
+            speech, noise = (_boundary(speech, direct_speech), _boundary(noise, direct_noise))
+        return speech, noise
+
+    def _simulate(self, max_order: int) -> tuple[np.ndarray, np.ndarray]:
         import pyroomacoustics as pra
         from pyroomacoustics.directivities import CardioidFamily, DirectionVector
 
@@ -217,7 +264,7 @@ class MicrophoneModel:
         absorption, order = pra.inverse_sabine(room.rt60_s, list(room.dimensions_m))
         shoebox = pra.ShoeBox(list(room.dimensions_m), fs=SAMPLE_RATE,
                               materials=pra.Material(absorption),
-                              max_order=min(order, room.max_image_order), air_absorption=False)
+                              max_order=min(order, max_order), air_absorption=False)
         shoebox.add_source(list(room.talker_m))
         shoebox.add_source(list(room.noise_source_m))
         position = np.asarray(room.talker_m) + np.array([self.profile.distance(self.placement),
@@ -239,9 +286,12 @@ class MicrophoneModel:
 
     def _input_gain(self) -> float:
         """Digital full scale per pascal, set so that speech at the normal placement records
-        at the room's recording level (what a user does once with the input gain knob)."""
+        at the room's recording level (what a user does once with the input gain knob), on the
+        direct sound as this microphone receives it (doubled on a boundary)."""
         distance = self.profile.normal_distance_m
         speech_at_normal = _spl_to_pa(self.room.speech_level_db_spl_at_1m) / distance
+        if self.profile.mounting == "boundary":
+            speech_at_normal *= BOUNDARY_DIRECT_GAIN
         return 10 ** (self.room.recording_level_dbfs / 20) / speech_at_normal
 
     def capture(self, clean: np.ndarray, rng: np.random.Generator) -> np.ndarray:

@@ -8,6 +8,13 @@ pocketsphinx's n-best generator repeats hypotheses, so duplicates are skipped un
 distinct ones are found. Bad audio (see ``audio.diagnose``) is never decoded: it is reported
 with its failure code. ``settings`` lists everything that changes a recognition; the speech
 cache keys recognitions by it and the audio's content.
+
+A recognition is a pure function of the audio and the settings. pocketsphinx's front end adapts
+as it decodes (the live cepstral mean and the noise-removal estimates carry over from one
+utterance to the next), so the same audio would be heard differently after other audio; its
+feature extraction is therefore re-initialised from the configuration before every utterance
+(``Decoder.reinit_feat``: 0.03 ms, against about 280 ms for a fresh Decoder, on the 2-core
+development machine), which gives exactly what a fresh Decoder gives.
 """
 
 from __future__ import annotations
@@ -39,6 +46,9 @@ SEARCH_OPTIONS = {"fwdflat": False, "maxhmmpf": 3000, "maxwpf": 5}
 """Search limits for speed (pocketsphinx's flat-lexicon rescoring pass off, at most 3000 HMMs
 and 5 word exits per frame): they roughly halve decoding time at no measured loss after the
 phonetic post-processing, and bring the real-time factor under 0.2 on one core."""
+STATE = "reset per utterance"
+"""How the decoder's adaptive state is handled (part of the settings, so recognitions made by a
+decoder that carried state between utterances are never replayed)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -125,7 +135,8 @@ class SpeechDecoder:
         """Everything that changes what this decoder returns for given audio."""
         settings = {"recogniser": f"pocketsphinx {importlib.metadata.version('pocketsphinx')}",
                     "language_model": self.language_model, "nbest": self.nbest,
-                    "sample_rate": SAMPLE_RATE, "search": SEARCH_OPTIONS}
+                    "sample_rate": SAMPLE_RATE, "search": SEARCH_OPTIONS,
+                    "state": STATE}
         if self.language_model != "generic":
             # The generated grammar or model itself, so that a change to its generator
             # misses the cache; the generic model's settings (and keys) stay as they were.
@@ -172,6 +183,7 @@ class SpeechDecoder:
         if self._decoder is None:
             self._decoder = self._build()
         decoder = self._decoder
+        decoder.reinit_feat()  # forget the cepstral mean and noise estimates of earlier audio
         decoder.start_utt()
         decoder.process_raw(pcm16(samples).tobytes(), full_utt=True)
         decoder.end_utt()

@@ -49,6 +49,20 @@ def test_recognize_prints_one_json_line_per_file(wavs, capsys):
     assert all(r["class"] is None for r in records[1:])
 
 
+def test_recognize_the_same_file_three_times_gives_three_identical_lines(tmp_path, capsys):
+    """Issue 11.2: ``apprentice recognize a.wav a.wav a.wav``: the recogniser keeps no state
+    from one file to the next."""
+    from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
+
+    spoken = Synthesizer(load_instructions()).render("go to the right", "flite:slt")
+    heard = MicrophoneModel("pro1", "1m").capture(spoken, noise_generator("a"))
+    soundfile.write(tmp_path / "a.wav", heard, 16_000)
+    assert main(["recognize", *[str(tmp_path / "a.wav")] * 3]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 3 and json.loads(lines[0])["hypotheses"]
+    assert lines[0] == lines[1] == lines[2]
+
+
 def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
     from apprentice.systems.speech import voices
 

@@ -58,7 +58,29 @@ def _direct_to_rest_db(microphone):
 
 def test_directional_patterns_reject_the_room_better_than_omni():
     assert _direct_to_rest_db("digital") > _direct_to_rest_db("snowflake")
-    assert _direct_to_rest_db("snowflake") > _direct_to_rest_db("ub1") + 3
+    assert _direct_to_rest_db("snowflake") > _direct_to_rest_db("pro1") + 3
+
+
+def _direct_and_reflected_energy(model):
+    rir = model._speech_rir
+    peak = int(np.argmax(np.abs(rir)))
+    direct = np.sum(rir[peak - 40:peak + 40] ** 2)
+    return direct, np.sum(rir ** 2) - direct
+
+
+def test_a_boundary_microphone_gets_the_pressure_zone_gain():
+    """Issue 9.4: the UB1 on the table: +6 dB direct sound and +3 dB reverberant sound against
+    the same omni capsule in free field at the same place (the Pro1's position and pattern),
+    so 3 dB more direct-to-reverberant ratio; its gain is set on the doubled speech."""
+    boundary, free = MicrophoneModel("ub1", "1m"), MicrophoneModel("pro1", "1m")
+    assert boundary.profile.mounting == "boundary" and free.profile.mounting == "free_field"
+    (direct_b, rest_b), (direct_f, rest_f) = (_direct_and_reflected_energy(boundary),
+                                              _direct_and_reflected_energy(free))
+    assert 10 * np.log10(direct_b / direct_f) == pytest.approx(6.02, abs=0.1)
+    assert 10 * np.log10(rest_b / rest_f) == pytest.approx(3.01, abs=0.1)
+    assert _direct_to_rest_db("ub1") > _direct_to_rest_db("pro1") + 2.5
+    free_gain = free._gain / free.profile.normal_distance_m
+    assert boundary._gain / boundary.profile.normal_distance_m == pytest.approx(free_gain / 2)
 
 
 def test_a_bad_profile_names_the_field(tmp_path):

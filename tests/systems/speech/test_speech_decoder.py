@@ -128,3 +128,30 @@ def test_audio_at_another_rate_is_resampled_before_decoding(instructions, spoken
     recognition = SpeechDecoder(instructions).decode(at_22k, rate=22_050)
     match = PhoneticMatcher(instructions).match(recognition.hypotheses)
     assert instructions.sentences[match.sentence] == "move to the left side"
+
+
+@pytest.fixture(scope="module")
+def captured(instructions):
+    """Three sentences as the Pro1 hears them at 1 m (noisy audio, where the decoder's
+    adaptation between utterances showed)."""
+    from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
+
+    synthesizer, microphone = Synthesizer(instructions), MicrophoneModel("pro1", "1m")
+    return [microphone.capture(synthesizer.render(sentence, "flite:slt"), noise_generator(i))
+            for i, sentence in enumerate(instructions.sentences[:3])]
+
+
+@pytest.mark.parametrize("language_model", ["generic", "grammar"])
+def test_a_recognition_does_not_depend_on_what_was_decoded_before(instructions, captured,
+                                                                  language_model):
+    """Issue 11.2: the same audio gives the same 10-best first, third, and after other audio,
+    and what a fresh decoder gives."""
+    decoder = SpeechDecoder(instructions, language_model)
+    first = decoder.decode(captured[0])
+    again = decoder.decode(captured[0])
+    for other in captured[1:]:
+        decoder.decode(other)
+    after_others = decoder.decode(captured[0])
+    fresh = SpeechDecoder(instructions, language_model).decode(captured[0])
+    assert first.hypotheses  # something was heard
+    assert first == again == after_others == fresh

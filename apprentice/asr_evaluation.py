@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 from pathlib import Path
 
 import numpy as np
 
 from apprentice.diagrams.speech_settings import SpeechSettings
 from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS, TABLE_II
+from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.speech.speech_cache import SpeechCache, replay_table
 
 COLUMNS = ("microphone", "placement", "utterances", "wer_raw", "ser_raw", "wer", "ser",
@@ -72,10 +74,12 @@ def evaluate(settings: SpeechSettings, cache: SpeechCache, microphone: str, plac
 
 
 def write_table(rows: list[dict], path: Path) -> None:
-    with open(path, "w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    """The rows as CSV, written whole or not at all."""
+    text = io.StringIO(newline="")
+    writer = csv.DictWriter(text, fieldnames=list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    write_atomically(path, text.getvalue())
 
 
 def format_beside_paper(rows: list[dict]) -> str:
@@ -118,5 +122,7 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
     axes[0].legend(loc="upper left", fontsize=8)
     figure.suptitle(title)
     figure.tight_layout()
-    figure.savefig(path, dpi=120)
+    image = io.BytesIO()
+    figure.savefig(image, format="png", dpi=120)
     plt.close(figure)
+    write_atomically(path, image.getvalue())

@@ -22,10 +22,10 @@ from apprentice.systems.speech.instructions import (
 from apprentice.systems.speech.microphone_model import MicrophoneError, microphone_key
 from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
 from apprentice.systems.speech.speech_cache import (
-    DEFAULT_CACHE,
     ReplayTable,
     SpeechCache,
     SpeechCacheError,
+    open_cache,
     replay_table,
 )
 from apprentice.systems.speech.speech_decoder import SpeechDecoder
@@ -41,7 +41,8 @@ class SpeechSettings:
     noise_draws: int
     decoder: SpeechDecoder
     matcher: PhoneticMatcher
-    cache_path: Path
+    cache_path: Path | None
+    """``hearing.speech_cache``; None: the shipped cache under the user's (``open_cache``)."""
     live: bool
 
     def microphone_key(self, microphone: str, placement: str) -> str:
@@ -57,14 +58,14 @@ def speech_settings(hearing: HearingConfig) -> SpeechSettings:
         noise_draws=hearing.noise_draws,
         decoder=SpeechDecoder(instructions, hearing.language_model),
         matcher=PhoneticMatcher(instructions, rejection_threshold=hearing.rejection_threshold),
-        cache_path=Path(hearing.speech_cache) if hearing.speech_cache else DEFAULT_CACHE,
+        cache_path=Path(hearing.speech_cache) if hearing.speech_cache else None,
         live=hearing.speech == "live",
     )
 
 
 @functools.lru_cache(maxsize=8)
-def _cache(path: Path) -> SpeechCache:
-    return SpeechCache.load(path)
+def _cache(path: Path | None) -> SpeechCache:
+    return open_cache(path)
 
 
 def load_replay_table(settings: SpeechSettings, microphone: str, placement: str) -> ReplayTable:

@@ -4,7 +4,10 @@ Scores every microphone at both placements on the Table II corpus (each sentence
 voice), from the speech cache; utterances the cache lacks are rendered and decoded first (with
 a progress bar) and added to it. Writes ``table2.csv`` (columns microphone, placement,
 utterances, wer_raw, ser_raw, wer, ser, class_error, as fractions), ``table2_by_voice.csv``
-and the bar chart ``table2.png`` to ``--out``, and prints the table beside the paper's.
+and the bar chart ``table2.png`` to ``--out`` (each written whole or not at all), and prints
+the table beside the paper's. What it decodes goes to the user's speech cache (as for
+``build-speech-cache``), to ``hearing.speech_cache``, or, with ``--package-cache``, to the
+package's own (the maintainers' re-measurement with the shipped cache).
 """
 
 from __future__ import annotations
@@ -26,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              " or --set 'hearing.voices=[piper:joe]'")
     parser.add_argument("--microphones", metavar="NAMES",
                         help="comma-separated microphones (default: all five)")
+    parser.add_argument("--package-cache", action="store_true",
+                        help="read and extend the package's own models/speech_cache.json.gz "
+                             "(maintainers); default: your cache over the shipped entries")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -45,21 +51,14 @@ def run(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from apprentice import asr_evaluation
+    from apprentice.commands.build_speech_cache import cache_file
     from apprentice.diagrams.speech_settings import speech_settings
     from apprentice.systems.speech.microphone_model import MicrophoneError, MicrophoneModel
-    from apprentice.systems.speech.speech_cache import (
-        SpeechCache,
-        SpeechCacheError,
-        build_pool,
-        pool_entries,
-    )
+    from apprentice.systems.speech.speech_cache import build_pool, open_cache, pool_entries
     from apprentice.systems.speech.voices import Synthesizer, VoiceError
 
     settings = speech_settings(config.hearing)
-    try:
-        cache = SpeechCache.load(settings.cache_path)
-    except SpeechCacheError as error:
-        raise UsageError(f"hearing.speech_cache: {error}") from None
+    cache = open_cache(cache_file(None, args.package_cache, config.hearing.speech_cache))
     synthesizer = Synthesizer(settings.instructions)
     rows, by_voice = [], []
     for microphone in microphones:

@@ -7,6 +7,11 @@ asr-eval`` reads). Only entries the cache lacks are decoded, and the file is sav
 sentence, so a killed build resumes where it stopped. ``--verify N`` re-renders N entries per
 pool and drops those whose audio hash changed (a machine whose synthesis differs), so they are
 decoded again; espeak-ng entries are not checked (its samples vary from call to call).
+
+The cache written is the user's own (``speech_cache.user_cache_path``: under
+``$XDG_CACHE_HOME/apprentice``, by default ``~/.cache/apprentice``; it starts from the shipped
+entries), or ``--out FILE``, or ``hearing.speech_cache``. Only ``--package-cache`` writes the
+package's own ``models/speech_cache.json.gz``: the maintainers' rebuild of the shipped cache.
 """
 
 from __future__ import annotations
@@ -29,7 +34,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--verify", type=int, default=0, metavar="N",
                         help="re-render N entries per pool and re-decode any whose audio "
                              "changed (default 0; espeak-ng entries are not checked)")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--out", metavar="FILE",
+                       help="the cache file to extend (default: your cache under "
+                            "$XDG_CACHE_HOME/apprentice, ~/.cache/apprentice if unset)")
+    where.add_argument("--package-cache", action="store_true",
+                       help="write the package's own models/speech_cache.json.gz (the "
+                            "maintainers' rebuild of the shipped cache)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def cache_file(out: str | None, package_cache: bool, hearing_cache: str):
+    """The cache file a command reads and extends: ``--out``, ``--package-cache``'s shipped
+    file or ``hearing.speech_cache``; None for the user's cache over the shipped entries."""
+    from pathlib import Path
+
+    from apprentice.systems.speech.speech_cache import SHIPPED_CACHE
+
+    chosen = [name for name, given in (("--out", out), ("--package-cache", package_cache),
+                                       ("hearing.speech_cache", hearing_cache)) if given]
+    if len(chosen) > 1:
+        raise UsageError(f"{' and '.join(chosen)} both name the speech cache; give one")
+    if package_cache:
+        return SHIPPED_CACHE
+    given = out or hearing_cache
+    return Path(given) if given else None
 
 
 def pools(config, corpus: str) -> list[tuple[str, str, int]]:
@@ -60,9 +89,8 @@ def run(args: argparse.Namespace) -> int:
     from apprentice.diagrams.speech_settings import speech_settings
     from apprentice.systems.speech.microphone_model import MicrophoneError, MicrophoneModel
     from apprentice.systems.speech.speech_cache import (
-        SpeechCache,
-        SpeechCacheError,
         build_pool,
+        open_cache,
         pool_entries,
         verify_pool,
     )
@@ -70,10 +98,7 @@ def run(args: argparse.Namespace) -> int:
 
     settings = speech_settings(config.hearing)
     synthesizer = Synthesizer(settings.instructions)
-    try:
-        cache = SpeechCache.load(settings.cache_path)
-    except SpeechCacheError as error:
-        raise UsageError(f"hearing.speech_cache: {error}") from None
+    cache = open_cache(cache_file(args.out, args.package_cache, config.hearing.speech_cache))
     try:
         for voice in settings.voices:
             check_voice(voice, settings.instructions)

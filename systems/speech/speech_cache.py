@@ -15,6 +15,12 @@ recogniser's output together with the recogniser's settings. The cache file keep
 
 The raw n-best lists are stored, not the matched sentence, so the post-processing and the
 rejection threshold can change without decoding anything again. The file is gzip'd JSON.
+
+Where caches live: the package ships one (``SHIPPED_CACHE``, read-only to users). What a user
+decodes goes to their own cache file (``user_cache_path``: ``$XDG_CACHE_HOME/apprentice``, by
+default ``~/.cache/apprentice``), which ``open_cache`` lays over the shipped entries; any other
+file can be named instead. Only the maintainers' rebuild writes the shipped file, with
+``build-speech-cache --package-cache``.
 """
 
 from __future__ import annotations
@@ -46,8 +52,9 @@ from apprentice.systems.speech.voices import (
     voice_identity,
 )
 
-DEFAULT_CACHE = MODELS_DIR / "speech_cache.json.gz"
+SHIPPED_CACHE = MODELS_DIR / "speech_cache.json.gz"
 FORMAT = 1
+CACHE_NAME = "speech_cache.json.gz"
 
 
 class SpeechCacheError(ApprenticeError, RuntimeError):
@@ -76,32 +83,40 @@ class SpeechCache:
     renders: dict = dataclasses.field(default_factory=dict)
     recognitions: dict = dataclasses.field(default_factory=dict)
     identities: dict = dataclasses.field(default_factory=dict)
-    path: Path = DEFAULT_CACHE
+    path: Path = SHIPPED_CACHE
     dropped: set = dataclasses.field(default_factory=set)
     """Render keys ``drop`` removed since the last save: the merge in ``save`` must not bring
     them back from the file."""
 
     @staticmethod
-    def load(path: str | Path = DEFAULT_CACHE) -> SpeechCache:
+    def load(path: str | Path = SHIPPED_CACHE) -> SpeechCache:
+        """The cache file at ``path`` (empty if there is none); SpeechCacheError naming the
+        file if it is truncated, not gzip'd JSON, or holds anything but the three maps of the
+        expected types."""
         path = Path(path)
         if not path.exists():
             return SpeechCache(path=path)
+        what_to_do = "delete it and run `apprentice build-speech-cache`"
+        if path.resolve() == SHIPPED_CACHE.resolve():
+            what_to_do = "reinstall the package (or `git checkout models/speech_cache.json.gz`)"
         try:
-            with gzip.open(path, "rt") as stream:
+            with gzip.open(path, "rt", encoding="utf-8") as stream:
                 data = json.load(stream)
-        except (OSError, ValueError) as error:
-            raise SpeechCacheError(f"speech cache {path} is unreadable ({error}); delete it "
-                                   "and run `apprentice build-speech-cache`") from None
+        except (OSError, EOFError, ValueError) as error:  # gzip EOF, bad gzip, bad JSON
+            raise SpeechCacheError(f"speech cache {path} is unreadable ({error}); "
+                                   f"{what_to_do}") from None
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             found = data.get("format") if isinstance(data, dict) else None
             raise SpeechCacheError(f"speech cache {path} has format {found!r}, "
-                                   f"not {FORMAT}; delete it and run `apprentice "
-                                   "build-speech-cache`")
+                                   f"not {FORMAT}; {what_to_do}")
         sections = ("renders", "recognitions", "identities")
         lacking = [name for name in sections if not isinstance(data.get(name), dict)]
         if lacking:
-            raise SpeechCacheError(f"speech cache {path} has no {lacking[0]!r} map; delete it "
-                                   "and run `apprentice build-speech-cache`")
+            raise SpeechCacheError(f"speech cache {path} has no {lacking[0]!r} map; "
+                                   f"{what_to_do}")
+        wrong = _first_mistyped(data)
+        if wrong:
+            raise SpeechCacheError(f"speech cache {path}: {wrong}; {what_to_do}")
         return SpeechCache(renders=data["renders"], recognitions=data["recognitions"],
                            identities=data["identities"], path=path)
 
@@ -166,6 +181,47 @@ class SpeechCache:
         self.renders[key] = audio
         self.recognitions[f"{decoder_key}/{audio}"] = {"h": list(recognition.hypotheses),
                                                        "f": recognition.failure}
+
+
+def _first_mistyped(data: dict) -> str | None:
+    """What is wrong with the first entry of a wrong type in a cache file's maps, or None.
+    renders and identities map text to text; a recognition is {"h": [text, ...], "f": a
+    failure code}."""
+    for section in ("renders", "identities"):
+        for key, value in data[section].items():
+            if not isinstance(value, str):
+                return f"{section}[{key!r}] = {value!r} is not text"
+    for key, entry in data["recognitions"].items():
+        if not (isinstance(entry, dict) and set(entry) == {"h", "f"}
+                and isinstance(entry["h"], list) and all(isinstance(h, str) for h in entry["h"])
+                and isinstance(entry["f"], int) and not isinstance(entry["f"], bool)):
+            return (f"recognitions[{key!r}] = {entry!r} is not {{\"h\": [hypotheses], "
+                    "\"f\": failure code}")
+    return None
+
+
+def user_cache_path() -> Path:
+    """The user's own speech cache: ``$XDG_CACHE_HOME/apprentice/speech_cache.json.gz``, or
+    ``~/.cache/apprentice/...`` where XDG_CACHE_HOME is unset or not absolute (as the XDG base
+    directory specification says)."""
+    folder = os.environ.get("XDG_CACHE_HOME", "")
+    base = Path(folder) if folder and Path(folder).is_absolute() else Path.home() / ".cache"
+    return base / "apprentice" / CACHE_NAME
+
+
+def open_cache(path: str | Path | None = None) -> SpeechCache:
+    """The speech cache to read and extend: the file at ``path`` alone; or, for None, the
+    shipped cache's entries with the user's cache (``user_cache_path``) over them, saved to
+    the user's cache, never to the package."""
+    if path is not None:
+        return SpeechCache.load(path)
+    shipped, user = SpeechCache.load(SHIPPED_CACHE), SpeechCache.load(user_cache_path())
+    for mine, theirs in ((user.renders, shipped.renders),
+                         (user.recognitions, shipped.recognitions),
+                         (user.identities, shipped.identities)):
+        for key, value in theirs.items():
+            mine.setdefault(key, value)
+    return user
 
 
 @dataclasses.dataclass(frozen=True)

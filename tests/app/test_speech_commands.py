@@ -11,7 +11,7 @@ import soundfile
 
 from apprentice.cli import main
 from apprentice.systems.speech.instructions import load_instructions
-from apprentice.systems.speech.speech_cache import DEFAULT_CACHE
+from apprentice.systems.speech.speech_cache import SHIPPED_CACHE
 from apprentice.systems.speech.voices import Synthesizer
 
 
@@ -52,7 +52,7 @@ def test_recognize_prints_one_json_line_per_file(wavs, capsys):
 def test_recognize_the_same_file_three_times_gives_three_identical_lines(tmp_path, capsys):
     """Issue 11.2: ``apprentice recognize a.wav a.wav a.wav``: the recogniser keeps no state
     from one file to the next."""
-    from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
+    from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
 
     spoken = Synthesizer(load_instructions()).render("go to the right", "flite:slt")
     heard = MicrophoneModel("pro1", "1m").capture(spoken, noise_generator("a"))
@@ -68,7 +68,7 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
 
     monkeypatch.setattr(voices, "flite_available", lambda: False)  # as on a pip-only machine
     cache = tmp_path / "cache.json.gz"  # a copy: a test never writes the shipped cache
-    shutil.copy(DEFAULT_CACHE, cache)
+    shutil.copy(SHIPPED_CACHE, cache)
     assert main(["asr-eval", "--out", str(tmp_path), "--microphones", "headset", "--quiet",
                  "--set", f"hearing.speech_cache={cache}"]) == 0
     with open(tmp_path / "table2.csv") as stream:
@@ -90,9 +90,9 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
       "hearing.speech_cache=unused.json.gz"], "klingon"),
     (["recognize", "a.wav", "--rejection-threshold", "2"], "--rejection-threshold"),
     (["asr-eval", "--out", "x", "--set", "hearing.speech_cache=README.md"],
-     "hearing.speech_cache: speech cache README.md is unreadable"),
+     "speech cache README.md is unreadable"),
     (["build-speech-cache", "--set", "hearing.speech_cache=README.md"],
-     "hearing.speech_cache: speech cache README.md is unreadable"),
+     "speech cache README.md is unreadable"),
     (["reproduce", "--set", "hearing.mode=speech", "--set", "hearing.noise_draws=5",
       "--out", "never-written"], "apprentice build-speech-cache"),
 ])

@@ -134,7 +134,7 @@ def test_audio_at_another_rate_is_resampled_before_decoding(instructions, spoken
 def captured(instructions):
     """Three sentences as the Pro1 hears them at 1 m (noisy audio, where the decoder's
     adaptation between utterances showed)."""
-    from apprentice.systems.microphone_model import MicrophoneModel, noise_generator
+    from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
 
     synthesizer, microphone = Synthesizer(instructions), MicrophoneModel("pro1", "1m")
     return [microphone.capture(synthesizer.render(sentence, "flite:slt"), noise_generator(i))

@@ -4,7 +4,8 @@
 Each file is converted to 16 kHz mono, decoded (10 distinct best hypotheses) and matched
 phonetically to the instruction sentences; one JSON line per file:
 ``{"file", "sentence", "class", "confidence", "hypotheses", "failure"}``. A file that cannot be
-used (unreadable, truncated, silent, clipped, white noise, NaN samples, a rate under 8 kHz)
+used (unreadable, truncated, silent, clipped, white noise, NaN samples, a rate under 8 kHz, a
+header announcing more than the limits of ``audio.MAX_INPUT_RATE`` etc.)
 gives ``sentence`` and ``class`` null and ``failure`` the reason; it never stops the others.
 A text (``--text``, repeatable) goes through free understanding
 (``systems/speech/understanding.py``); one JSON line per text:
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from apprentice.systems.errors import UsageError
 
@@ -39,10 +41,12 @@ def recognize_file(path: str, decoder, matcher, instructions) -> dict:
     from apprentice.systems.speech.audio import (
         FAILURE_NAMES,
         FAILURE_NONE,
+        FAILURE_OVER_LIMITS,
         FAILURE_REJECTED,
         FAILURE_UNREADABLE,
         FAILURE_WRONG_RATE,
         AudioError,
+        AudioLimitError,
         read_wav,
         to_recognizer_format,
     )
@@ -52,6 +56,10 @@ def recognize_file(path: str, decoder, matcher, instructions) -> dict:
               "hypotheses": [], "failure": None}
     try:
         data, rate = read_wav(path)
+    except AudioLimitError as error:
+        record["failure"] = FAILURE_NAMES[FAILURE_OVER_LIMITS]
+        print(error, file=sys.stderr)
+        return record
     except AudioError:
         record["failure"] = FAILURE_NAMES[FAILURE_UNREADABLE]
         return record

@@ -23,6 +23,16 @@ MIN_INPUT_RATE = 8_000
 """Below this a recording cannot hold the speech band the recogniser needs."""
 
 MIN_DURATION_S = 0.25
+MAX_INPUT_RATE = 192_000
+"""The highest rate of common audio interfaces; a header above it is refused before anything is
+read or resampled (a crafted rate of 2**31 - 1 Hz would ask the resampler for hundreds of GiB)."""
+MAX_DURATION_S = 30.0
+"""An instruction lasts a few seconds; longer recordings are refused before they are read."""
+MAX_CHANNELS = 8
+MAX_POLYPHASE_FACTOR = 1000
+"""Rates whose ratio to 16 kHz reduces to a fraction with a term above this (e.g. 44101 Hz:
+16000/44101) are resampled through the FFT, whose cost is bounded by the length, instead of a
+polyphase filter of ~20 x that many taps."""
 SILENCE_PEAK = 10 ** (-60 / 20)
 """A waveform whose peak stays under -60 dBFS is silent."""
 CLIPPED_FRACTION = 0.01
@@ -42,6 +52,7 @@ FAILURE_TOO_SHORT = 6
 FAILURE_NOISE = 7
 FAILURE_NOTHING_RECOGNISED = 8
 FAILURE_REJECTED = 9
+FAILURE_OVER_LIMITS = 10
 FAILURE_NAMES = {
     FAILURE_NONE: "none",
     FAILURE_UNREADABLE: "unreadable or truncated audio",
@@ -53,11 +64,17 @@ FAILURE_NAMES = {
     FAILURE_NOISE: "broadband noise, no speech",
     FAILURE_NOTHING_RECOGNISED: "the recogniser heard no words",
     FAILURE_REJECTED: "confidence under the rejection threshold",
+    FAILURE_OVER_LIMITS: (f"over the limits (at most {MAX_INPUT_RATE} Hz, {MAX_DURATION_S:g} s, "
+                          f"{MAX_CHANNELS} channels)"),
 }
 
 
 class AudioError(ApprenticeError, ValueError):
     """A recording cannot be used; the message names the file and the reason."""
+
+
+class AudioLimitError(AudioError):
+    """A recording's header announces a rate, length or channel count over the limits."""
 
 
 def to_recognizer_format(samples: np.ndarray, rate: int) -> np.ndarray:
@@ -75,9 +92,17 @@ def to_recognizer_format(samples: np.ndarray, rate: int) -> np.ndarray:
         data = data.mean(axis=1)
     if rate < MIN_INPUT_RATE:
         raise ValueError(f"sample rate {rate} Hz is under {MIN_INPUT_RATE} Hz")
+    if rate > MAX_INPUT_RATE:
+        raise ValueError(f"sample rate {rate} Hz is over {MAX_INPUT_RATE} Hz")
     if rate != SAMPLE_RATE and data.size:
-        divisor = np.gcd(int(rate), SAMPLE_RATE)
-        data = resample_poly(data, SAMPLE_RATE // divisor, int(rate) // divisor)
+        divisor = int(np.gcd(int(rate), SAMPLE_RATE))
+        up, down = SAMPLE_RATE // divisor, int(rate) // divisor
+        if max(up, down) <= MAX_POLYPHASE_FACTOR:
+            data = resample_poly(data, up, down)
+        else:
+            from scipy.signal import resample
+
+            data = resample(data, max(round(len(data) * SAMPLE_RATE / rate), 1))
     return data.astype(np.float32)
 
 
@@ -101,6 +126,8 @@ def diagnose(samples: np.ndarray | None, rate: int = SAMPLE_RATE) -> int:
         return FAILURE_UNREADABLE
     if rate < MIN_INPUT_RATE:
         return FAILURE_WRONG_RATE
+    if rate > MAX_INPUT_RATE or len(samples) > MAX_DURATION_S * rate:
+        return FAILURE_OVER_LIMITS
     samples = np.asarray(samples, dtype=np.float64)
     if not np.all(np.isfinite(samples)):
         return FAILURE_INVALID_SAMPLES
@@ -137,13 +164,34 @@ def _check_wav_length(path: Path) -> None:
             stream.seek(size + (size & 1), 1)
 
 
+def _check_limits(path: str | Path, rate: int, frames: int, channels: int) -> None:
+    """AudioLimitError naming the file and the limit if the header announces a rate, length or
+    channel count over ``MAX_INPUT_RATE``, ``MAX_DURATION_S``, ``MAX_CHANNELS``."""
+    if rate > MAX_INPUT_RATE:
+        raise AudioLimitError(f"{path}: refused: sample rate {rate} Hz is over the limit of "
+                              f"{MAX_INPUT_RATE} Hz; resample it (16 kHz is what the "
+                              "recogniser uses)")
+    if rate > 0 and frames / rate > MAX_DURATION_S:
+        raise AudioLimitError(f"{path}: refused: {frames / rate:.1f} s long, over the limit of "
+                              f"{MAX_DURATION_S:g} s; cut it to the instruction")
+    if channels > MAX_CHANNELS:
+        raise AudioLimitError(f"{path}: refused: {channels} channels, over the limit of "
+                              f"{MAX_CHANNELS}; mix it down to mono")
+
+
 def read_wav(path: str | Path) -> tuple[np.ndarray, int]:
     """A sound file's samples (float64, (n,) or (n, channels)) and rate; AudioError naming the
-    file if it cannot be read or is truncated."""
+    file if it cannot be read or is truncated, AudioLimitError if its header announces more
+    than the limits (checked before any sample is read)."""
     import soundfile
 
     if Path(path).is_file():
         _check_wav_length(Path(path))
+    try:
+        info = soundfile.info(str(path))
+    except (RuntimeError, OSError, ValueError) as error:
+        raise AudioError(f"{path}: cannot read audio ({error}); give a WAV or FLAC file") from None
+    _check_limits(path, int(info.samplerate), int(info.frames), int(info.channels))
     try:
         data, rate = soundfile.read(str(path), dtype="float64", always_2d=False)
     except (RuntimeError, OSError, ValueError) as error:

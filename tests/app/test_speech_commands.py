@@ -109,3 +109,23 @@ def test_reproduce_through_cached_speech(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["setups"]) == {"rl", "irl_pro1_1m", "irl_snowflake_1m"}
     assert "12.55" in capsys.readouterr().out
+
+
+def test_recognize_refuses_crafted_headers_and_goes_on(wavs, tmp_path, capsys):
+    """Issue 11.3: header rates of 2**31 - 1 and 1000003 Hz on a 26 ms clip are refused at
+    once, naming the file and the limit, and the file after them is still recognised."""
+    names = []
+    for rate in (2_147_483_647, 1_000_003):
+        soundfile.write(tmp_path / f"rate{rate}.wav", np.zeros(416, np.int16), 16_000)
+        data = bytearray((tmp_path / f"rate{rate}.wav").read_bytes())
+        data[24:28] = rate.to_bytes(4, "little")
+        (tmp_path / f"rate{rate}.wav").write_bytes(bytes(data))
+        names.append(str(tmp_path / f"rate{rate}.wav"))
+    assert main(["recognize", *names, str(wavs / "good.wav")]) == 0
+    captured = capsys.readouterr()
+    records = [json.loads(line) for line in captured.out.splitlines()]
+    assert [r["failure"] for r in records[:2]] == ["over the limits (at most 192000 Hz, 30 s, "
+                                                   "8 channels)"] * 2
+    assert records[2]["class"] == "go right"
+    for name in names:
+        assert f"{name}: refused: sample rate" in captured.err and "192000 Hz" in captured.err

@@ -49,10 +49,10 @@ def test_live_speech_run_does_not_depend_on_its_batch():
     task (and its recogniser) with another run or not (runs_per_task 2 and 1)."""
     config = load_config(overrides=SPEECH + [
         "hearing.speech=live", "hearing.voices=[flite:slt]", "episodes=1",
-        "max_actions_per_episode=20", "teacher.feedback_probability=0.6"])
+        "max_actions_per_episode=40", "teacher.feedback_probability=1.0"])
     together = SimulateUntilDone(MakeCleaningDiagram(config, "irl_pro1_1m", [0, 1]))
     alone = SimulateUntilDone(MakeCleaningDiagram(config, "irl_pro1_1m", [1]))
-    assert together.advice_heard[1].sum() + together.hearing_failures[1].sum() >= 3
+    assert together.advice_heard[1].sum() + together.hearing_failures[1].sum() >= 20
     assert np.array_equal(together.advice_heard[1], alone.advice_heard[0])
     assert np.array_equal(together.episode_actions[1], alone.episode_actions[0])
     assert np.array_equal(together.q[1], alone.q[0])

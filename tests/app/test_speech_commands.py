@@ -11,7 +11,8 @@ import soundfile
 
 from apprentice.cli import main
 from apprentice.systems.speech.instructions import load_instructions
-from apprentice.systems.speech.speech_cache import SHIPPED_CACHE
+from apprentice.systems.speech.speech_cache import SHIPPED_CACHE, SpeechCache
+from apprentice.systems.speech.speech_decoder import Recognition, SpeechDecoder
 from apprentice.systems.speech.voices import Synthesizer
 
 
@@ -129,3 +130,66 @@ def test_recognize_refuses_crafted_headers_and_goes_on(wavs, tmp_path, capsys):
     assert records[2]["class"] == "go right"
     for name in names:
         assert f"{name}: refused: sample rate" in captured.err and "192000 Hz" in captured.err
+
+
+def _truncated_cache(folder):
+    path = folder / "truncated.json.gz"
+    path.write_bytes(SHIPPED_CACHE.read_bytes()[:2000])
+    return path
+
+
+@pytest.mark.parametrize("command", [
+    ["asr-eval", "--out", "{tmp}/t2", "--microphones", "headset"],
+    ["build-speech-cache"],
+    ["reproduce", "--runs", "1", "--episodes", "1", "--set", "hearing.mode=speech",
+     "--out", "{tmp}/r"],
+    ["sweep", "--runs", "1", "--episodes", "1", "--grid", "L=0.5", "--set",
+     "hearing.mode=speech", "--out", "{tmp}/s"],
+])
+def test_a_truncated_speech_cache_is_one_line_and_status_2_from_every_reader(tmp_path, capsys,
+                                                                            command):
+    """Issue 11.4: every command that reads the speech cache names the damaged file and what
+    to do, in one line, with exit status 2."""
+    cache = _truncated_cache(tmp_path)
+    argv = [part.format(tmp=tmp_path) for part in command]
+    assert main([*argv, "--set", f"hearing.speech_cache={cache}"]) == 2
+    error = capsys.readouterr().err.strip()
+    assert len(error.splitlines()) == 1
+    assert f"speech cache {cache} is unreadable" in error and "build-speech-cache" in error
+
+
+def _hear_go_right(self, samples, rate=16_000):
+    """Stands in for pocketsphinx (what is tested is where the result is written)."""
+    return Recognition(hypotheses=("go to the right",))
+
+
+def test_asr_eval_and_build_write_the_users_cache_never_the_package(tmp_path, monkeypatch,
+                                                                    capsys):
+    """Issue 11.9: by default what asr-eval and build-speech-cache decode goes to the user's
+    cache under XDG_CACHE_HOME; ``--out FILE`` names another; only ``--package-cache`` writes
+    the package's own file (here a stand-in copy of it)."""
+    from apprentice.systems.speech import speech_cache
+
+    package = tmp_path / "package" / "speech_cache.json.gz"
+    package.parent.mkdir()
+    shutil.copy(SHIPPED_CACHE, package)
+    shipped = package.read_bytes()
+    monkeypatch.setattr(speech_cache, "SHIPPED_CACHE", package)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    monkeypatch.setattr(SpeechDecoder, "decode", _hear_go_right)
+    voice = ["--set", "hearing.voices=[espeak:en-us+m3]"]  # not in the shipped cache
+    assert main(["asr-eval", "--out", str(tmp_path / "t2"), "--microphones", "headset",
+                 "--quiet", *voice]) == 0
+    user = tmp_path / "xdg" / "apprentice" / "speech_cache.json.gz"
+    assert package.read_bytes() == shipped
+    assert len(SpeechCache.load(user).renders) >= len(SpeechCache.load(package).renders) + 66
+    build = ["build-speech-cache", "--corpus", "reproduce", "--quiet", *voice,
+             "--set", "hearing.noise_draws=1"]
+    assert main([*build, "--out", str(tmp_path / "mine.json.gz")]) == 0
+    assert package.read_bytes() == shipped
+    assert len(SpeechCache.load(tmp_path / "mine.json.gz").renders) == 66
+    assert main([*build, "--package-cache"]) == 0
+    assert package.read_bytes() != shipped
+    capsys.readouterr()
+    assert main([*build, "--out", "a.json.gz", "--set", "hearing.speech_cache=b.json.gz"]) == 2
+    assert "--out and hearing.speech_cache both name the speech cache" in capsys.readouterr().err

@@ -5,6 +5,7 @@ from apprentice.systems.speech.instructions import load_instructions
 from apprentice.systems.speech.microphone_model import MicrophoneModel
 from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
 from apprentice.systems.speech.speech_cache import (
+    CACHE_NAME,
     PoolEntry,
     SpeechCache,
     SpeechCacheError,
@@ -158,3 +159,62 @@ def test_a_damaged_cache_file_says_what_to_do(tmp_path, content, message):
     path.write_bytes(content if content == b"not gzip" else gzip.compress(content))
     with pytest.raises(SpeechCacheError, match=f"{message}.*build-speech-cache"):
         SpeechCache.load(path)
+
+
+def _valid_cache_bytes():
+    import gzip
+    import json
+
+    return gzip.compress(json.dumps({"format": 1, "identities": {"flite:slt": "x"},
+                                     "renders": {"k": "a"},
+                                     "recognitions": {"s/a": {"h": ["go"], "f": 0}}}).encode())
+
+
+def _gz(text: bytes):
+    import gzip
+
+    return lambda data: gzip.compress(text)
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda data: data[: len(data) // 2], "unreadable.*end-of-stream"),  # gzip EOF
+    (_gz(b'{"format": 1, "identities": {}, "renders": {"k": 5}, "recognitions": {}}'),
+     "renders\\['k'\\] = 5 is not text"),
+    (_gz(b'{"format": 1, "identities": {}, "renders": {}, '
+         b'"recognitions": {"s/a": {"h": "go", "f": 0}}}'), "recognitions\\['s/a'\\]"),
+    (_gz(b'{"format": 1, "identities": {}, "renders": {}, '
+         b'"recognitions": {"s/a": {"h": ["go"], "f": "none"}}}'), "recognitions\\['s/a'\\]"),
+    (_gz(b"\xff\xfe not utf-8"), "unreadable"),
+])
+def test_a_truncated_or_mistyped_cache_file_is_one_error_naming_it(tmp_path, edit, message):
+    """Issue 11.4: a truncated (gzip EOF) or wrongly typed cache is a SpeechCacheError (an
+    ApprenticeError: one line, exit 2) naming the file and what to do, not a traceback."""
+    from apprentice.systems.errors import ApprenticeError
+
+    path = tmp_path / "cache.json.gz"
+    path.write_bytes(edit(_valid_cache_bytes()))
+    with pytest.raises(SpeechCacheError, match=f"cache.json.gz.*{message}.*build-speech-cache"):
+        SpeechCache.load(path)
+    assert issubclass(SpeechCacheError, ApprenticeError)
+
+
+def test_a_valid_cache_file_still_loads(tmp_path):
+    path = tmp_path / "cache.json.gz"
+    path.write_bytes(_valid_cache_bytes())
+    assert SpeechCache.load(path).lookup("k", "s") is not None
+
+
+def test_the_users_cache_is_under_xdg_cache_home_over_the_shipped_entries(tmp_path,
+                                                                         monkeypatch):
+    """Issue 11.9: by default what a user decodes goes to $XDG_CACHE_HOME/apprentice (or
+    ~/.cache/apprentice), never into the package; the shipped entries are still read."""
+    from apprentice.systems.speech.speech_cache import SHIPPED_CACHE, open_cache, user_cache_path
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert user_cache_path() == tmp_path / "xdg" / "apprentice" / "speech_cache.json.gz"
+    monkeypatch.setenv("XDG_CACHE_HOME", "relative/ignored")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert user_cache_path() == tmp_path / "home" / ".cache" / "apprentice" / CACHE_NAME
+    cache = open_cache()
+    assert cache.path == user_cache_path()
+    assert set(SpeechCache.load(SHIPPED_CACHE).renders) <= set(cache.renders)

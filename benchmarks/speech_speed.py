@@ -11,7 +11,10 @@
 3. Rendering (synthesis + room + device) and decoding time of the Table II corpus (every
    sentence x voice x microphone x placement), measured on a fraction of it and scaled up when
    ``--corpus-fraction`` is under 1 (no cache is read or written).
-4. The default ``apprentice reproduce`` (100 runs x 100 episodes, the paper's three set-ups)
+4. What keeping recognitions independent of earlier audio costs: re-initialising pocketsphinx's
+   feature extraction before an utterance (what ``SpeechDecoder.decode`` does) against building
+   a fresh Decoder (``--reset-only`` measures just this).
+5. The default ``apprentice reproduce`` (100 runs x 100 episodes, the paper's three set-ups)
    with the recognition channel and with cached speech, on the same machine and worker count.
    Goal: speech at most 1.5 x the channel.
 """
@@ -93,6 +96,20 @@ def corpus_time(settings, synthesizer, fraction: float) -> dict:
             "total_min": round((render + decode) * scale / 60, 2)}
 
 
+def reset_cost(settings) -> dict:
+    """CPU ms of ``Decoder.reinit_feat`` (1000 calls) and of a fresh Decoder (3 builds)."""
+    decoder = settings.decoder._build()
+    started = time.process_time()
+    for _ in range(1000):
+        decoder.reinit_feat()
+    reinit = (time.process_time() - started) / 1000
+    started = time.process_time()
+    for _ in range(3):
+        settings.decoder._build()
+    fresh = (time.process_time() - started) / 3
+    return {"reinit_feat_ms": round(1e3 * reinit, 4), "fresh_decoder_ms": round(1e3 * fresh, 1)}
+
+
 def reproduce_time(workers: int) -> dict:
     from apprentice.experiment import reproduce
 
@@ -113,9 +130,14 @@ def main() -> None:
     parser.add_argument("--corpus-fraction", type=float, default=0.1)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--skip-reproduce", action="store_true")
+    parser.add_argument("--reset-only", action="store_true",
+                        help="measure only the decoder reset (4.)")
     args = parser.parse_args()
     print_calibration()
     settings = speech_settings(load_config(overrides=["hearing.mode=speech"]).hearing)
+    print("decoder reset per utterance vs a fresh decoder (CPU):", reset_cost(settings))
+    if args.reset_only:
+        return
     synthesizer = Synthesizer(settings.instructions)
     print("decoding (generic LM, 10-best, one core):", decoding_rtf(settings, synthesizer,
                                                                    args.rtf_utterances))

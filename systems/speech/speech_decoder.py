@@ -14,7 +14,8 @@ as it decodes (the live cepstral mean and the noise-removal estimates carry over
 utterance to the next), so the same audio would be heard differently after other audio; its
 feature extraction is therefore re-initialised from the configuration before every utterance
 (``Decoder.reinit_feat``: 0.04 ms of CPU, against 374 ms for a fresh Decoder; 2-core Xeon
-under load, ``python benchmarks/speech_speed.py --reset-only``), which gives exactly what a fresh Decoder gives.
+under load, ``python benchmarks/speech_speed.py --reset-only``), which gives exactly what a
+fresh Decoder gives.
 """
 
 from __future__ import annotations

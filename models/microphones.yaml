@@ -24,8 +24,9 @@
 # mean-square pressure doubles: +3 dB (the energy density at a rigid wall, Waterhouse 1955). Net:
 # +3 dB direct-to-reverberant ratio over a free-field omni at the same place, and +6 dB of speech
 # over the capsule's electrical self-noise (the gain is then set 6 dB lower, so speech records at
-# recording_level_dbfs). The room noise gets the same +6 dB direct / +3 dB reverberant (its source
-# is above the table). Physics constants only (2 and sqrt 2 in pressure), nothing fitted.
+# recording_level_dbfs). The room noise gets the same +6 dB direct / +3 dB reverberant. The table
+# itself is not simulated: the capsule stays at the placement's position and both sources count as
+# above the table plane. Physics constants only (2 and sqrt 2 in pressure), nothing fitted.
 # Neglected: the doubling fades for wavelengths longer than the table (below ~100 Hz for a table
 # ~1 m across, under the recogniser's lowest filter at 133 Hz).
 #

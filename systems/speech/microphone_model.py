@@ -11,21 +11,21 @@ generator the caller seeds (so each noise draw is reproducible).
 A boundary microphone (``mounting: boundary``, the UB1) lies on the table with its capsule a few
 millimetres from the table top. The table is not part of the simulated room (the capsule stays
 at the placement's position, like the others', and both sources are taken to be above the table
-plane); its physics is applied to the impulse responses as the pressure-zone gain. At a rigid boundary every wave and
-its reflection from the boundary arrive in phase (for wavelengths much longer than the
-capsule's height above the surface, i.e. over the whole speech band), so the pressure of the
-direct sound doubles: +6 dB against the same capsule in free field. The reverberant sound comes
-from all directions: waves from the half-space above the table are doubled in pressure (4 x
-their power), those from below are shadowed by the table, so the diffuse field's mean-square
-pressure doubles (+3 dB, the energy density at a rigid wall; Waterhouse 1955). The boundary
-microphone thus gains 3 dB of direct-to-reverberant ratio over a free-field omni at the same
-place, and 6 dB of speech over its own electrical self-noise; the room noise gains the same
-+6 dB (direct) and +3 dB (reverberant) as the speech. The
-user's input gain is set on the doubled speech level (``_input_gain``), so speech still records
-at the room's recording level. Neglected: the doubling fades for wavelengths longer than the
-table (under about 100 Hz for a table about 1 m across), below the recogniser's lowest filter
-(133 Hz); and the comb filtering a free-field microphone near a table would suffer (the free-field
-microphones are simulated without the table).
+plane); its physics is applied to the impulse responses as the pressure-zone gain. At a rigid
+boundary every wave and its reflection from the boundary arrive in phase (for wavelengths much
+longer than the capsule's height above the surface, i.e. over the whole speech band), so the
+pressure of the direct sound doubles: +6 dB against the same capsule in free field. The
+reverberant sound comes from all directions: waves from the half-space above the table are
+doubled in pressure (4 x their power), those from below are shadowed by the table, so the
+diffuse field's mean-square pressure doubles (+3 dB, the energy density at a rigid wall;
+Waterhouse 1955). The boundary microphone thus gains 3 dB of direct-to-reverberant ratio over a
+free-field omni at the same place, and 6 dB of speech over its own electrical self-noise; the
+room noise gains the same +6 dB (direct) and +3 dB (reverberant) as the speech. The user's input
+gain is set on the doubled speech level (``_input_gain``), so speech still records at the room's
+recording level. Neglected: the doubling fades for wavelengths longer than the table (under
+about 100 Hz for a table about 1 m across), below the recogniser's lowest filter (133 Hz); and
+the comb filtering a free-field microphone near a table would suffer (the free-field microphones
+are simulated without the table).
 """
 
 from __future__ import annotations

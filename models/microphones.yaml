@@ -27,8 +27,8 @@
 # recording_level_dbfs). The room noise gets the same +6 dB direct / +3 dB reverberant. The table
 # itself is not simulated: the capsule stays at the placement's position and both sources count as
 # above the table plane. Physics constants only (2 and sqrt 2 in pressure), nothing fitted.
-# Neglected: the doubling fades for wavelengths longer than the table (below ~100 Hz for a table
-# ~1 m across, under the recogniser's lowest filter at 133 Hz).
+# Neglected: the doubling fades at low frequencies, where the table is small against the wavelength
+# (for a table about a metre across, in the lowest part of the speech band).
 #
 # Patterns: omni, subcardioid, cardioid, supercardioid, hypercardioid (first-order family).
 # Placements: `normal` is the device's usual working distance from the mouth; `1m` is 1 m.

@@ -22,10 +22,10 @@ Waterhouse 1955). The boundary microphone thus gains 3 dB of direct-to-reverbera
 free-field omni at the same place, and 6 dB of speech over its own electrical self-noise; the
 room noise gains the same +6 dB (direct) and +3 dB (reverberant) as the speech. The user's input
 gain is set on the doubled speech level (``_input_gain``), so speech still records at the room's
-recording level. Neglected: the doubling fades for wavelengths longer than the table (under
-about 100 Hz for a table about 1 m across), below the recogniser's lowest filter (133 Hz); and
-the comb filtering a free-field microphone near a table would suffer (the free-field microphones
-are simulated without the table).
+recording level. Neglected: the doubling fades at low frequencies, where the table is small
+against the wavelength (for a table about a metre across, in the lowest part of the speech band,
+near the recogniser's lowest filter at 133 Hz); and the comb filtering a free-field microphone
+near a table would suffer (the free-field microphones are simulated without the table).
 """
 
 from __future__ import annotations

@@ -1,12 +1,14 @@
 """``apprentice build-speech-cache``: render and decode the utterance pools, save the cache.
 
-Two corpora: ``reproduce`` (every sentence x voice x noise draw for each IRL set-up's microphone
-and placement, what ``apprentice reproduce`` replays with ``hearing.mode=speech``) and ``table2``
-(every sentence x voice, draw 0, for all five microphones at both placements, what ``apprentice
-asr-eval`` reads). Only entries the cache lacks are decoded, and the file is saved after every
-sentence, so a killed build resumes where it stopped. ``--verify N`` re-renders N entries per
-pool and drops those whose audio hash changed (a machine whose synthesis differs), so they are
-decoded again; espeak-ng entries are not checked (its samples vary from call to call).
+The corpora: ``reproduce`` (every sentence x voice x noise draw for each IRL set-up's microphone
+and placement, what ``apprentice reproduce`` replays with ``hearing.mode=speech``) and
+``table2`` (every sentence x voice, draw 0, for all five microphones at both placements, what
+``apprentice asr-eval`` reads); ``all`` is both, ``every-pool`` the pool of every microphone at
+both placements with ``hearing.noise_draws`` draws (what the shipped cache holds). Only entries
+the cache lacks are decoded, and the file is saved after every sentence, so a killed build
+resumes where it stopped. ``--verify N`` re-renders N entries per pool and drops those whose
+audio hash changed (a machine whose synthesis differs), so they are decoded again; espeak-ng
+entries are not checked (its samples vary from call to call).
 
 The cache written is the user's own (``speech_cache.user_cache_path``: under
 ``$XDG_CACHE_HOME/apprentice``, by default ``~/.cache/apprentice``; it starts from the shipped
@@ -22,7 +24,7 @@ from apprentice.systems.errors import UsageError
 
 NAME = "build-speech-cache"
 HELP = "Render and decode the speech pools that reproduce and asr-eval replay."
-CORPORA = ("reproduce", "table2", "all")
+CORPORA = ("reproduce", "table2", "all", "every-pool")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -71,10 +73,12 @@ def pools(config, corpus: str) -> list[tuple[str, str, int]]:
             if setup.teacher:
                 key = (setup.microphone, setup.placement)
                 wanted[key] = max(wanted.get(key, 0), config.hearing.noise_draws)
-    if corpus in ("table2", "all"):
+    if corpus in ("table2", "all", "every-pool"):
+        draws = config.hearing.noise_draws if corpus == "every-pool" else 1
         for microphone in MICROPHONES:
             for placement in PLACEMENTS:
-                wanted.setdefault((microphone, placement), 1)
+                wanted[(microphone, placement)] = max(wanted.get((microphone, placement), 0),
+                                                      draws)
     return [(m, p, d) for (m, p), d in wanted.items()]
 
 

@@ -194,3 +194,16 @@ def test_asr_eval_and_build_write_the_users_cache_never_the_package(tmp_path, mo
     capsys.readouterr()
     assert main([*build, "--out", "a.json.gz", "--set", "hearing.speech_cache=b.json.gz"]) == 2
     assert "--out and hearing.speech_cache both name the speech cache" in capsys.readouterr().err
+
+
+def test_the_corpora_of_build_speech_cache():
+    from apprentice.commands.build_speech_cache import pools
+    from apprentice.diagrams.config import load_config
+
+    config = load_config()
+    assert pools(config, "reproduce") == [("pro1", "1m", 3), ("snowflake", "1m", 3)]
+    table2 = pools(config, "table2")
+    assert len(table2) == 10 and {draws for _, _, draws in table2} == {1}
+    every = pools(config, "every-pool")
+    assert len(every) == 10 and {draws for _, _, draws in every} == {3}
+    assert dict(((m, p), d) for m, p, d in pools(config, "all"))[("pro1", "1m")] == 3

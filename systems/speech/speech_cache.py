@@ -52,9 +52,9 @@ from apprentice.systems.speech.voices import (
     voice_identity,
 )
 
-SHIPPED_CACHE = MODELS_DIR / "speech_cache.json.gz"
-FORMAT = 1
 CACHE_NAME = "speech_cache.json.gz"
+SHIPPED_CACHE = MODELS_DIR / CACHE_NAME
+FORMAT = 1
 
 
 class SpeechCacheError(ApprenticeError, RuntimeError):

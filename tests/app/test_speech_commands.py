@@ -50,7 +50,6 @@ def test_recognize_prints_one_json_line_per_file(wavs, capsys):
     assert all(r["class"] is None for r in records[1:])
 
 
-@pytest.mark.speech
 def test_recognize_the_same_file_three_times_gives_three_identical_lines(tmp_path, capsys):
     """Issue 11.2: ``apprentice recognize a.wav a.wav a.wav``: the recogniser keeps no state
     from one file to the next."""

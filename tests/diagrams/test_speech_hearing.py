@@ -45,7 +45,6 @@ def test_live_speech_diagram_decodes_in_the_loop_like_the_reference_loop():
 
 
 @pytest.mark.slow
-@pytest.mark.speech
 def test_live_speech_run_does_not_depend_on_its_batch():
     """Issue 11.2: with live decoding, a run gives the same episodes whether it shares its
     task (and its recogniser) with another run or not (runs_per_task 2 and 1)."""

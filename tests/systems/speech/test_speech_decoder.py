@@ -141,7 +141,6 @@ def captured(instructions):
             for i, sentence in enumerate(instructions.sentences[:3])]
 
 
-@pytest.mark.speech
 @pytest.mark.parametrize("language_model", ["generic", "grammar"])
 def test_a_recognition_does_not_depend_on_what_was_decoded_before(instructions, captured,
                                                                   language_model):

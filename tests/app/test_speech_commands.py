@@ -206,3 +206,21 @@ def test_the_corpora_of_build_speech_cache():
     every = pools(config, "every-pool")
     assert len(every) == 10 and {draws for _, _, draws in every} == {3}
     assert dict(((m, p), d) for m, p, d in pools(config, "all"))[("pro1", "1m")] == 3
+
+
+def test_asr_eval_tables_and_plot_are_written_atomically(tmp_path, monkeypatch):
+    """Issue 11.9: table2.csv and table2.png go through the project's one atomic writer (a
+    killed asr-eval never leaves half a table), and say what was measured."""
+    from apprentice import asr_evaluation
+
+    written = {}
+    monkeypatch.setattr(asr_evaluation, "write_atomically",
+                        lambda path, data: written.__setitem__(path.name, data))
+    rows = [{"microphone": m, "placement": p, "utterances": 165, "wer_raw": 0.5, "ser_raw": 0.9,
+             "wer": 0.2, "ser": 0.4, "class_error": 0.3}
+            for m in ("headset", "pro1") for p in ("normal", "1m")]
+    asr_evaluation.write_table(rows, tmp_path / "table2.csv")
+    asr_evaluation.plot(rows, tmp_path / "table2.png", "title")
+    assert written["table2.csv"].splitlines()[0] == ",".join(rows[0])
+    assert written["table2.png"][:8] == b"\x89PNG\r\n\x1a\n"
+    assert not any(tmp_path.iterdir())  # nothing written in place

@@ -110,8 +110,9 @@ class RobotPorts(typing.NamedTuple):
 
 def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshcat,
              keys: np.ndarray | None = None) -> RobotPorts:
-    """Add the robot chosen by ``config.robot`` (the symbolic table, or the Baxter station for
-    one run, whose OMPL plans are seeded from ``keys[0]``, the run's key)."""
+    """Add the robot chosen by ``config.robot`` (the symbolic table, drawn in ``meshcat`` when
+    one is given, or the Baxter station for one run, whose OMPL plans are seeded from
+    ``keys[0]``, the run's key)."""
     if config.robot == "baxter":
         if runs != 1:
             raise ConfigError(f"the Baxter station is one physical robot: it runs one run at a "
@@ -122,20 +123,29 @@ def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshc
         return RobotPorts(*AddBaxterRobot(builder, config, key, meshcat=meshcat))
     robot = builder.AddNamedSystem(
         "symbolic_table", SymbolicTable(runs, period=SYMBOLIC_PERIOD, offset=0.0))
+    if meshcat is not None:
+        from apprentice.systems.task.table_drawing import TableDrawing
+        drawing = builder.AddNamedSystem(
+            "table_drawing", TableDrawing(meshcat, SYMBOLIC_PERIOD, SYMBOLIC_PERIOD / 8))
+        builder.Connect(robot.GetOutputPort("observation"), drawing.GetInputPort("observation"))
     return RobotPorts(robot.GetInputPort("command"), robot.GetOutputPort("observation"),
                       SYMBOLIC_PERIOD, SYMBOLIC_PERIOD)
 
 
 def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
                         run_indices: typing.Sequence[int], meshcat=None,
-                        affordance_model: AffordanceModel | AffordanceAnswers | None = None
-                        ) -> CleaningDiagram:
+                        affordance_model: AffordanceModel | AffordanceAnswers | None = None,
+                        human: dict | None = None) -> CleaningDiagram:
     """Build the Diagram that steps the given runs of one set-up of ``config``.
 
     ``affordance_model`` is the trained predictor the learner asks, or its answers table; give
     it when building many Diagrams (a worker, a sweep) so the weights are read once. Without it
     the answers of the config's weights (``affordance.model``, ``affordance.weights``) are
     loaded here (``models.load_affordance_answers``: no torch while the cached table is fresh).
+
+    With ``config.teacher.kind == "human"`` a ``HumanTeacher`` takes the teacher's and the
+    hearing's place; ``human`` passes keyword arguments to ``AddHumanTeacher`` (its channels,
+    an ``announce`` callback for the terminal).
     """
     setup = config.setup(setup_name)
     run_indices = np.asarray(run_indices, dtype=np.int64)
@@ -148,15 +158,22 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
                                                    config.affordance.weights)
     affordances = builder.AddNamedSystem("affordance_predictor",
                                          AffordancePredictor(affordance_model))
-    teacher = builder.AddNamedSystem("teacher", Teacher(advise_parameters(config, setup), keys))
-    advice_in, heard_out = _add_hearing(builder, config, setup, keys)
     learner = builder.AddNamedSystem(
         "learner", Learner(sarsa_parameters(config), keys, period=period, offset=period / 2))
+    if config.teacher.kind == "human":
+        from apprentice.diagrams.human_teaching import AddHumanTeacher
+        teacher = AddHumanTeacher(builder, config, period, meshcat, **(human or {}))
+        builder.Connect(learner.GetOutputPort("command"), teacher.GetInputPort("command"))
+        heard_out = teacher.GetOutputPort("heard")
+    else:
+        teacher = builder.AddNamedSystem("teacher",
+                                         Teacher(advise_parameters(config, setup), keys))
+        advice_in, heard_out = _add_hearing(builder, config, setup, keys)
+        builder.Connect(teacher.GetOutputPort("advice"), advice_in)
     builder.Connect(observation_out, affordances.GetInputPort("observation"))
     builder.Connect(observation_out, teacher.GetInputPort("observation"))
     builder.Connect(observation_out, learner.GetInputPort("observation"))
     builder.Connect(affordances.GetOutputPort("affordances"), learner.GetInputPort("affordances"))
-    builder.Connect(teacher.GetOutputPort("advice"), advice_in)
     builder.Connect(heard_out, learner.GetInputPort("heard"))
     builder.Connect(learner.GetOutputPort("command"), command_in)
     diagram = builder.Build()

@@ -47,17 +47,39 @@ class LearnerConfig:
 
 
 @dataclasses.dataclass
+class HumanTeacherConfig:
+    """A person in the teacher's and the hearing's place (``teacher.kind: human``; one run).
+
+    ``pace``: seconds the robot waits for advice before each decision (0: no waiting).
+    ``channels``: where the person speaks: ``buttons`` (Meshcat), ``keyboard`` (lines typed in
+    the terminal), ``voice`` (WAV files appearing in the folder ``listen``), ``microphone`` (a
+    live device through sounddevice; ``microphone_device`` names it, empty: the default),
+    ``scripted`` (a person who advises a shortest-path action at every decision).
+    """
+
+    pace: float = 3.0
+    channels: typing.List[str] = dataclasses.field(default_factory=lambda: ["buttons",
+                                                                            "keyboard"])
+    listen: str = ""
+    microphone_device: str = ""
+
+
+@dataclasses.dataclass
 class TeacherConfig:
     """The advise teacher: speaks with probability L (feedback) and C (consistency).
 
     ``inconsistency``: ``silent`` reads Algorithm 1 literally (an inconsistent teacher says
     nothing; wrong advice comes only from recognition errors); ``wrong_advice`` is the reading
     of the authors' 2016 follow-up (with probability 1 - C the teacher advises a wrong action).
+    ``kind``: ``advise`` (this artificial teacher, heard through ``hearing``) or ``human`` (a
+    person, through the channels of ``human``, in the teacher's and the hearing's place).
     """
 
     feedback_probability: float = FEEDBACK_PROBABILITY
     consistency: float = CONSISTENCY
     inconsistency: str = "silent"
+    kind: str = "advise"
+    human: HumanTeacherConfig = dataclasses.field(default_factory=HumanTeacherConfig)
 
 
 @dataclasses.dataclass
@@ -148,6 +170,8 @@ ROBOTS = ("symbolic", "baxter")
 HEARING_MODES = ("channel", "speech")
 SPEECH_MODES = ("cached", "live")
 AFFORDANCE_MODELS = ("dmlp", "onehot")
+TEACHER_KINDS = ("advise", "human")
+HUMAN_CHANNELS = ("buttons", "keyboard", "voice", "microphone", "scripted")
 
 
 def _check(condition: bool, field: str, value, requirement: str) -> None:
@@ -202,6 +226,10 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
     _check_probability("teacher.consistency", config.teacher.consistency)
     _check(config.teacher.inconsistency in READINGS, "teacher.inconsistency",
            config.teacher.inconsistency, f"one of {', '.join(READINGS)}")
+    _check(config.teacher.kind in TEACHER_KINDS, "teacher.kind", config.teacher.kind,
+           f"one of {', '.join(TEACHER_KINDS)}")
+    if config.teacher.kind == "human":
+        _check_human_teacher(config)
     _check(config.hearing.mode in HEARING_MODES, "hearing.mode", config.hearing.mode,
            f"one of {', '.join(HEARING_MODES)}")
     if config.hearing.sentence_accuracy is not None:
@@ -236,6 +264,22 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
                    f"one of {', '.join(PLACEMENTS)}")
     check_station_config(config.baxter, _check)
     return config
+
+
+def _check_human_teacher(config: ExperimentConfig) -> None:
+    human = config.teacher.human
+    _check(config.runs == 1 and config.runs_per_task == 1, "runs", config.runs,
+           "1 with teacher.kind = human (one person teaches one robot; set runs: 1 and "
+           "runs_per_task: 1)")
+    _check(isinstance(human.pace, (int, float)) and human.pace >= 0, "teacher.human.pace",
+           human.pace, "at least 0 seconds")
+    _check(len(human.channels) >= 1 and set(human.channels) <= set(HUMAN_CHANNELS)
+           and len(set(human.channels)) == len(human.channels), "teacher.human.channels",
+           human.channels, f"a non-empty list of distinct channels among "
+           f"{', '.join(HUMAN_CHANNELS)}")
+    if "voice" in human.channels:
+        _check(bool(human.listen) and Path(human.listen).is_dir(), "teacher.human.listen",
+               human.listen, "an existing folder the voice channel watches for WAV files")
 
 
 def parse_override(text: str) -> dict:

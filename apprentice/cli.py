@@ -26,6 +26,8 @@ COMMAND_MODULES = {
                                                  "reproduce and asr-eval replay."),
     "asr-eval": ("asr_eval", "Reproduce Table II: WER and SER per microphone and placement."),
     "recognize": ("recognize", "Recognise WAV files: one JSON line per file."),
+    "teach": ("teach", "Teach the robot live: click in Meshcat, type, or speak; it learns "
+                       "from your advice."),
 }
 
 

@@ -288,7 +288,8 @@ class HumanTeacher(LeafSystem):
             self.desk.skip(robot_state, progress.episode, progress.step, "episode start")
             progress.step = 2
         else:
-            self._show(progress, robot_state, waiting=True)
+            if self.desk.pace > 0:
+                self._show(progress, robot_state, waiting=True)
             advice = self.desk.decide(robot_state, progress.episode, progress.step)
             if advice is not None:
                 heard = HeardInstruction(

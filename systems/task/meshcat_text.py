@@ -1,8 +1,8 @@
-"""Text in a Meshcat scene: a flat panel whose texture is the text, rendered by matplotlib.
+"""Text in a Meshcat scene: a flat panel whose texture is the text.
 
 Drake's Meshcat draws shapes, meshes and point clouds but has no text primitive. A panel here is
 a rectangle (two triangles) in an embedded glTF file: the text is drawn into a PNG by
-matplotlib's Agg backend and carried inside the glTF as a data URI, with the unlit material
+Pillow and carried inside the glTF as a data URI, with the unlit material
 extension so it reads the same whatever the lighting. ``SetText`` replaces the panel at a
 Meshcat path; setting the same text again sends nothing.
 """
@@ -10,6 +10,7 @@ Meshcat path; setting the same text again sends nothing.
 from __future__ import annotations
 
 import base64
+import functools
 import io
 import json
 import tempfile
@@ -22,16 +23,29 @@ from pydrake.math import RigidTransform
 _PIXELS_PER_METRE = 800
 
 
-def _text_png(lines: list[str], width: float, height: float, font_size: float) -> bytes:
-    from matplotlib.figure import Figure
+@functools.lru_cache(maxsize=8)
+def _font(pixels: int):
+    from matplotlib import font_manager
+    from PIL import ImageFont
 
-    dpi = 100
-    figure = Figure(figsize=(width * _PIXELS_PER_METRE / dpi, height * _PIXELS_PER_METRE / dpi),
-                    dpi=dpi, facecolor=(1.0, 1.0, 0.96))
-    figure.text(0.02, 0.95, "\n".join(lines), va="top", ha="left", family="DejaVu Sans Mono",
-                fontsize=font_size, linespacing=1.35)
+    return ImageFont.truetype(font_manager.findfont("DejaVu Sans Mono"), pixels)
+
+
+def _text_png(lines: list[str], width: float, height: float, font_size: float) -> bytes:
+    """The text drawn black on cream, ``font_size`` in points at 100 dpi (Pillow; the font is
+    matplotlib's DejaVu Sans Mono, which ships with it)."""
+    from PIL import Image, ImageDraw
+
+    size = (int(width * _PIXELS_PER_METRE), int(height * _PIXELS_PER_METRE))
+    image = Image.new("RGB", size, (255, 255, 245))
+    font = _font(int(font_size * 100 / 72))
+    draw = ImageDraw.Draw(image)
+    line_height = int(font_size * 100 / 72 * 1.35)
+    for index, line in enumerate(lines):
+        draw.text((int(0.02 * size[0]), int(0.05 * size[1]) + index * line_height), line,
+                  fill=(0, 0, 0), font=font)
     buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", dpi=dpi, facecolor=figure.get_facecolor())
+    image.save(buffer, format="PNG")
     return buffer.getvalue()
 
 

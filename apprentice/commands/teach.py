@@ -1,0 +1,107 @@
+"""``apprentice teach``: a person teaches the robot live, by clicking, typing or speaking.
+
+One learning run (SARSA, as in every experiment) with a ``HumanTeacher`` in the artificial
+teacher's place. The robot is drawn in Meshcat (the symbolic table, or the Baxter station); the
+page's URL is printed, and its buttons (one per action class, with keyboard shortcuts, plus
+pause, resume and stop) are one channel; lines typed in this terminal another; WAV files put in
+``--listen DIR`` a third; ``--microphone`` a fourth. Before each decision the robot waits up to
+``--pace`` seconds for advice. Results go to ``--out`` after every action (see
+``apprentice.teaching``).
+"""
+
+import argparse
+import sys
+
+from apprentice.errors import UsageError
+
+NAME = "teach"
+HELP = "Teach the robot live: click in Meshcat, type, or speak; it learns from your advice."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--robot", choices=("symbolic", "baxter"), default="symbolic",
+                        help="the robot (default symbolic: a drawing of the table)")
+    parser.add_argument("--episodes", type=int, default=20,
+                        help="episodes to teach (default 20)")
+    parser.add_argument("--pace", type=float, default=3.0, metavar="SECONDS",
+                        help="how long the robot waits for advice before each decision "
+                             "(default 3; 0 = do not wait)")
+    parser.add_argument("--out", metavar="DIR", default="results/teach",
+                        help="where advice.csv, episodes.csv, qtable.npz and the plot go "
+                             "(default results/teach; must not hold a session already)")
+    parser.add_argument("--channels", default="buttons,keyboard",
+                        help="comma-separated channels to listen on: buttons, keyboard, "
+                             "voice, microphone, scripted (default buttons,keyboard)")
+    parser.add_argument("--listen", metavar="DIR",
+                        help="folder to watch for WAV files, one utterance each (adds the "
+                             "voice channel)")
+    parser.add_argument("--microphone", nargs="?", const="", metavar="DEVICE",
+                        help="listen on a microphone through sounddevice (optional extra; "
+                             "DEVICE as `python -m sounddevice` lists; default device)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="the seed of the learner's own random choices (default 0)")
+    parser.add_argument("--scenario", metavar="FILE",
+                        help="scenario YAML for the learner and robot settings")
+    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
+                        dest="overrides", help="override one config field (repeatable)")
+
+
+def _channels(args) -> list[str]:
+    channels = [name.strip() for name in args.channels.split(",") if name.strip()]
+    if args.listen and "voice" not in channels:
+        channels.append("voice")
+    if args.microphone is not None and "microphone" not in channels:
+        channels.append("microphone")
+    if "voice" in channels and not args.listen:
+        raise UsageError("the voice channel needs --listen DIR (the folder to watch for WAV "
+                         "files)")
+    return channels
+
+
+def _config(args):
+    from apprentice.diagrams.config import ConfigError, SetupConfig, load_config
+
+    if args.episodes < 1:
+        raise UsageError(f"--episodes {args.episodes} must be at least 1")
+    if args.pace < 0:
+        raise UsageError(f"--pace {args.pace:g} must be at least 0 seconds (0 = do not wait)")
+    overrides = list(args.overrides) + [
+        f"robot={args.robot}", "runs=1", "runs_per_task=1", f"episodes={args.episodes}",
+        f"seed={args.seed}", "teacher.kind=human", f"teacher.human.pace={args.pace}",
+        f"teacher.human.channels=[{','.join(_channels(args))}]"]
+    if args.listen:
+        overrides.append(f"teacher.human.listen={args.listen}")
+    if args.microphone:
+        overrides.append(f"teacher.human.microphone_device={args.microphone}")
+    try:
+        config = load_config(args.scenario, overrides)
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+    config.setups = [SetupConfig(name="teach")]
+    return config
+
+
+def run(args: argparse.Namespace) -> int:
+    config = _config(args)
+    from pydrake.geometry import Meshcat
+
+    from apprentice.teaching import TeachingSession
+
+    meshcat = Meshcat()
+    print(f"Meshcat (the teaching page): {meshcat.web_url()}", flush=True)
+
+    def announce(text: str) -> None:
+        print(text, flush=True)
+
+    session = TeachingSession(config, args.out, meshcat=meshcat, announce=announce)
+    channels = ", ".join(config.teacher.human.channels)
+    print(f"listening on: {channels}; the robot waits {args.pace:g} s for advice before each "
+          f"decision; Ctrl-C or the stop button ends the session", flush=True)
+    result = session.run()
+    actions = " ".join(str(int(count)) for count in result.episode_actions)
+    print(f"{len(result.episode_actions)} episode(s) finished ({result.ended}); actions per "
+          f"episode: {actions or '-'}", flush=True)
+    print(f"advice understood: {result.advice}, followed: {result.followed}; results: "
+          f"{result.out}", flush=True)
+    sys.stdout.flush()
+    return 0

@@ -176,6 +176,7 @@ class TeachingDesk:
 
     def _take(self, state: int, episode: int, step: int) -> HumanAdvice | None:
         decision = (episode, step, state)
+        self._pending.sort(key=lambda advice: advice.time)
         understood = [advice for advice in self._pending if advice.action >= 0]
         chosen = understood[-1] if understood else None
         for advice in self._pending:
@@ -190,7 +191,6 @@ class TeachingDesk:
             self.last_advice = (f"{chosen.said!r} ({chosen.channel}) -> {ACTIONS[chosen.action]}"
                                 f", confidence {chosen.confidence:.2f}")
             self._announce(f"advice: {self.last_advice}")
-        self.records.sort(key=lambda record: record.time)
         return chosen
 
     def skip(self, state: int, episode: int, step: int, why: str) -> None:
@@ -206,7 +206,9 @@ class TeachingDesk:
         """The learner's command for the decision the last advice was for."""
         if self._awaiting is not None:
             self._awaiting.followed = action == self._awaiting_action
-            if not self._awaiting.followed:
+            if action == RESET:
+                self._awaiting.note = "the episode was cut at its action limit"
+            elif not self._awaiting.followed:
                 self._awaiting.note = "not afforded here: the learner chose its own action"
             self._awaiting = None
 

@@ -21,7 +21,7 @@ from apprentice.systems.learning.human_teacher import HumanTeacher, TeachingDesk
 from apprentice.systems.task.meshcat_text import TextPanel
 
 STATUS_PATH = "/teaching/status"
-X_WStatus = RigidTransform(RollPitchYaw(0.0, 0.35, 0.0), [0.85, 0.0, 0.45])
+X_WStatus = RigidTransform(RollPitchYaw(0.0, 0.55, 0.0), [0.62, 0.0, 0.42])
 """The status panel stands behind the table, tilted towards the camera (see TableDrawing)."""
 
 
@@ -67,5 +67,5 @@ def AddHumanTeacher(builder: DiagramBuilder, config, period: float, meshcat=None
     desk = TeachingDesk(channels, config.teacher.human.pace, announce=announce)
     status = None
     if meshcat is not None:
-        status = TextPanel(meshcat, STATUS_PATH, X_WStatus, 1.3, 0.30, 15).SetText
+        status = TextPanel(meshcat, STATUS_PATH, X_WStatus, 1.5, 0.26, 26).SetText
     return builder.AddSystem(HumanTeacher(desk, period, status))

@@ -188,9 +188,10 @@ class TeachingDesk:
         if chosen is not None:
             self._awaiting = self._record(chosen, decision)
             self._awaiting_action = chosen.action
-            self.last_advice = (f"{chosen.said!r} ({chosen.channel}) -> {ACTIONS[chosen.action]}"
-                                f", confidence {chosen.confidence:.2f}")
-            self._announce(f"advice: {self.last_advice}")
+            self.last_advice = (f"{chosen.said} ({chosen.channel}) -> {ACTIONS[chosen.action]}"
+                                f" {chosen.confidence:.2f}")
+            self._announce(f"advice: {chosen.said!r} ({chosen.channel}) -> "
+                           f"{ACTIONS[chosen.action]}, confidence {chosen.confidence:.2f}")
         return chosen
 
     def skip(self, state: int, episode: int, step: int, why: str) -> None:

@@ -20,7 +20,7 @@ import numpy as np
 from pydrake.geometry import Mesh
 from pydrake.math import RigidTransform
 
-_PIXELS_PER_METRE = 800
+_PIXELS_PER_METRE = 1000
 
 
 @functools.lru_cache(maxsize=8)

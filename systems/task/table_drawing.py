@@ -29,8 +29,8 @@ SPOTS = {"home": np.array([-0.30, 0.0]), "left": np.array([0.10, 0.40]),
 """Where each hand position is on the table top (x, y in metres; the robot stands at -x)."""
 TABLE_SIZE = (1.0, 1.4, 0.04)
 ZONE_SIZE = (0.5, 0.45)
-HAND_HEIGHT = 0.30
-HELD_HEIGHT = 0.17
+HAND_HEIGHT = 0.20
+HELD_HEIGHT = 0.135
 DIRT_SPOTS = np.array([[-0.12, -0.10], [0.05, 0.12], [0.14, -0.05], [-0.04, 0.02],
                        [0.10, 0.16], [-0.15, 0.13]])
 """Dirt patches, relative to a zone's centre."""
@@ -79,10 +79,12 @@ class TableScene:
             self._labels.append(label)
         meshcat.SetObject(f"{ROOT}/sponge", Box(0.12, 0.08, 0.04), SPONGE)
         meshcat.SetObject(f"{ROOT}/cup", Cylinder(0.045, 0.11), CUP)
-        meshcat.SetObject(f"{ROOT}/hand/wrist", Cylinder(0.03, 0.16), HAND)
-        meshcat.SetTransform(f"{ROOT}/hand/wrist", RigidTransform([0, 0, 0.08]))
+        meshcat.SetObject(f"{ROOT}/hand/wrist", Cylinder(0.03, 0.20), HAND)
+        meshcat.SetTransform(f"{ROOT}/hand/wrist", RigidTransform([0, 0, 0.10]))
         meshcat.SetObject(f"{ROOT}/hand/suction", Sphere(0.035), HAND)
-        meshcat.SetCameraPose([-1.7, 0.0, 1.35], [0.15, 0.0, 0.0])
+        meshcat.SetProperty("/Grid", "visible", False)
+        meshcat.SetProperty("/Axes", "visible", False)
+        meshcat.SetCameraPose([-1.05, 0.0, 0.95], [0.25, 0.0, 0.12])
 
     def Draw(self, state: TaskState) -> None:
         """Show ``state`` (a FINAL state keeps the objects where they were, zones clean)."""
@@ -95,7 +97,7 @@ class TableScene:
         meshcat.SetTransform(f"{ROOT}/hand", _at(hand, HAND_HEIGHT))
         sponge = _at(hand, HELD_HEIGHT) if state.held == "sponge" else _at(SPOTS["home"], 0.02)
         meshcat.SetTransform(f"{ROOT}/sponge", sponge)
-        cup = (_at(hand, HELD_HEIGHT - 0.03) if state.held == "cup"
+        cup = (_at(hand, HELD_HEIGHT - 0.02) if state.held == "cup"
                else _at(SPOTS[state.cup] + CUP_OFFSET, 0.055))
         meshcat.SetTransform(f"{ROOT}/cup", cup)
         for side in ("left", "right"):

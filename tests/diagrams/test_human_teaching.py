@@ -109,3 +109,14 @@ def test_a_human_teacher_config_is_checked():
         load_config(None, ["teacher.kind=human", "runs=3"])
     with pytest.raises(ConfigError, match="teacher.kind"):
         load_config(None, ["teacher.kind=oracle"])
+
+
+@pytest.mark.slow
+@pytest.mark.baxter
+def test_a_person_advising_the_optimal_action_teaches_the_baxter_too():
+    config = human_config(13)
+    config.robot = "baxter"
+    state, teacher = teach(config, [ScriptedPerson()])
+    assert state.episode_rewards[0].tolist() == [1.0] * 13
+    assert greedy_actions(state.q[0]) == 13
+    assert all(record.followed for record in teacher.desk.records)

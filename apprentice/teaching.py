@@ -27,8 +27,9 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.errors import UsageError
-from apprentice.results import npz_bytes, write_atomically
+from apprentice.systems.errors import UsageError
+from apprentice.results import npz_bytes
+from apprentice.systems.atomic_file import write_atomically
 
 SETUP = "teach"
 FILES = ("advice.csv", "episodes.csv", "qtable.npz", "actions_per_episode.png", "config.yaml")

@@ -20,7 +20,7 @@ import numpy as np
 
 from apprentice.browser import HeadlessChromium
 from apprentice.systems.learning.advice_channels import button_label
-from apprentice.systems.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
+from apprentice.systems.task.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
 
 HERE = Path(__file__).resolve().parent
 DESCRIBED = {state.describe(): code for code, state in enumerate(STATES)}

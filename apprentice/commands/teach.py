@@ -12,7 +12,7 @@ pause, resume and stop) are one channel; lines typed in this terminal another; W
 import argparse
 import sys
 
-from apprentice.errors import UsageError
+from apprentice.systems.errors import UsageError
 
 NAME = "teach"
 HELP = "Teach the robot live: click in Meshcat, type, or speak; it learns from your advice."

@@ -38,6 +38,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
+from apprentice.systems.errors import UsageError
+
 from apprentice.systems.task.messages import NO_ACTION, RESET, ActionCommand, HeardInstruction, Observation
 from apprentice.systems.task.task_model import ACTIONS, FINAL, OPTIMAL_ACTIONS, START, STATES
 
@@ -101,7 +103,8 @@ class TeachingDesk:
                  clock: typing.Callable[[], float] = time.monotonic,
                  sleep: typing.Callable[[float], None] = time.sleep):
         if pace < 0:
-            raise ValueError(f"pace = {pace!r} must be at least 0 seconds")
+            raise UsageError(f"pace = {pace!r} is invalid: the robot waits at least 0 seconds "
+                             "for advice (0 = no waiting)")
         self.channels = list(channels)
         self.pace = float(pace)
         self.records: list[AdviceRecord] = []

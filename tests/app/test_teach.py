@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from apprentice.cli import main
-from apprentice.systems.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
+from apprentice.systems.task.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
 
 DESCRIBED = {state.describe(): code for code, state in enumerate(STATES)}
 SAID = {"get sponge": "could you grab the sponge", "get cup": "please take the cup",

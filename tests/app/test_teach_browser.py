@@ -10,7 +10,7 @@ import pytest
 
 from apprentice.browser import HeadlessChromium, browser_available
 from apprentice.systems.learning.advice_channels import ACTION_KEYS, button_label
-from apprentice.systems.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
+from apprentice.systems.task.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
 
 DESCRIBED = {state.describe(): code for code, state in enumerate(STATES)}
 KEYS = {"KeyS": "s", "KeyC": "c", "KeyD": "d", "KeyF": "f", "KeyW": "w",

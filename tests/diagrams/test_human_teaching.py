@@ -8,8 +8,8 @@ from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram
 from apprentice.diagrams.config import ConfigError, SetupConfig, load_config
 from apprentice.systems.learning.advice_channels import ScriptedPerson
 from apprentice.systems.learning.human_teacher import HumanAdvice
-from apprentice.systems.messages import HeardInstruction
-from apprentice.systems.task_model import (AFFORDED, DISTANCE_TO_FINAL, DROP_CUP, FINAL, START,
+from apprentice.systems.task.messages import HeardInstruction
+from apprentice.systems.task.task_model import (AFFORDED, DISTANCE_TO_FINAL, DROP_CUP, FINAL, START,
                                            TRANSITIONS)
 
 

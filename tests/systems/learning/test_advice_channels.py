@@ -12,7 +12,7 @@ from apprentice.systems.learning.advice_channels import (ACTION_KEYS, ChannelErr
                                                          KeyboardChannel, MicrophoneChannel,
                                                          ScriptedPerson, WavFolderChannel,
                                                          button_label, split_utterances)
-from apprentice.systems.task_model import ACTIONS, GET_SPONGE, OPTIMAL_ACTIONS, START
+from apprentice.systems.task.task_model import ACTIONS, GET_SPONGE, OPTIMAL_ACTIONS, START
 
 
 @pytest.fixture(scope="module")
@@ -47,11 +47,12 @@ def test_keyboard_lines_through_a_pipe_are_understood_in_free_words(understandin
     assert (pause.control, resume.control) == ("pause", "resume")
 
 
+@pytest.mark.speech
 def test_wav_files_appearing_in_the_folder_are_heard(tmp_path, understanding):
     import soundfile
 
-    from apprentice.systems.instructions import load_instructions
-    from apprentice.systems.voices import shared_synthesizer
+    from apprentice.systems.speech.instructions import load_instructions
+    from apprentice.systems.speech.voices import shared_synthesizer
 
     (tmp_path / "old.wav").write_bytes(b"there before the session: not advice")
     channel = WavFolderChannel(tmp_path, understanding, poll_seconds=0.05)

@@ -2,9 +2,10 @@
 
 import pytest
 
+from apprentice.systems.errors import UsageError
 from apprentice.systems.learning.human_teacher import (PAUSE, RESUME, STOP, HumanAdvice,
                                                        TeachingDesk)
-from apprentice.systems.task_model import ACTIONS, GET_SPONGE, GO_LEFT, GO_RIGHT, START
+from apprentice.systems.task.task_model import ACTIONS, GET_SPONGE, GO_LEFT, GO_RIGHT, START
 
 
 class FakeClock:
@@ -134,7 +135,7 @@ def test_pause_holds_the_decision_until_resume_and_stop_ends():
 
 
 def test_negative_pace_is_refused():
-    with pytest.raises(ValueError, match="pace"):
+    with pytest.raises(UsageError, match="pace"):
         TeachingDesk([], -1.0)
 
 

@@ -71,7 +71,7 @@ class HeadlessChromium:
             self.quit()
             raise
 
-    def __enter__(self) -> "HeadlessChromium":
+    def __enter__(self) -> HeadlessChromium:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -5,13 +5,17 @@ affordance predictor and the robot as in every experiment; a ``HumanTeacher`` in
 and the hearing's place), steps it one decision period at a time, and after every finished
 action writes the run folder whole (each file atomically):
 
-| file | what |
-|---|---|
-| ``advice.csv`` | everything said, typed or clicked: time (s since the session began), episode, step (the action of the episode it was for), state, channel, said, understood (the class, empty if not understood), confidence, followed, note |
-| ``episodes.csv`` | ``setup,run,episode,actions,reward`` as ``apprentice reproduce`` writes it (set-up ``teach``) |
-| ``qtable.npz`` | the learner's Q-table, as ``reproduce``'s ``qtables.npz``: one (1, 46, 8) array, key ``teach`` (``apprentice simulate --policy qtable --qtable DIR/qtable.npz --qtable-setup teach``) |
-| ``actions_per_episode.png`` | actions per finished episode, with the advice followed and not followed per episode |
-| ``config.yaml`` | the resolved config |
+- ``advice.csv``: everything said, typed or clicked, one row each: time (s since the session
+  began), episode, step (the action of the episode it was for), state, channel, said,
+  understood (the class; empty if not understood), confidence, followed (yes/no), note;
+- ``episodes.csv``: ``setup,run,episode,actions,reward`` as ``apprentice reproduce`` writes it
+  (set-up ``teach``), finished episodes only;
+- ``qtable.npz``: the learner's Q-table as ``reproduce``'s ``qtables.npz`` holds them, one
+  (1, 46, 8) array under the key ``teach`` (``apprentice simulate --policy qtable --qtable
+  DIR/qtable.npz --qtable-setup teach`` replays it);
+- ``actions_per_episode.png``: actions per finished episode, with the advice followed and not
+  followed in each;
+- ``config.yaml``: the resolved config.
 
 So a session stopped by Ctrl-C, the stop button or a crash keeps everything up to its last
 finished action. The plot is redrawn at the end of each episode and when the session ends.
@@ -27,9 +31,9 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.systems.errors import UsageError
 from apprentice.results import npz_bytes
 from apprentice.systems.atomic_file import write_atomically
+from apprentice.systems.errors import UsageError
 
 SETUP = "teach"
 FILES = ("advice.csv", "episodes.csv", "qtable.npz", "actions_per_episode.png", "config.yaml")

@@ -58,7 +58,7 @@ class HumanTeacherConfig:
     """
 
     pace: float = 3.0
-    channels: typing.List[str] = dataclasses.field(default_factory=lambda: ["buttons",
+    channels: list[str] = dataclasses.field(default_factory=lambda: ["buttons",
                                                                             "keyboard"])
     listen: str = ""
     microphone_device: str = ""

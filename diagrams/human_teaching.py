@@ -14,9 +14,14 @@ import typing
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.framework import DiagramBuilder
 
-from apprentice.systems.learning.advice_channels import (ButtonChannel, ChannelError,
-                                                         KeyboardChannel, MicrophoneChannel,
-                                                         ScriptedPerson, WavFolderChannel)
+from apprentice.systems.learning.advice_channels import (
+    ButtonChannel,
+    ChannelError,
+    KeyboardChannel,
+    MicrophoneChannel,
+    ScriptedPerson,
+    WavFolderChannel,
+)
 from apprentice.systems.learning.human_teacher import HumanTeacher, TeachingDesk
 from apprentice.systems.task.meshcat_text import TextPanel
 

@@ -39,8 +39,13 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.errors import UsageError
-
-from apprentice.systems.task.messages import NO_ACTION, RESET, ActionCommand, HeardInstruction, Observation
+from apprentice.systems.task.messages import (
+    NO_ACTION,
+    RESET,
+    ActionCommand,
+    HeardInstruction,
+    Observation,
+)
 from apprentice.systems.task.task_model import ACTIONS, FINAL, OPTIMAL_ACTIONS, START, STATES
 
 PAUSE, RESUME, STOP = "pause", "resume", "stop"

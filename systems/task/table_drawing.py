@@ -19,8 +19,8 @@ from pydrake.geometry import Box, Cylinder, Rgba, Sphere
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.framework import LeafSystem
 
-from apprentice.systems.task.messages import Observation
 from apprentice.systems.task.meshcat_text import TextPanel
+from apprentice.systems.task.messages import Observation
 from apprentice.systems.task.task_model import START, STATES, TaskState
 
 ROOT = "/table_drawing"

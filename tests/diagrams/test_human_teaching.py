@@ -9,8 +9,14 @@ from apprentice.diagrams.config import ConfigError, SetupConfig, load_config
 from apprentice.systems.learning.advice_channels import ScriptedPerson
 from apprentice.systems.learning.human_teacher import HumanAdvice
 from apprentice.systems.task.messages import HeardInstruction
-from apprentice.systems.task.task_model import (AFFORDED, DISTANCE_TO_FINAL, DROP_CUP, FINAL, START,
-                                           TRANSITIONS)
+from apprentice.systems.task.task_model import (
+    AFFORDED,
+    DISTANCE_TO_FINAL,
+    DROP_CUP,
+    FINAL,
+    START,
+    TRANSITIONS,
+)
 
 
 def human_config(episodes, seed=0, **human):

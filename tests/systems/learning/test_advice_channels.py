@@ -1,17 +1,22 @@
 """The person's channels: keyboard through a pipe, WAV files in a folder, the scripted person,
 utterance cutting for the microphone, and clear errors where a channel cannot listen."""
 
-import io
 import os
 import time
 
 import numpy as np
 import pytest
 
-from apprentice.systems.learning.advice_channels import (ACTION_KEYS, ChannelError,
-                                                         KeyboardChannel, MicrophoneChannel,
-                                                         ScriptedPerson, WavFolderChannel,
-                                                         button_label, split_utterances)
+from apprentice.systems.learning.advice_channels import (
+    ACTION_KEYS,
+    ChannelError,
+    KeyboardChannel,
+    MicrophoneChannel,
+    ScriptedPerson,
+    WavFolderChannel,
+    button_label,
+    split_utterances,
+)
 from apprentice.systems.task.task_model import ACTIONS, GET_SPONGE, OPTIMAL_ACTIONS, START
 
 

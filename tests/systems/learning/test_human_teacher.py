@@ -3,8 +3,7 @@
 import pytest
 
 from apprentice.systems.errors import UsageError
-from apprentice.systems.learning.human_teacher import (PAUSE, RESUME, STOP, HumanAdvice,
-                                                       TeachingDesk)
+from apprentice.systems.learning.human_teacher import PAUSE, RESUME, STOP, HumanAdvice, TeachingDesk
 from apprentice.systems.task.task_model import ACTIONS, GET_SPONGE, GO_LEFT, GO_RIGHT, START
 
 

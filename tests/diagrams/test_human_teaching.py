@@ -49,7 +49,7 @@ def greedy_actions(q, limit=100):
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_a_person_advising_the_optimal_action_teaches_the_13_action_policy(seed):
-    state, teacher = teach(human_config(15, seed), [ScriptedPerson()])
+    state, teacher = teach(human_config(12, seed), [ScriptedPerson()])
     assert greedy_actions(state.q[0]) == 13
     # The learner followed every piece of advice, and the records say so.
     records = teacher.desk.records

@@ -11,6 +11,7 @@ from __future__ import annotations
 import sys
 import typing
 
+import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.framework import DiagramBuilder
 
@@ -26,8 +27,20 @@ from apprentice.systems.learning.human_teacher import HumanTeacher, TeachingDesk
 from apprentice.systems.task.meshcat_text import TextPanel
 
 STATUS_PATH = "/teaching/status"
-X_WStatus = RigidTransform(RollPitchYaw(0.0, 0.55, 0.0), [0.62, 0.0, 0.42])
-"""The status panel stands behind the table, tilted towards the camera (see TableDrawing)."""
+
+
+def StatusPanelPlace(config) -> tuple[RigidTransform, float, float, int]:
+    """Where the status panel stands for ``config.robot`` (pose, width and height in m, font
+    size), so that the robot's camera reads it: behind the symbolic table, tilted towards the
+    drawing's camera; beside the Baxter station's table, turned to the station's camera."""
+    if config.robot == "baxter":
+        from apprentice.diagrams.baxter_station import CAMERA_POSITION
+
+        p_WP = np.array([0.45, -1.25, 0.25])
+        to_camera = np.asarray(CAMERA_POSITION) - p_WP
+        yaw = float(np.arctan2(-to_camera[1], -to_camera[0]))
+        return RigidTransform(RollPitchYaw(0.0, 0.2, yaw), p_WP), 1.0, 0.2, 18
+    return RigidTransform(RollPitchYaw(0.0, 0.55, 0.0), [0.62, 0.0, 0.42]), 1.5, 0.26, 26
 
 
 def instruction_understanding():
@@ -72,5 +85,6 @@ def AddHumanTeacher(builder: DiagramBuilder, config, period: float, meshcat=None
     desk = TeachingDesk(channels, config.teacher.human.pace, announce=announce)
     status = None
     if meshcat is not None:
-        status = TextPanel(meshcat, STATUS_PATH, X_WStatus, 1.5, 0.26, 26).SetText
+        X_WStatus, width, height, font_size = StatusPanelPlace(config)
+        status = TextPanel(meshcat, STATUS_PATH, X_WStatus, width, height, font_size).SetText
     return builder.AddSystem(HumanTeacher(desk, period, status))

@@ -117,6 +117,8 @@ class TeachingDesk:
         self.stopped = False
         self.last_advice = ""
         self._announce = announce or (lambda text: None)
+        self.on_control: typing.Callable[[], None] = lambda: None
+        """Called after pause, resume or stop changed the desk (to redraw a status)."""
         self._clock = clock
         self._sleep = sleep
         self._started = clock()
@@ -133,7 +135,7 @@ class TeachingDesk:
                     self._pending.append(advice)
 
     def _control(self, advice: HumanAdvice) -> None:
-        if advice.control == STOP:
+        if advice.control == STOP and not self.stopped:
             self.stopped = True
             self._announce(f"stop ({advice.channel}): the session ends")
         elif advice.control == PAUSE and not self.paused:
@@ -142,6 +144,9 @@ class TeachingDesk:
         elif advice.control == RESUME and self.paused:
             self.paused = False
             self._announce(f"resumed ({advice.channel})")
+        else:
+            return
+        self.on_control()
 
     def _record(self, advice: HumanAdvice, decision: tuple, note: str = "") -> AdviceRecord:
         episode, step, state = decision
@@ -299,6 +304,7 @@ class HumanTeacher(LeafSystem):
             self.desk.skip(robot_state, progress.episode, progress.step, "episode start")
             progress.step = 2
         else:
+            self.desk.on_control = lambda: self._show(progress, robot_state, waiting=True)
             if self.desk.pace > 0:
                 self._show(progress, robot_state, waiting=True)
             advice = self.desk.decide(robot_state, progress.episode, progress.step)
@@ -309,6 +315,7 @@ class HumanTeacher(LeafSystem):
                     failure=np.zeros(1, dtype=np.int64),
                     correct=np.array([bool(OPTIMAL_ACTIONS[robot_state, advice.action])]),
                     step=np.array([step]))
+            self.desk.on_control = lambda: None
             progress.step += 1
         progress.heard = heard
         self._show(progress, robot_state, waiting=False)

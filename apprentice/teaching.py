@@ -2,8 +2,8 @@
 
 ``TeachingSession`` builds the learning Diagram with ``teacher.kind: human`` (the learner, the
 affordance predictor and the robot as in every experiment; a ``HumanTeacher`` in the teacher's
-and the hearing's place), steps it one decision period at a time, and after every finished
-action writes the run folder whole (each file atomically):
+and the hearing's place), runs it until every episode is done or the person stops, and after
+every finished action writes the run folder whole (each file atomically):
 
 - ``advice.csv``: everything said, typed or clicked, one row each: time (s since the session
   began), episode, step (the action of the episode it was for), state, channel, said,
@@ -120,10 +120,6 @@ class TeachingSession:
         self._written_sequence = -1
         self._plotted_episodes = -1
 
-    def _learner_state(self, simulator):
-        learner = self.cleaning.learner
-        return learner.learner_state(learner.GetMyContextFromRoot(simulator.get_context()))
-
     def _write(self, state, plot: bool) -> None:
         from apprentice.diagrams.config import dump_config
         from apprentice.experiment import episodes_csv
@@ -149,28 +145,32 @@ class TeachingSession:
         """Step until every episode is done, the person stops, or Ctrl-C; keep the results."""
         from pydrake.systems.analysis import Simulator
 
+        from apprentice.diagrams.run_until import AdvanceUntilDone
+
         simulator = Simulator(self.cleaning.diagram)
-        simulator.Initialize()
-        period = self.cleaning.decision_period
+        learner = self.cleaning.learner
         ended = "done"
-        state = self._learner_state(simulator)
+
+        def done(context) -> bool:
+            return bool(learner.learner_state(context).done.all()) or self.teacher.stopped
+
+        def keep(context) -> None:
+            state = learner.learner_state(context)
+            if int(state.command_sequence[0]) != self._written_sequence:
+                self._write(state, plot=False)
+                self._written_sequence = int(state.command_sequence[0])
+
         try:
-            while not state.done.all():
-                if self.teacher.stopped:
-                    ended = "stopped"
-                    break
-                simulator.AdvanceTo(simulator.get_context().get_time() + period)
-                state = self._learner_state(simulator)
-                if int(state.command_sequence[0]) != self._written_sequence:
-                    self._write(state, plot=False)
-                    self._written_sequence = int(state.command_sequence[0])
+            AdvanceUntilDone(simulator, learner, done, self.cleaning.time_bound, on_step=keep)
+            if self.teacher.stopped:
+                ended = "stopped"
         except KeyboardInterrupt:
             ended = "interrupted"
         finally:
             self.teacher.desk.close()
-        # The learner state of the last finished step (the context is left as it was if an
-        # event was interrupted half-way).
-        state = self._learner_state(simulator)
+        # The learner state of the last finished step (an event interrupted half-way leaves
+        # the context as it was).
+        state = learner.learner_state(learner.GetMyContextFromRoot(simulator.get_context()))
         self._write(state, plot=True)
         records = self.teacher.desk.records
         return SessionResult(

@@ -2,9 +2,8 @@
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
 
-from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram
+from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import ConfigError, SetupConfig, load_config
 from apprentice.systems.learning.advice_channels import ScriptedPerson
 from apprentice.systems.learning.human_teacher import HumanAdvice
@@ -29,13 +28,8 @@ def human_config(episodes, seed=0, **human):
 
 def teach(config, channels):
     cleaning = MakeCleaningDiagram(config, "teach", [0], human={"channels": channels})
-    teacher = next(s for s in cleaning.diagram.GetSystems() if s.get_name() == "human_teacher")
-    simulator = Simulator(cleaning.diagram)
-    simulator.Initialize()
-    context = cleaning.learner.GetMyContextFromRoot(simulator.get_context())
-    while not cleaning.learner.learner_state(context).done.all():
-        simulator.AdvanceTo(simulator.get_context().get_time() + cleaning.decision_period)
-    return cleaning.learner.learner_state(context), teacher
+    teacher = cleaning.diagram.GetSubsystemByName("human_teacher")
+    return SimulateUntilDone(cleaning), teacher
 
 
 def greedy_actions(q, limit=100):
@@ -96,7 +90,7 @@ def test_advice_that_is_not_afforded_is_logged_and_not_followed():
 def test_the_teacher_speaks_the_hearing_message():
     config = human_config(1)
     cleaning = MakeCleaningDiagram(config, "teach", [0], human={"channels": [ScriptedPerson()]})
-    teacher = next(s for s in cleaning.diagram.GetSystems() if s.get_name() == "human_teacher")
+    teacher = cleaning.diagram.GetSubsystemByName("human_teacher")
     context = teacher.CreateDefaultContext()
     assert isinstance(teacher.GetOutputPort("heard").Allocate().get_value(), HeardInstruction)
     assert cleaning.learner.GetInputPort("heard").Allocate().get_value().__class__ is \

@@ -61,7 +61,7 @@ def test_wav_files_appearing_in_the_folder_are_heard(tmp_path, understanding):
 
     (tmp_path / "old.wav").write_bytes(b"there before the session: not advice")
     channel = WavFolderChannel(tmp_path, understanding, poll_seconds=0.05)
-    audio = shared_synthesizer(load_instructions()).render("pick up the sponge", "piper:joe")
+    audio = shared_synthesizer(load_instructions()).render("could you grab the sponge", "piper:joe")
     staging = tmp_path / "staging"
     staging.mkdir()
     soundfile.write(staging / "1.wav", audio, 16000)

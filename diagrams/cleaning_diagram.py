@@ -144,8 +144,9 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     loaded here (``models.load_affordance_answers``: no torch while the cached table is fresh).
 
     With ``config.teacher.kind == "human"`` a ``HumanTeacher`` takes the teacher's and the
-    hearing's place; ``human`` passes keyword arguments to ``AddHumanTeacher`` (its channels,
-    an ``announce`` callback for the terminal).
+    hearing's place (and relays the robot's observation to the learner and the affordance
+    predictor, see its docstring); ``human`` passes keyword arguments to ``AddHumanTeacher``
+    (its channels, an ``announce`` callback for the terminal).
     """
     setup = config.setup(setup_name)
     run_indices = np.asarray(run_indices, dtype=np.int64)
@@ -165,14 +166,16 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
         teacher = AddHumanTeacher(builder, config, period, meshcat, **(human or {}))
         builder.Connect(learner.GetOutputPort("command"), teacher.GetInputPort("command"))
         heard_out = teacher.GetOutputPort("heard")
+        seen_out = teacher.GetOutputPort("observation")   # what the person has had a say on
     else:
         teacher = builder.AddNamedSystem("teacher",
                                          Teacher(advise_parameters(config, setup), keys))
         advice_in, heard_out = _add_hearing(builder, config, setup, keys)
         builder.Connect(teacher.GetOutputPort("advice"), advice_in)
-    builder.Connect(observation_out, affordances.GetInputPort("observation"))
+        seen_out = observation_out
     builder.Connect(observation_out, teacher.GetInputPort("observation"))
-    builder.Connect(observation_out, learner.GetInputPort("observation"))
+    builder.Connect(seen_out, affordances.GetInputPort("observation"))
+    builder.Connect(seen_out, learner.GetInputPort("observation"))
     builder.Connect(affordances.GetOutputPort("affordances"), learner.GetInputPort("affordances"))
     builder.Connect(heard_out, learner.GetInputPort("heard"))
     builder.Connect(learner.GetOutputPort("command"), command_in)

@@ -7,12 +7,15 @@ own choice when it is afforded (Algorithm 1, lines 19-24). The person speaks thr
 folder, a microphone. A channel turns what the person did into a ``HumanAdvice``: the class
 understood (or ``NO_ACTION`` with a reason when it was not an instruction) and a confidence.
 
-Pacing. The robot executes a command at the start of each decision period and the learner
-decides at mid-period. At a quarter period the teacher looks at the robot's observation; when
-it is fresh and the learner will take advice on it, the teacher waits up to ``pace`` seconds
-of wall-clock time for advice (0: no waiting), and stops waiting as soon as an instruction is
-understood. "pause" holds the robot before its next decision until "resume"; "stop" ends the
-session (``stopped`` becomes True and the owner of the Simulator stops stepping).
+Pacing. The learner decides at mid-period. At a quarter period the teacher looks at the
+robot's observation; when it is fresh and the learner will take advice on it, the teacher waits
+up to ``pace`` seconds of wall-clock time for advice (0: no waiting), and stops waiting as soon
+as an instruction is understood. The teacher relays the observation it has dealt with on its
+own "observation" output, and the learner and the affordance predictor read that one: a robot
+whose observation changes at any instant (the Baxter station finishes an action when its
+physics does) can then never be decided on before the person had their say about it.
+"pause" holds the robot before its next decision until "resume"; "stop" ends the session
+(``stopped`` becomes True and the owner of the Simulator stops stepping).
 
 The rule for advice that comes while the robot is busy (executing, or while the learner
 decides): it is kept and counts for the robot's next decision at which the learner takes
@@ -237,6 +240,7 @@ class _Progress:
     sequence seen, the episode and the action being decided."""
 
     heard: HeardInstruction
+    observation: Observation
     last_step: int = -1
     command_sequence: int = 0
     episode: int = 1
@@ -248,7 +252,9 @@ class _Progress:
 
 
 class HumanTeacher(LeafSystem):
-    """Inputs "observation" (the robot's) and "command" (the learner's); output "heard".
+    """Inputs "observation" (the robot's) and "command" (the learner's); outputs "heard" and
+    "observation" (the robot's, once the teacher has dealt with it: connect the learner and the
+    affordance predictor to it).
 
     ``status`` (optional) is called with the lines to show the person (e.g. a Meshcat text
     panel's ``SetText``) whenever something changes.
@@ -261,13 +267,18 @@ class HumanTeacher(LeafSystem):
         self.desk = desk
         self._status = status
         self._state = self.DeclareAbstractState(AbstractValue.Make(
-            _Progress(heard=HeardInstruction.silent(1))))
+            _Progress(heard=HeardInstruction.silent(1),
+                      observation=Observation.initial(1, START))))
         self._observation = self.DeclareAbstractInputPort(
             "observation", AbstractValue.Make(Observation.initial(1, START)))
         self._command = self.DeclareAbstractInputPort(
             "command", AbstractValue.Make(ActionCommand.initial(1)))
         self.DeclareAbstractOutputPort(
             "heard", lambda: AbstractValue.Make(HeardInstruction.silent(1)), self._calc_heard,
+            prerequisites_of_calc={self.abstract_state_ticket(self._state)})
+        self.DeclareAbstractOutputPort(
+            "observation", lambda: AbstractValue.Make(Observation.initial(1, START)),
+            self._calc_observation,
             prerequisites_of_calc={self.abstract_state_ticket(self._state)})
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, period / 4, self._listen)
         self.DeclarePeriodicPublishEvent(period, 3 * period / 4, self._after_decision)
@@ -318,6 +329,7 @@ class HumanTeacher(LeafSystem):
             self.desk.on_control = lambda: None
             progress.step += 1
         progress.heard = heard
+        progress.observation = observation
         self._show(progress, robot_state, waiting=False)
         state.get_mutable_abstract_state(self._state).set_value(progress)
 
@@ -345,6 +357,9 @@ class HumanTeacher(LeafSystem):
             f"last action: {progress.last_action or '-'}",
             f"last advice: {self.desk.last_advice or '-'}",
         ])
+
+    def _calc_observation(self, context, output) -> None:
+        output.set_value(context.get_abstract_state(self._state).get_value().observation)
 
     def _calc_heard(self, context, output) -> None:
         output.set_value(context.get_abstract_state(self._state).get_value().heard)

@@ -15,7 +15,8 @@ every finished action writes the run folder whole (each file atomically):
   DIR/qtable.npz --qtable-setup teach`` replays it);
 - ``actions_per_episode.png``: actions per finished episode, with the advice followed and not
   followed in each;
-- ``config.yaml``: the resolved config.
+- ``config.yaml`` and ``command.txt``: the resolved config and the owning command (``teach``),
+  as every run folder has them (``apprentice.results.RunFolder``).
 
 So a session stopped by Ctrl-C, the stop button or a crash keeps everything up to its last
 finished action. The plot is redrawn at the end of each episode and when the session ends.
@@ -31,12 +32,13 @@ from pathlib import Path
 
 import numpy as np
 
-from apprentice.results import npz_bytes
+from apprentice.results import RunFolder, npz_bytes
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import UsageError
 
 SETUP = "teach"
-FILES = ("advice.csv", "episodes.csv", "qtable.npz", "actions_per_episode.png", "config.yaml")
+COMMAND = "teach"
+"""The command that owns a teaching session's folder (its ``command.txt``)."""
 
 
 @dataclasses.dataclass
@@ -105,11 +107,13 @@ class TeachingSession:
     def __init__(self, config, out: str | Path, meshcat=None, channels=None,
                  announce: typing.Callable[[str], None] = print):
         from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram
+        from apprentice.diagrams.config import dump_config
 
         self.out = Path(out)
         if (self.out / "advice.csv").exists():
             raise UsageError(f"--out {str(out)!r} already holds a teaching session "
                              "(advice.csv); choose another folder")
+        RunFolder(self.out, COMMAND).claim(dump_config(config))
         self.config = config
         self._announce = announce
         self.cleaning = MakeCleaningDiagram(
@@ -121,7 +125,6 @@ class TeachingSession:
         self._plotted_episodes = -1
 
     def _write(self, state, plot: bool) -> None:
-        from apprentice.diagrams.config import dump_config
         from apprentice.experiment import episodes_csv
 
         finished = int(state.episode[0])
@@ -138,8 +141,6 @@ class TeachingSession:
             write_atomically(self.out / "actions_per_episode.png",
                              actions_plot_png(actions[0], records))
             self._plotted_episodes = finished
-        if not (self.out / "config.yaml").exists():
-            write_atomically(self.out / "config.yaml", dump_config(self.config))
 
     def run(self) -> SessionResult:
         """Step until every episode is done, the person stops, or Ctrl-C; keep the results."""

@@ -10,7 +10,6 @@ pause, resume and stop) are one channel; lines typed in this terminal another; W
 """
 
 import argparse
-import sys
 
 from apprentice.systems.errors import UsageError
 
@@ -103,5 +102,7 @@ def run(args: argparse.Namespace) -> int:
           f"episode: {actions or '-'}", flush=True)
     print(f"advice understood: {result.advice}, followed: {result.followed}; results: "
           f"{result.out}", flush=True)
-    sys.stdout.flush()
+    if result.ended == "interrupted":
+        raise KeyboardInterrupt(f"everything up to the last finished action is kept in "
+                                f"{result.out}/")
     return 0

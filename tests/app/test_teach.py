@@ -89,8 +89,10 @@ def test_ctrl_c_keeps_everything_up_to_the_last_finished_action(tmp_path):
         teach.stdin.flush()
         answered += 1
     rest = teach.stdout.read()
-    assert teach.wait(timeout=60) == 0, (tmp_path / "stderr.txt").read_text()
+    assert teach.wait(timeout=60) == 130, (tmp_path / "stderr.txt").read_text()
     assert "(interrupted)" in rest
+    assert (f"interrupted: everything up to the last finished action is kept in "
+            f"{tmp_path / 'out'}/") in (tmp_path / "stderr.txt").read_text()
     out = tmp_path / "out"
     advice = read_csv(out / "advice.csv")
     assert [row["followed"] for row in advice] == ["yes"] * 5
@@ -99,6 +101,7 @@ def test_ctrl_c_keeps_everything_up_to_the_last_finished_action(tmp_path):
     with np.load(out / "qtable.npz") as tables:
         assert tables["teach"].shape == (1, 46, 8)
     assert (out / "config.yaml").is_file() and (out / "actions_per_episode.png").is_file()
+    assert (out / "command.txt").read_text() == "teach\n"
 
 
 @pytest.mark.parametrize("args, message", [
@@ -117,3 +120,11 @@ def test_an_out_folder_holding_a_session_is_refused(capsys, tmp_path):
     (tmp_path / "advice.csv").write_text("time\n")
     assert main(["teach", "--out", str(tmp_path), "--channels", "scripted"]) == 2
     assert "already holds a teaching session" in capsys.readouterr().err
+
+
+def test_another_commands_folder_is_refused_untouched(capsys, tmp_path):
+    (tmp_path / "command.txt").write_text("reproduce\n")
+    (tmp_path / "episodes.csv").write_text("setup,run,episode,actions,reward\n")
+    assert main(["teach", "--out", str(tmp_path), "--channels", "scripted"]) == 2
+    assert "holds the results of `apprentice reproduce`" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["command.txt", "episodes.csv"]

@@ -70,6 +70,7 @@ def actions_plot_png(episode_actions: np.ndarray, records: typing.Sequence) -> b
     """Actions per episode (log scale past 260) with the advice of each episode marked below:
     the instructions understood, followed and not followed."""
     from matplotlib.figure import Figure
+    from matplotlib.ticker import MaxNLocator
 
     episodes = np.arange(1, len(episode_actions) + 1)
     followed = np.zeros(len(episode_actions), dtype=int)
@@ -92,6 +93,8 @@ def actions_plot_png(episode_actions: np.ndarray, records: typing.Sequence) -> b
     bottom.bar(episodes, ignored, bottom=followed, color="tab:red", label="not followed")
     bottom.set_ylabel("advice")
     bottom.set_xlabel("episode")
+    bottom.xaxis.set_major_locator(MaxNLocator(integer=True))
+    bottom.yaxis.set_major_locator(MaxNLocator(integer=True))
     bottom.legend(loc="best", fontsize=8)
     if len(episodes):
         bottom.set_xlim(0.4, len(episodes) + 0.6)

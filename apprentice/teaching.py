@@ -165,7 +165,8 @@ class TeachingSession:
                 self._written_sequence = int(state.command_sequence[0])
 
         try:
-            AdvanceUntilDone(simulator, learner, done, self.cleaning.time_bound, on_step=keep)
+            AdvanceUntilDone(simulator, learner, done, self.cleaning.time_bound, on_step=keep,
+                             on_termination=self.cleaning.on_termination)
             if self.teacher.stopped:
                 ended = "stopped"
         except KeyboardInterrupt:

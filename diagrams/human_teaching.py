@@ -27,9 +27,6 @@ from apprentice.systems.learning.human_teacher import HumanTeacher, TeachingDesk
 from apprentice.systems.task.meshcat_text import TextPanel
 
 STATUS_PATH = "/teaching/status"
-BAXTER_CAMERA = (1.75, -1.55, 0.55)
-"""Where the Baxter station's Meshcat camera stands (the station sets it; the status panel
-turns to it)."""
 
 
 def StatusPanelPlace(config) -> tuple[RigidTransform, float, float, int]:
@@ -37,8 +34,10 @@ def StatusPanelPlace(config) -> tuple[RigidTransform, float, float, int]:
     size), so that the robot's camera reads it: behind the symbolic table, tilted towards the
     drawing's camera; beside the Baxter station's table, turned to the station's camera."""
     if config.robot == "baxter":
+        from apprentice.diagrams.baxter_recording import CAMERA_POSITION
+
         p_WP = np.array([0.45, -1.25, 0.25])
-        to_camera = np.array(BAXTER_CAMERA) - p_WP
+        to_camera = np.array(CAMERA_POSITION) - p_WP
         yaw = float(np.arctan2(-to_camera[1], -to_camera[0]))
         return RigidTransform(RollPitchYaw(0.0, 0.2, yaw), p_WP), 1.0, 0.2, 18
     return RigidTransform(RollPitchYaw(0.0, 0.55, 0.0), [0.62, 0.0, 0.42]), 1.5, 0.26, 26

@@ -272,20 +272,19 @@ def test_train_affordances_writes_to_the_user_cache_not_the_package(tmp_path, mo
 
 
 def test_the_html_recording_is_written_whole_or_not_at_all(tmp_path):
-    from apprentice.diagrams.baxter_station import BaxterWorld
+    from apprentice.diagrams.baxter_recording import Recording
 
     def page_that_fails():
         raise RuntimeError("the page could not be made")
 
-    world = types.SimpleNamespace(
-        visualizer=types.SimpleNamespace(StopRecording=lambda: None,
-                                         PublishRecording=lambda: None),
-        meshcat=types.SimpleNamespace(StaticHtml=page_that_fails))
+    visualizer = types.SimpleNamespace(StopRecording=lambda: None, PublishRecording=lambda: None)
+    meshcat = types.SimpleNamespace(StaticHtml=page_that_fails)
+    recording = Recording(visualizer, meshcat, wiper=None)
     page = tmp_path / "episode.html"
     page.write_text("the previous recording")
     with pytest.raises(RuntimeError):
-        BaxterWorld.save_recording(world, page)
+        recording.save(page)
     assert page.read_text() == "the previous recording"
-    world.meshcat.StaticHtml = lambda: "<!DOCTYPE html>new"
-    BaxterWorld.save_recording(world, page)
+    meshcat.StaticHtml = lambda: "<!DOCTYPE html>new"
+    recording.save(page)
     assert page.read_text() == "<!DOCTYPE html>new"

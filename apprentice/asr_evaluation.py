@@ -22,8 +22,16 @@ from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS, TABLE_II
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.speech.speech_cache import SpeechCache, replay_table
 
-COLUMNS = ("microphone", "placement", "utterances", "wer_raw", "ser_raw", "wer", "ser",
-           "class_error")
+COLUMNS = (
+    "microphone",
+    "placement",
+    "utterances",
+    "wer_raw",
+    "ser_raw",
+    "wer",
+    "ser",
+    "class_error",
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,8 +44,9 @@ class Scores:
     class_error: float
 
 
-def score(references: list[str], top: list[str], picked: list[str], classes_ok: list[bool]
-          ) -> Scores:
+def score(
+    references: list[str], top: list[str], picked: list[str], classes_ok: list[bool]
+) -> Scores:
     """The six rates (fractions) of one corpus."""
     import jiwer
 
@@ -54,13 +63,24 @@ def score(references: list[str], top: list[str], picked: list[str], classes_ok: 
     )
 
 
-def evaluate(settings: SpeechSettings, cache: SpeechCache, microphone: str, placement: str,
-             voices: tuple[int, ...] | None = None) -> Scores:
+def evaluate(
+    settings: SpeechSettings,
+    cache: SpeechCache,
+    microphone: str,
+    placement: str,
+    voices: tuple[int, ...] | None = None,
+) -> Scores:
     """Scores of one microphone and placement from the cache (draw 0; all voices unless
     ``voices`` lists the indices to keep)."""
-    table = replay_table(cache, settings.instructions, settings.voices,
-                         settings.microphone_key(microphone, placement), 1,
-                         settings.decoder.settings_key, settings.matcher)
+    table = replay_table(
+        cache,
+        settings.instructions,
+        settings.voices,
+        settings.microphone_key(microphone, placement),
+        1,
+        settings.decoder.settings_key,
+        settings.matcher,
+    )
     references, top, picked, classes_ok = [], [], [], []
     for s, sentence in enumerate(settings.instructions.sentences):
         for v in voices if voices is not None else range(len(settings.voices)):
@@ -84,15 +104,18 @@ def write_table(rows: list[dict], path: Path) -> None:
 
 def format_beside_paper(rows: list[dict]) -> str:
     """Our WER/SER (raw and after post-processing) beside Table II, in %."""
-    lines = [f"{'microphone':<10} {'placement':<9} {'n':>4}  {'WER raw':>7} {'SER raw':>7}  "
-             f"{'WER':>6} {'SER':>6} {'class':>6}   {'paper WER':>9} {'paper SER':>9}"]
+    lines = [
+        f"{'microphone':<10} {'placement':<9} {'n':>4}  {'WER raw':>7} {'SER raw':>7}  "
+        f"{'WER':>6} {'SER':>6} {'class':>6}   {'paper WER':>9} {'paper SER':>9}"
+    ]
     for row in rows:
         paper_wer, paper_ser = TABLE_II[row["microphone"]][row["placement"]]
         lines.append(
             f"{row['microphone']:<10} {row['placement']:<9} {row['utterances']:>4}  "
             f"{100 * row['wer_raw']:>7.2f} {100 * row['ser_raw']:>7.2f}  {100 * row['wer']:>6.2f}"
             f" {100 * row['ser']:>6.2f} {100 * row['class_error']:>6.2f}   {paper_wer:>9.3f}"
-            f" {paper_ser:>9.3f}")
+            f" {paper_ser:>9.3f}"
+        )
     return "\n".join(lines)
 
 
@@ -109,12 +132,27 @@ def plot(rows: list[dict], path: Path, title: str) -> None:
         chosen = {r["microphone"]: r for r in rows if r["placement"] == placement}
         names = [m for m in MICROPHONES if m in chosen]
         x = np.arange(len(names))
-        axis.bar(x - width, [100 * chosen[m]["ser_raw"] for m in names], width,
-                 label="ours, raw top hypothesis", color="#bbbbbb")
-        axis.bar(x, [100 * chosen[m]["ser"] for m in names], width,
-                 label="ours, after phonetic post-processing", color="#3a76af")
-        axis.bar(x + width, [TABLE_II[m][placement][1] for m in names], width,
-                 label="paper (Google cloud ASR)", color="#e08a2c")
+        axis.bar(
+            x - width,
+            [100 * chosen[m]["ser_raw"] for m in names],
+            width,
+            label="ours, raw top hypothesis",
+            color="#bbbbbb",
+        )
+        axis.bar(
+            x,
+            [100 * chosen[m]["ser"] for m in names],
+            width,
+            label="ours, after phonetic post-processing",
+            color="#3a76af",
+        )
+        axis.bar(
+            x + width,
+            [TABLE_II[m][placement][1] for m in names],
+            width,
+            label="paper (Google cloud ASR)",
+            color="#e08a2c",
+        )
         axis.set_xticks(x, names)
         axis.set_title(f"placement: {placement}")
         axis.grid(axis="y", alpha=0.3)

@@ -82,9 +82,13 @@ class Backend(typing.Protocol):
     def __exit__(self, *exc) -> None: ...
 
 
-def run_jobs(backend: Backend, jobs: typing.Iterable[Job],
-             on_done: typing.Callable[[Job, Arrays], None],
-             on_failure: typing.Callable[[Failure], None], retries: int = 1) -> list[Failure]:
+def run_jobs(
+    backend: Backend,
+    jobs: typing.Iterable[Job],
+    on_done: typing.Callable[[Job, Arrays], None],
+    on_failure: typing.Callable[[Failure], None],
+    retries: int = 1,
+) -> list[Failure]:
     """Run every job on ``backend``, keeping ``backend.capacity`` of them in flight.
 
     ``on_done`` is called for each finished job, ``on_failure`` for each failed attempt. A job
@@ -107,9 +111,13 @@ def run_jobs(backend: Backend, jobs: typing.Iterable[Job],
             if outcome.arrays is not None:
                 on_done(job, outcome.arrays)
                 continue
-            failure = Failure(job=job, attempt=attempts[job.key], error=outcome.error,
-                              details=outcome.details,
-                              will_retry=attempts[job.key] <= retries)
+            failure = Failure(
+                job=job,
+                attempt=attempts[job.key],
+                error=outcome.error,
+                details=outcome.details,
+                will_retry=attempts[job.key] <= retries,
+            )
             on_failure(failure)
             if failure.will_retry:
                 queue.appendleft(job)
@@ -130,8 +138,9 @@ class LocalBackend:
     def __init__(self, workers: int):
         self.capacity = max(1, workers)
         self._context = multiprocessing.get_context("fork")
-        self._running: dict[multiprocessing.connection.Connection,
-                            tuple[Job, multiprocessing.process.BaseProcess]] = {}
+        self._running: dict[
+            multiprocessing.connection.Connection, tuple[Job, multiprocessing.process.BaseProcess]
+        ] = {}
 
     def __enter__(self) -> LocalBackend:
         return self
@@ -146,8 +155,11 @@ class LocalBackend:
 
     def submit(self, job: Job) -> None:
         receiver, sender = self._context.Pipe(duplex=False)
-        process = self._context.Process(target=_work_in_child, daemon=True,
-                                        args=(sender, job.config_text, job.task, os.getpid()))
+        process = self._context.Process(
+            target=_work_in_child,
+            daemon=True,
+            args=(sender, job.config_text, job.task, os.getpid()),
+        )
         process.start()
         sender.close()
         self._running[receiver] = (job, process)

@@ -24,9 +24,15 @@ from apprentice.systems.errors import UsageError
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMEDRIVER = "/usr/bin/chromedriver"
-CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu",
-                  "--disable-background-networking", "--disable-component-update",
-                  "--disable-sync", "--no-first-run")
+CHROMIUM_FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+)
 """Headless, no sandbox (containers), nothing fetched from the network by the browser itself."""
 
 
@@ -50,22 +56,36 @@ class HeadlessChromium:
 
     def __init__(self, width: int = 1280, height: int = 800, timeout: float = 30.0):
         if not browser_available():
-            raise BrowserError(f"no headless browser: install Debian's chromium and "
-                               f"chromium-driver ({CHROMIUM}, {CHROMEDRIVER})")
+            raise BrowserError(
+                f"no headless browser: install Debian's chromium and "
+                f"chromium-driver ({CHROMIUM}, {CHROMEDRIVER})"
+            )
         self._timeout = timeout
         self._profile = tempfile.mkdtemp(prefix="apprentice-chromium-")
         port = _free_port()
         self._base = f"http://127.0.0.1:{port}"
-        self._driver = subprocess.Popen([CHROMEDRIVER, f"--port={port}"],
-                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self._driver = subprocess.Popen(
+            [CHROMEDRIVER, f"--port={port}"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         self._session = None
         try:
             self._wait_for_driver()
-            args = list(CHROMIUM_FLAGS) + [f"--user-data-dir={self._profile}",
-                                           f"--window-size={width},{height}"]
-            reply = self._call("POST", "/session", {"capabilities": {"alwaysMatch": {
-                "browserName": "chrome",
-                "goog:chromeOptions": {"binary": CHROMIUM, "args": args}}}})
+            args = list(CHROMIUM_FLAGS) + [
+                f"--user-data-dir={self._profile}",
+                f"--window-size={width},{height}",
+            ]
+            reply = self._call(
+                "POST",
+                "/session",
+                {
+                    "capabilities": {
+                        "alwaysMatch": {
+                            "browserName": "chrome",
+                            "goog:chromeOptions": {"binary": CHROMIUM, "args": args},
+                        }
+                    }
+                },
+            )
             self._session = reply["sessionId"]
         except BaseException:
             self.quit()
@@ -93,16 +113,22 @@ class HeadlessChromium:
 
     def _call(self, method: str, path: str, body: dict | None = None):
         data = None if body is None else json.dumps(body).encode()
-        request = urllib.request.Request(self._base + path, data=data, method=method,
-                                         headers={"Content-Type": "application/json"})
+        request = urllib.request.Request(
+            self._base + path,
+            data=data,
+            method=method,
+            headers={"Content-Type": "application/json"},
+        )
         try:
             with urllib.request.urlopen(request, timeout=self._timeout) as reply:
                 return json.load(reply)["value"]
         except urllib.error.HTTPError as error:
             detail = json.loads(error.read() or b"{}").get("value", {})
-            raise BrowserError(f"WebDriver {method} {path} failed: "
-                               f"{detail.get('error', error.code)}: "
-                               f"{str(detail.get('message', '')).splitlines()[:1]}") from None
+            raise BrowserError(
+                f"WebDriver {method} {path} failed: "
+                f"{detail.get('error', error.code)}: "
+                f"{str(detail.get('message', '')).splitlines()[:1]}"
+            ) from None
 
     def _session_call(self, method: str, path: str, body: dict | None = None):
         return self._call(method, f"/session/{self._session}{path}", body)
@@ -128,9 +154,22 @@ class HeadlessChromium:
 
     def press_key(self, key: str) -> None:
         """Press and release one key on the page (e.g. "g"), as a person at the keyboard."""
-        self._session_call("POST", "/actions", {"actions": [{
-            "type": "key", "id": "keyboard",
-            "actions": [{"type": "keyDown", "value": key}, {"type": "keyUp", "value": key}]}]})
+        self._session_call(
+            "POST",
+            "/actions",
+            {
+                "actions": [
+                    {
+                        "type": "key",
+                        "id": "keyboard",
+                        "actions": [
+                            {"type": "keyDown", "value": key},
+                            {"type": "keyUp", "value": key},
+                        ],
+                    }
+                ]
+            },
+        )
         self._session_call("DELETE", "/actions")
 
     def screenshot(self, path: str | Path) -> Path:

@@ -16,18 +16,28 @@ from apprentice.systems.errors import ApprenticeError
 COMMAND_MODULES = {
     # name: (module under apprentice.commands, one-line help)
     "reproduce": ("reproduce", "Reproduce the paper's Fig. 11 (RL against IRL) and its table."),
-    "sweep": ("sweep", "Sweep a grid of parameters (L, C, microphone, epsilon...) on the local "
-                       "pool or Ray."),
-    "train-affordances": ("train_affordances",
-                          "Train the affordance networks and save their weights under models/."),
-    "simulate": ("simulate", "Run episodes on one robot (the Baxter in Meshcat, or the "
-                             "symbolic table)."),
-    "build-speech-cache": ("build_speech_cache", "Render and decode the speech pools that "
-                                                 "reproduce and asr-eval replay."),
+    "sweep": (
+        "sweep",
+        "Sweep a grid of parameters (L, C, microphone, epsilon...) on the local pool or Ray.",
+    ),
+    "train-affordances": (
+        "train_affordances",
+        "Train the affordance networks and save their weights under models/.",
+    ),
+    "simulate": (
+        "simulate",
+        "Run episodes on one robot (the Baxter in Meshcat, or the symbolic table).",
+    ),
+    "build-speech-cache": (
+        "build_speech_cache",
+        "Render and decode the speech pools that reproduce and asr-eval replay.",
+    ),
     "asr-eval": ("asr_eval", "Reproduce Table II: WER and SER per microphone and placement."),
     "recognize": ("recognize", "Recognise WAV files: one JSON line per file."),
-    "teach": ("teach", "Teach the robot live: click in Meshcat, type, or speak; it learns "
-                       "from your advice."),
+    "teach": (
+        "teach",
+        "Teach the robot live: click in Meshcat, type, or speak; it learns from your advice.",
+    ),
 }
 
 
@@ -60,7 +70,8 @@ def build_parser_for(argv: list[str]) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="apprentice",
         description="A robot apprentice learns to clean a table by reinforcement learning, "
-                    "sped up by a teacher's spoken advice (Cruz et al., IJCNN 2015).")
+        "sped up by a teacher's spoken advice (Cruz et al., IJCNN 2015).",
+    )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     chosen = argv[0] if argv else None
     for name, (module_name, help_text) in COMMAND_MODULES.items():

@@ -23,24 +23,43 @@ from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.atomic_file import write_atomically
 
 
-def run_missing_tasks(config: ExperimentConfig, folder: RunFolder, tasks: typing.Sequence[Task],
-                      workers: int, progress: bool = True) -> None:
+def run_missing_tasks(
+    config: ExperimentConfig,
+    folder: RunFolder,
+    tasks: typing.Sequence[Task],
+    workers: int,
+    progress: bool = True,
+) -> None:
     """Run the tasks that have no part file yet, saving each as it finishes."""
     pending = [task for task in tasks if folder.load_part(task) is None]
     total_runs = sum(len(task.runs) for task in tasks)
     done_runs = total_runs - sum(len(task.runs) for task in pending)
-    with tqdm(total=total_runs, initial=done_runs, unit="run", desc="learning",
-              disable=not progress, dynamic_ncols=True) as bar:
+    with tqdm(
+        total=total_runs,
+        initial=done_runs,
+        unit="run",
+        desc="learning",
+        disable=not progress,
+        dynamic_ncols=True,
+    ) as bar:
+
         def on_done(task: Task, arrays: dict[str, np.ndarray]) -> None:
             folder.save_part(task, arrays)
             bar.set_postfix_str(f"{task.setup} runs {task.runs[0]}-{task.runs[-1]}")
             bar.update(len(task.runs))
-        run_tasks_locally(config, pending, workers, on_done,
-                          on_retry=lambda line: tqdm.write(line, file=sys.stderr))
+
+        run_tasks_locally(
+            config,
+            pending,
+            workers,
+            on_done,
+            on_retry=lambda line: tqdm.write(line, file=sys.stderr),
+        )
 
 
-def gather_setup(folder: RunFolder, tasks: typing.Sequence[Task],
-                 setup: str) -> dict[str, np.ndarray]:
+def gather_setup(
+    folder: RunFolder, tasks: typing.Sequence[Task], setup: str
+) -> dict[str, np.ndarray]:
     """Concatenate the part files of one set-up in run order."""
     parts = [folder.load_part(task) for task in tasks if task.setup == setup]
     if any(part is None for part in parts):
@@ -55,8 +74,9 @@ def episodes_csv(results: dict[str, dict[str, np.ndarray]]) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["setup", "run", "episode", "actions", "reward"])
     for setup, arrays in results.items():
-        for run, actions, rewards in zip(arrays["runs"], arrays["episode_actions"],
-                                         arrays["episode_rewards"]):
+        for run, actions, rewards in zip(
+            arrays["runs"], arrays["episode_actions"], arrays["episode_rewards"]
+        ):
             for episode, (count, reward) in enumerate(zip(actions, rewards), start=1):
                 writer.writerow([setup, int(run), episode, int(count), f"{reward:g}"])
     return buffer.getvalue()
@@ -67,19 +87,23 @@ def setup_sentence_accuracy(config: ExperimentConfig, setup_name: str) -> float:
     setup = config.setup(setup_name)
     if config.hearing.mode == "speech" and setup.teacher:
         from apprentice.diagrams.speech_settings import measured_sentence_accuracy
+
         return measured_sentence_accuracy(config, setup)
     return channel_accuracy(config, setup)
 
 
-def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
-              progress: bool = True) -> dict:
+def reproduce(
+    config: ExperimentConfig, out: str | Path, workers: int, progress: bool = True
+) -> dict:
     """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
     # Load the affordance weights once here, so a bad file is one clear error before any work.
     load_affordance_answers(config.affordance.model, config.affordance.weights)
     size = Block(config.runs, config.episodes, config.runs_per_task)
-    check_fits([size] * len(config.setups), workers,
-               f"{len(config.setups)} set-up(s) x {config.runs} runs x {config.episodes} "
-               f"episodes")
+    check_fits(
+        [size] * len(config.setups),
+        workers,
+        f"{len(config.setups)} set-up(s) x {config.runs} runs x {config.episodes} episodes",
+    )
     folder = RunFolder(out, "reproduce")
     folder.claim(dump_config(config))
     names = [setup.name for setup in config.setups]
@@ -88,13 +112,18 @@ def reproduce(config: ExperimentConfig, out: str | Path, workers: int,
     results = {name: gather_setup(folder, tasks, name) for name in names}
     summary = {
         "config": "config.yaml",
-        "setups": {name: summarise_setup(config, config.setup(name), arrays,
-                                         setup_sentence_accuracy(config, name))
-                   for name, arrays in results.items()},
+        "setups": {
+            name: summarise_setup(
+                config, config.setup(name), arrays, setup_sentence_accuracy(config, name)
+            )
+            for name, arrays in results.items()
+        },
     }
     write_atomically(folder.root / "episodes.csv", episodes_csv(results))
-    write_atomically(folder.root / "qtables.npz",
-                     npz_bytes({name: arrays["q"] for name, arrays in results.items()}))
+    write_atomically(
+        folder.root / "qtables.npz",
+        npz_bytes({name: arrays["q"] for name, arrays in results.items()}),
+    )
     write_atomically(folder.root / "summary.json", json.dumps(summary, indent=1) + "\n")
     from apprentice.plots import fig11_png  # matplotlib: not needed before the runs are done
 

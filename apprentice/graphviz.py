@@ -17,9 +17,12 @@ from apprentice.systems.errors import UsageError
 
 def add_graphviz_argument(parser: argparse.ArgumentParser) -> None:
     """The ``--graphviz FILE`` option of the commands that build a Diagram."""
-    parser.add_argument("--graphviz", metavar="FILE",
-                        help="also write the Diagram as Graphviz DOT text (render it with "
-                             "`dot -Tsvg FILE -o diagram.svg`)")
+    parser.add_argument(
+        "--graphviz",
+        metavar="FILE",
+        help="also write the Diagram as Graphviz DOT text (render it with "
+        "`dot -Tsvg FILE -o diagram.svg`)",
+    )
 
 
 def write_graphviz(diagram: Diagram, path: str | Path) -> Path:
@@ -29,8 +32,10 @@ def write_graphviz(diagram: Diagram, path: str | Path) -> Path:
     try:
         write_atomically(path, diagram.GetGraphvizString())
     except OSError as error:
-        raise UsageError(f"--graphviz {path}: cannot write there ({error.strerror}); "
-                         f"give a file in a writable folder") from None
+        raise UsageError(
+            f"--graphviz {path}: cannot write there ({error.strerror}); "
+            f"give a file in a writable folder"
+        ) from None
     return path
 
 

@@ -87,13 +87,22 @@ class Grid:
 
     def describe(self) -> str:
         """The grid as YAML text, recorded in a sweep's run folder (``grid.yaml``)."""
-        return yaml.safe_dump({
-            "setup": self.setup,
-            "axes": [{"name": axis.name, "fields": list(axis.fields),
-                      "values": [list(value) if len(value) > 1 else value[0]
-                                 for value in axis.values]}
-                     for axis in self.axes],
-        }, sort_keys=False)
+        return yaml.safe_dump(
+            {
+                "setup": self.setup,
+                "axes": [
+                    {
+                        "name": axis.name,
+                        "fields": list(axis.fields),
+                        "values": [
+                            list(value) if len(value) > 1 else value[0] for value in axis.values
+                        ],
+                    }
+                    for axis in self.axes
+                ],
+            },
+            sort_keys=False,
+        )
 
     def points(self, base: ExperimentConfig) -> list[Point]:
         """Every point's config: ``base`` with the point's values, validated (and, on the
@@ -106,19 +115,28 @@ class Grid:
             for axis, choice in zip(self.axes, combo):
                 for field, value in zip(axis.fields, axis.values[choice]):
                     _assign(data, field, value)
-            label = " ".join(f"{axis.name}={axis.labels[choice]}"
-                             for axis, choice in zip(self.axes, combo))
+            label = " ".join(
+                f"{axis.name}={axis.labels[choice]}" for axis, choice in zip(self.axes, combo)
+            )
             try:
                 config = load_config_text(yaml.safe_dump(data))
                 if config.hearing.mode == "speech":
                     from apprentice.diagrams.speech_settings import check_speech_hearing
+
                     check_speech_hearing(config)
             except ConfigError as error:
                 message = str(error).removeprefix("config text: ")
                 raise UsageError(f"--grid point {label}: {message}") from None
             values = {field: read_field(config, field) for field in self.fields}
-            points.append(Point(index=index, values=values, label=label, config=config,
-                                config_text=dump_config(config)))
+            points.append(
+                Point(
+                    index=index,
+                    values=values,
+                    label=label,
+                    config=config,
+                    config_text=dump_config(config),
+                )
+            )
         return points
 
 
@@ -131,8 +149,10 @@ def parse_grid(options: typing.Sequence[str], setup: str) -> Grid:
     for axis in axes:
         for field in axis.fields:
             if field in seen:
-                raise UsageError(f"--grid {axis.name} and --grid {seen[field]} both sweep "
-                                 f"{field}; give each field once")
+                raise UsageError(
+                    f"--grid {axis.name} and --grid {seen[field]} both sweep "
+                    f"{field}; give each field once"
+                )
             seen[field] = axis.name
     return Grid(setup=setup, axes=tuple(axes))
 
@@ -140,16 +160,19 @@ def parse_grid(options: typing.Sequence[str], setup: str) -> Grid:
 def parse_axis(option: str) -> Axis:
     """One ``--grid NAME=v1,v2,...`` option as an Axis."""
     if "=" not in option:
-        raise UsageError(f"--grid {option!r} must look like FIELD=v1,v2,... "
-                         f"(e.g. L=0,0.2,1 or learner.epsilon=0.1,0.2)")
+        raise UsageError(
+            f"--grid {option!r} must look like FIELD=v1,v2,... "
+            f"(e.g. L=0,0.2,1 or learner.epsilon=0.1,0.2)"
+        )
     name, raw = (part.strip() for part in option.split("=", 1))
     fields = ALIASES.get(name, (name,))
     for field in fields:
         check_field(field, name)
     labels = tuple(text.strip() for text in raw.split(","))
     if not raw.strip() or any(not text for text in labels):
-        raise UsageError(f"--grid {name}={raw}: give a comma-separated list of values "
-                         f"without empty ones")
+        raise UsageError(
+            f"--grid {name}={raw}: give a comma-separated list of values without empty ones"
+        )
     values = tuple(_parse_value(name, fields, text) for text in labels)
     if len(set(values)) != len(values):
         raise UsageError(f"--grid {name}={raw}: a value is repeated; give each once")
@@ -175,35 +198,42 @@ def _parse_value(name: str, fields: tuple[str, ...], text: str) -> tuple:
 def check_field(field: str, option_name: str) -> None:
     """Raise UsageError unless ``field`` names a single-valued config field."""
     if field.startswith(SETUP_PREFIX):
-        schema, keys, where = SetupConfig, field[len(SETUP_PREFIX):].split("."), "the set-up"
+        schema, keys, where = SetupConfig, field[len(SETUP_PREFIX) :].split("."), "the set-up"
         if keys == ["name"]:
-            raise UsageError(f"--grid {option_name}: the set-up's name cannot be swept (it "
-                             f"keys the runs' random numbers); use --setup to choose it")
+            raise UsageError(
+                f"--grid {option_name}: the set-up's name cannot be swept (it "
+                f"keys the runs' random numbers); use --setup to choose it"
+            )
     else:
         schema, keys, where = ExperimentConfig, field.split("."), "the config"
     for depth, key in enumerate(keys):
         known = {f.name: f for f in dataclasses.fields(schema)}
         if key not in known:
-            raise UsageError(f"--grid {option_name}: {where} has no field {key!r} "
-                             f"(known: {', '.join(known)})")
+            raise UsageError(
+                f"--grid {option_name}: {where} has no field {key!r} (known: {', '.join(known)})"
+            )
         kind = known[key].type
         if depth < len(keys) - 1:
             if not dataclasses.is_dataclass(kind):
                 raise UsageError(f"--grid {option_name}: {key!r} has no fields under it")
             schema, where = kind, key
         elif dataclasses.is_dataclass(kind):
-            raise UsageError(f"--grid {option_name}: {field} is a section; sweep one of its "
-                             f"fields ({', '.join(f.name for f in dataclasses.fields(kind))})")
+            raise UsageError(
+                f"--grid {option_name}: {field} is a section; sweep one of its "
+                f"fields ({', '.join(f.name for f in dataclasses.fields(kind))})"
+            )
         elif typing.get_origin(kind) in (list, tuple):
-            raise UsageError(f"--grid {option_name}: {field} is a list, not a single value; "
-                             f"a grid sweeps one number or word per point")
+            raise UsageError(
+                f"--grid {option_name}: {field} is a list, not a single value; "
+                f"a grid sweeps one number or word per point"
+            )
 
 
 def _assign(data: dict, field: str, value) -> None:
     """Set ``field`` in config YAML data (``setup.*`` sets the one set-up of the sweep)."""
     if field.startswith(SETUP_PREFIX):
         (setup,) = data["setups"]
-        setup[field[len(SETUP_PREFIX):]] = value
+        setup[field[len(SETUP_PREFIX) :]] = value
         return
     *sections, key = field.split(".")
     for section in sections:
@@ -215,7 +245,7 @@ def read_field(config: ExperimentConfig, field: str):
     """The value of ``field`` in ``config`` (``setup.*`` from its one set-up)."""
     if field.startswith(SETUP_PREFIX):
         (setup,) = config.setups
-        target, path = setup, field[len(SETUP_PREFIX):]
+        target, path = setup, field[len(SETUP_PREFIX) :]
     else:
         target, path = config, field
     for key in path.split("."):

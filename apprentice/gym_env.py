@@ -85,7 +85,8 @@ class CleanTableEnv(gymnasium.Env):
             raise CleanTableError(
                 f"render_mode={render_mode!r} is not supported; use 'ansi' or None (Stable-"
                 f"Baselines3's make_vec_env asks for 'rgb_array' unless given "
-                f"env_kwargs={{'render_mode': None}})")
+                f"env_kwargs={{'render_mode': None}})"
+            )
         self.render_mode = render_mode
         self.observation_space = spaces.Discrete(task_model.NUM_STATES)
         self.action_space = spaces.Discrete(task_model.NUM_ACTIONS)
@@ -101,8 +102,9 @@ class CleanTableEnv(gymnasium.Env):
     def _info(self, **extra: Any) -> dict[str, Any]:
         return {"action_mask": self.action_masks().astype(np.int8), **extra}
 
-    def reset(self, *, seed: int | None = None,
-              options: dict[str, Any] | None = None) -> tuple[int, dict[str, Any]]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[int, dict[str, Any]]:
         super().reset(seed=seed)
         self._state = task_model.START
         self._needs_reset = False
@@ -110,11 +112,13 @@ class CleanTableEnv(gymnasium.Env):
 
     def step(self, action) -> tuple[int, float, bool, bool, dict[str, Any]]:
         if self._needs_reset:
-            raise CleanTableError("step() after the episode reached FINAL (or before the first "
-                                  "reset); call reset()")
+            raise CleanTableError(
+                "step() after the episode reached FINAL (or before the first reset); call reset()"
+            )
         if not self.action_space.contains(action):
-            raise CleanTableError(f"action {action!r} is not an action code "
-                                  f"0..{task_model.NUM_ACTIONS - 1}")
+            raise CleanTableError(
+                f"action {action!r} is not an action code 0..{task_model.NUM_ACTIONS - 1}"
+            )
         nxt = int(task_model.TRANSITIONS[self._state, int(action)])
         afforded = nxt != task_model.NOT_AFFORDED
         if afforded:
@@ -131,5 +135,6 @@ class CleanTableEnv(gymnasium.Env):
 
 
 if ENV_ID not in gymnasium.registry:
-    gymnasium.register(id=ENV_ID, entry_point=ENTRY_POINT,
-                       max_episode_steps=DEFAULT_MAX_EPISODE_STEPS)
+    gymnasium.register(
+        id=ENV_ID, entry_point=ENTRY_POINT, max_episode_steps=DEFAULT_MAX_EPISODE_STEPS
+    )

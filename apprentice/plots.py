@@ -23,8 +23,14 @@ def fig11_png(summary: dict) -> bytes:
         episodes = range(1, row["episodes"] + 1)
         label = f"{name} ({row['runs']} runs)"
         for axis in axes:
-            axis.fill_between(episodes, row["q25_actions"], row["q75_actions"], color=colour,
-                              alpha=0.18, linewidth=0)
+            axis.fill_between(
+                episodes,
+                row["q25_actions"],
+                row["q75_actions"],
+                color=colour,
+                alpha=0.18,
+                linewidth=0,
+            )
             axis.plot(episodes, row["mean_actions"], color=colour, label=label, linewidth=1.6)
     optimum = 13
     for axis, title in zip(axes, (f"cut at {FIG11_CUT} actions (as the paper)", "full range")):
@@ -36,8 +42,10 @@ def fig11_png(summary: dict) -> bytes:
     axes[0].set_ylim(0, FIG11_CUT)
     axes[1].set_ylim(bottom=0)
     axes[0].legend(loc="upper right")
-    figure.suptitle("Fig. 11: mean actions per episode, RL against IRL "
-                    "(bands: 25-75 % of runs; dotted: the 13-action optimum)")
+    figure.suptitle(
+        "Fig. 11: mean actions per episode, RL against IRL "
+        "(bands: 25-75 % of runs; dotted: the 13-action optimum)"
+    )
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
     plt.close(figure)

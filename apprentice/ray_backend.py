@@ -17,8 +17,10 @@ from apprentice.backends import Arrays, Job, Outcome, error_line
 from apprentice.results import Task
 from apprentice.systems.errors import UsageError
 
-INSTALL_HINT = ('Ray is not installed here; install the optional extra with '
-                'pip install -e ".[ray]" (or pip install "ray[default]"), or use --backend local')
+INSTALL_HINT = (
+    "Ray is not installed here; install the optional extra with "
+    'pip install -e ".[ray]" (or pip install "ray[default]"), or use --backend local'
+)
 
 IN_FLIGHT_PER_CPU = 2
 """Jobs kept submitted per cluster CPU, so a worker never idles while the driver submits."""
@@ -27,7 +29,7 @@ CONNECT_TIMEOUT_S = 10.0
 """How long ``check_address`` waits for a cluster's port to answer (ray.init itself retries
 for minutes against a port where nothing listens)."""
 
-LOCAL_OBJECT_STORE_BYTES = 256 * 1024 ** 2
+LOCAL_OBJECT_STORE_BYTES = 256 * 1024**2
 """Object store of a local Ray: results are a few kilobytes a task, so keep shared memory
 small on a machine others use."""
 
@@ -50,11 +52,16 @@ def check_address(address: str, timeout: float = CONNECT_TIMEOUT_S) -> None:
     try:
         socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
     except OSError as error:
-        why = (f"no answer within {timeout:g} s" if isinstance(error, TimeoutError)
-               else error.strerror or str(error))
-        raise UsageError(f"--address {address}: no Ray cluster answers there ({why}); start "
-                         f"one with `ray start --head`, or leave --address out for a local "
-                         f"Ray") from None
+        why = (
+            f"no answer within {timeout:g} s"
+            if isinstance(error, TimeoutError)
+            else error.strerror or str(error)
+        )
+        raise UsageError(
+            f"--address {address}: no Ray cluster answers there ({why}); start "
+            f"one with `ray start --head`, or leave --address out for a local "
+            f"Ray"
+        ) from None
 
 
 def _run_on_worker(config_text: str, task: Task) -> Arrays:
@@ -84,10 +91,15 @@ class RayBackend:
                     raise UsageError(
                         f"--address {address}: cannot join a Ray cluster there "
                         f"({error_line(error)}); start one with `ray start --head`, or leave "
-                        f"--address out for a local Ray") from None
+                        f"--address out for a local Ray"
+                    ) from None
             else:
-                ray.init(num_cpus=num_cpus or worker.default_workers(), include_dashboard=False,
-                         object_store_memory=LOCAL_OBJECT_STORE_BYTES, **options)
+                ray.init(
+                    num_cpus=num_cpus or worker.default_workers(),
+                    include_dashboard=False,
+                    object_store_memory=LOCAL_OBJECT_STORE_BYTES,
+                    **options,
+                )
         cpus = int(ray.cluster_resources().get("CPU", 1))
         self.cpus = max(1, cpus)
         self.capacity = IN_FLIGHT_PER_CPU * self.cpus

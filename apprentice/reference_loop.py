@@ -29,8 +29,9 @@ from apprentice.systems.task.symbolic_robot import execute_commands
 from apprentice.systems.task.task_model import START
 
 
-def RunReferenceLoop(config: ExperimentConfig, setup_name: str,
-                     run_indices: typing.Sequence[int]) -> SarsaState:
+def RunReferenceLoop(
+    config: ExperimentConfig, setup_name: str, run_indices: typing.Sequence[int]
+) -> SarsaState:
     """Learn the given runs of a set-up with the symbolic robot and the set-up's hearing (the
     recognition channel, or the speech path's cores)."""
     setup = config.setup(setup_name)
@@ -39,11 +40,13 @@ def RunReferenceLoop(config: ExperimentConfig, setup_name: str,
     teacher = advise_parameters(config, setup)
     if config.hearing.mode == "speech" and setup.teacher:
         from apprentice.diagrams.speech_hearing import PlainSpeechHearing
+
         hear = PlainSpeechHearing(config, setup, keys)
     else:
         hear = functools.partial(hear_through_channel, channel_accuracy(config, setup), keys)
-    predicted_next = load_affordance_answers(config.affordance.model,
-                                             config.affordance.weights).predict_table()
+    predicted_next = load_affordance_answers(
+        config.affordance.model, config.affordance.weights
+    ).predict_table()
     runs = len(keys)
     learner = SarsaState.initial(keys, params.episodes)
     observation = Observation.initial(runs, START)

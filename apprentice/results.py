@@ -30,8 +30,16 @@ from apprentice.systems.atomic_file import is_temporary_name, write_atomically
 from apprentice.systems.errors import UsageError
 
 CONFIG_FILE = "config.yaml"
-RESULT_FIELDS = ("episode_actions", "episode_rewards", "q", "advice_heard", "advice_followed",
-                 "advice_correct", "hearing_failures", "decisions")
+RESULT_FIELDS = (
+    "episode_actions",
+    "episode_rewards",
+    "q",
+    "advice_heard",
+    "advice_followed",
+    "advice_correct",
+    "hearing_failures",
+    "decisions",
+)
 """The per-run arrays of a SarsaState that a task returns and a part file keeps (with
 ``runs``)."""
 COMMAND_FILE = "command.txt"
@@ -80,24 +88,29 @@ class RunFolder:
             raise UsageError(
                 f"--out {self.root} holds the results of `apprentice {owner}` (see its "
                 f"{COMMAND_FILE}); `apprentice {self.command}` will not write there: use "
-                f"another --out, or delete {self.root} to start afresh")
+                f"another --out, or delete {self.root} to start afresh"
+            )
         if config_path.exists():
             if owner is None:
                 raise UsageError(
                     f"--out {self.root} holds a {CONFIG_FILE} but no {COMMAND_FILE}, so "
                     f"nothing says which command wrote it; use another --out, or delete "
-                    f"{self.root} to start afresh")
+                    f"{self.root} to start afresh"
+                )
             existing = config_path.read_text()
             if existing != config_text:
                 raise UsageError(
                     f"--out {self.root} holds results of a different config "
                     f"({_first_difference(existing, config_text)}); use another --out, or "
-                    f"delete {self.root} to start afresh")
+                    f"delete {self.root} to start afresh"
+                )
             self._remove_stale_temporaries()
             return
         if self.root.exists() and {path.name for path in self.root.iterdir()} - {COMMAND_FILE}:
-            raise UsageError(f"--out {self.root} is not empty and holds no {CONFIG_FILE}; "
-                             f"use an empty or new folder")
+            raise UsageError(
+                f"--out {self.root} is not empty and holds no {CONFIG_FILE}; "
+                f"use an empty or new folder"
+            )
         self._create()
         # The owner first: a kill between the two writes leaves a folder this command resumes.
         write_atomically(self.root / COMMAND_FILE, f"{self.command}\n")
@@ -117,10 +130,14 @@ class RunFolder:
             self.root.mkdir(parents=True, exist_ok=True)
         except OSError as error:
             existing = next(p for p in (self.root, *self.root.parents) if p.exists())
-            why = (f"{existing} is a file, not a folder" if not existing.is_dir()
-                   else error.strerror or type(error).__name__)
-            raise UsageError(f"--out {self.root} cannot be created ({why}); choose a folder "
-                             f"you can write to") from None
+            why = (
+                f"{existing} is a file, not a folder"
+                if not existing.is_dir()
+                else error.strerror or type(error).__name__
+            )
+            raise UsageError(
+                f"--out {self.root} cannot be created ({why}); choose a folder you can write to"
+            ) from None
 
     def _remove_stale_temporaries(self) -> None:
         """Delete what a run killed in the middle of a write left: the temporary files of
@@ -162,8 +179,9 @@ def interrupted_note(root: str | Path) -> str:
     kept = sum(1 for _ in Path(root).glob("**/parts/*/*.npz"))
     if not kept:
         return "no task had finished yet; rerun the same command to run them"
-    return (f"{kept} finished task(s) are kept in {root}/; rerun the same command to run only "
-            f"the rest")
+    return (
+        f"{kept} finished task(s) are kept in {root}/; rerun the same command to run only the rest"
+    )
 
 
 def _flatten(data, prefix: str = "") -> dict[str, object]:
@@ -183,6 +201,5 @@ def _first_difference(old: str, new: str) -> str:
         return "its config.yaml is unreadable"
     for field in sorted(set(old_flat) | set(new_flat)):
         if old_flat.get(field) != new_flat.get(field):
-            return (f"{field} is {old_flat.get(field)!r} there and {new_flat.get(field)!r} "
-                    f"here")
+            return f"{field} is {old_flat.get(field)!r} there and {new_flat.get(field)!r} here"
     return "the config files differ"

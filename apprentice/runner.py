@@ -42,9 +42,13 @@ class TasksFailed(ApprenticeError, RuntimeError):
         super().__init__(f"{len(self.failures)} task(s) failed twice:\n" + "\n".join(lines))
 
 
-def run_tasks_locally(config: ExperimentConfig, tasks: typing.Sequence[Task], workers: int,
-                      on_done: typing.Callable[[Task, dict[str, np.ndarray]], None],
-                      on_retry: typing.Callable[[str], None] = lambda line: None) -> None:
+def run_tasks_locally(
+    config: ExperimentConfig,
+    tasks: typing.Sequence[Task],
+    workers: int,
+    on_done: typing.Callable[[Task, dict[str, np.ndarray]], None],
+    on_retry: typing.Callable[[str], None] = lambda line: None,
+) -> None:
     """Run ``tasks`` on ``workers`` processes (in this process when 1), calling ``on_done``
     in this process as each task finishes, in completion order.
 
@@ -61,17 +65,24 @@ def run_tasks_locally(config: ExperimentConfig, tasks: typing.Sequence[Task], wo
         return
 
     config_text = dump_config(config)
-    jobs = [Job(key=index, config_text=config_text, task=task,
-                description=f"set-up {task.setup}, runs {task.runs[0]}-{task.runs[-1]}, "
-                            f"seed {config.seed}")
-            for index, task in enumerate(tasks)]
+    jobs = [
+        Job(
+            key=index,
+            config_text=config_text,
+            task=task,
+            description=f"set-up {task.setup}, runs {task.runs[0]}-{task.runs[-1]}, "
+            f"seed {config.seed}",
+        )
+        for index, task in enumerate(tasks)
+    ]
 
     def on_failure(failure) -> None:
         if failure.will_retry:
             on_retry(f"task failed: {failure.job.description}: {failure.error}; retrying once")
 
     with LocalBackend(min(workers, len(tasks))) as backend:
-        failures = run_jobs(backend, jobs, lambda job, arrays: on_done(job.task, arrays),
-                            on_failure)
+        failures = run_jobs(
+            backend, jobs, lambda job, arrays: on_done(job.task, arrays), on_failure
+        )
     if failures:
         raise TasksFailed(failures)

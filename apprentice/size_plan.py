@@ -63,8 +63,10 @@ class SizeEstimate:
 def estimate(blocks: typing.Sequence[Block], workers: int) -> SizeEstimate:
     """The memory of the runs of ``blocks`` on ``workers`` worker processes (1: the tasks run
     in the driver)."""
-    driver = PROCESS_BYTES + sum(block.runs * (block.episodes * DRIVER_BYTES_PER_EPISODE
-                                               + DRIVER_BYTES_PER_RUN) for block in blocks)
+    driver = PROCESS_BYTES + sum(
+        block.runs * (block.episodes * DRIVER_BYTES_PER_EPISODE + DRIVER_BYTES_PER_RUN)
+        for block in blocks
+    )
     task = max((block.task_bytes for block in blocks), default=0)
     workers = min(workers, sum(block.tasks for block in blocks))
     if workers <= 1:
@@ -94,8 +96,13 @@ def gib(size: float) -> str:
 REMEDY = "use fewer --runs or --episodes, or fewer --workers or a smaller runs_per_task"
 
 
-def check_fits(blocks: typing.Sequence[Block], workers: int, what: str,
-               available: int | None = None, remedy: str = REMEDY) -> SizeEstimate:
+def check_fits(
+    blocks: typing.Sequence[Block],
+    workers: int,
+    what: str,
+    available: int | None = None,
+    remedy: str = REMEDY,
+) -> SizeEstimate:
     """The estimate, or a UsageError naming it and the limit when it exceeds
     ``MEMORY_SHARE`` of the ``available`` memory (default: what this machine has now).
     ``what`` names the experiment's size in the message, e.g. ``3 set-ups x 100 runs``."""
@@ -105,10 +112,12 @@ def check_fits(blocks: typing.Sequence[Block], workers: int, what: str,
         return size
     limit = int(MEMORY_SHARE * available)
     if size.total > limit:
-        workers_part = (f" + {size.workers} worker(s) x {gib(size.per_worker)}"
-                        if size.workers else "")
+        workers_part = (
+            f" + {size.workers} worker(s) x {gib(size.per_worker)}" if size.workers else ""
+        )
         raise UsageError(
             f"{what} would need about {gib(size.total)} of memory ({gib(size.driver)} for "
             f"the results{workers_part}); the limit is {gib(limit)} ({MEMORY_SHARE:.0%} of "
-            f"the {gib(available)} available now): {remedy}")
+            f"the {gib(available)} available now): {remedy}"
+        )
     return size

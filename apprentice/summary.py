@@ -20,15 +20,22 @@ def _at_episode(curve: np.ndarray, episode: int) -> float | None:
     return float(curve[episode - 1]) if len(curve) >= episode else None
 
 
-def summarise_setup(config: ExperimentConfig, setup: SetupConfig, arrays: dict[str, np.ndarray],
-                    sentence_accuracy: float) -> dict:
+def summarise_setup(
+    config: ExperimentConfig,
+    setup: SetupConfig,
+    arrays: dict[str, np.ndarray],
+    sentence_accuracy: float,
+) -> dict:
     """Per-episode statistics over runs and the interactive feedback rate of one set-up."""
     actions = arrays["episode_actions"].astype(float)
     mean = actions.mean(axis=0)
     decisions = int(arrays["decisions"].sum())
     received = int(arrays["advice_correct"].sum())
-    formula = (config.teacher.feedback_probability * config.teacher.consistency
-               * sentence_accuracy if setup.teacher else 0.0)
+    formula = (
+        config.teacher.feedback_probability * config.teacher.consistency * sentence_accuracy
+        if setup.teacher
+        else 0.0
+    )
     paper = INTERACTIVE_FEEDBACK_RATE.get((setup.microphone, setup.placement))
     return {
         "teacher": setup.teacher,
@@ -46,8 +53,9 @@ def summarise_setup(config: ExperimentConfig, setup: SetupConfig, arrays: dict[s
         "last_10_mean": float(mean[-10:].mean()),
         "sentence_accuracy": sentence_accuracy if setup.teacher else None,
         "interactive_feedback_rate_formula": formula if setup.teacher else None,
-        "interactive_feedback_rate_measured": (received / decisions
-                                               if setup.teacher and decisions else None),
+        "interactive_feedback_rate_measured": (
+            received / decisions if setup.teacher and decisions else None
+        ),
         "interactive_feedback_rate_paper": paper / 100.0 if paper is not None else None,
         "instructions_heard": int(arrays["advice_heard"].sum()),
         "instructions_followed": int(arrays["advice_followed"].sum()),
@@ -67,9 +75,11 @@ def format_table(summary: dict) -> str:
     """The table ``reproduce`` prints: episodes 1, 10, 100, the last-ten mean, the hearing's
     sentence accuracy S_acc (Table II through the channel, measured on the speech path: the
     share of utterances heard as their own class), and I beside the paper's."""
-    header = (f"{'set-up':<18} {'ep 1':>7} {'ep 10':>7} {'ep 100':>7} {'last 10':>8}   "
-              f"{'S_acc':>8} {'I=L*C*S':>9} {'I measured':>10} {'I paper':>9}   "
-              f"spec reference ep 1/10/100")
+    header = (
+        f"{'set-up':<18} {'ep 1':>7} {'ep 10':>7} {'ep 100':>7} {'last 10':>8}   "
+        f"{'S_acc':>8} {'I=L*C*S':>9} {'I measured':>10} {'I paper':>9}   "
+        f"spec reference ep 1/10/100"
+    )
     lines = [header, "-" * len(header)]
     for name, row in summary["setups"].items():
         reference = SPEC_REFERENCE.get(name)
@@ -80,5 +90,6 @@ def format_table(summary: dict) -> str:
             f"{_fmt(row['interactive_feedback_rate_formula'], True):>9} "
             f"{_fmt(row['interactive_feedback_rate_measured'], True):>10} "
             f"{_fmt(row['interactive_feedback_rate_paper'], True):>9}   "
-            + ("/".join(f"{v:g}" for v in reference) if reference else "-"))
+            + ("/".join(f"{v:g}" for v in reference) if reference else "-")
+        )
     return "\n".join(lines)

@@ -51,22 +51,32 @@ def point_measures(arrays: dict[str, np.ndarray]) -> dict[str, float | int]:
         "near_optimal_episode": first_near_optimal_episode(actions),
         "final": actions[:, -WINDOW:].mean(axis=1),
     }
-    row: dict[str, float | int] = {"runs": int(actions.shape[0]),
-                                   "episodes": int(actions.shape[1])}
+    row: dict[str, float | int] = {"runs": int(actions.shape[0]), "episodes": int(actions.shape[1])}
     for name in MEASURES:
         values = per_run[name][~np.isnan(per_run[name])]
         row[name] = float(values.mean()) if len(values) else float("nan")
         row[f"{name}_std"] = float(values.std()) if len(values) else float("nan")
     row["near_optimal_missed"] = int(np.isnan(per_run["near_optimal_episode"]).sum())
     decisions = int(np.asarray(arrays["decisions"]).sum())
-    row["feedback_rate"] = (float(np.asarray(arrays["advice_correct"]).sum()) / decisions
-                            if decisions else 0.0)
+    row["feedback_rate"] = (
+        float(np.asarray(arrays["advice_correct"]).sum()) / decisions if decisions else 0.0
+    )
     return row
 
 
-SUMMARY_COLUMNS = ("runs", "failed_runs", "episodes", "early", "early_std",
-                   "near_optimal_episode", "near_optimal_episode_std", "near_optimal_missed",
-                   "final", "final_std", "feedback_rate")
+SUMMARY_COLUMNS = (
+    "runs",
+    "failed_runs",
+    "episodes",
+    "early",
+    "early_std",
+    "near_optimal_episode",
+    "near_optimal_episode_std",
+    "near_optimal_missed",
+    "final",
+    "final_std",
+    "feedback_rate",
+)
 """The measure columns of ``summary.csv`` after ``point``, the swept fields and ``setup``."""
 
 
@@ -90,10 +100,14 @@ def summary_csv(rows: typing.Sequence[dict], fields: typing.Sequence[str]) -> st
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["point", *map(field_column, fields), "setup", *SUMMARY_COLUMNS])
     for row in rows:
-        writer.writerow([row["point"], *(format_value(row["values"][f]) for f in fields),
-                         row["setup"],
-                         *(format_cell(row.get(column, float("nan")))
-                           for column in SUMMARY_COLUMNS)])
+        writer.writerow(
+            [
+                row["point"],
+                *(format_value(row["values"][f]) for f in fields),
+                row["setup"],
+                *(format_cell(row.get(column, float("nan"))) for column in SUMMARY_COLUMNS),
+            ]
+        )
     return buffer.getvalue()
 
 
@@ -106,13 +120,17 @@ def format_table(rows: typing.Sequence[dict], labels: typing.Sequence[str]) -> s
     """The table the sweep prints: one line per point with the measures and their spread
     (mean +- standard deviation over runs; ``I`` is the measured interactive feedback rate)."""
     width = max([len("point"), *(len(label) for label in labels)])
-    header = (f"{'#':>3} {'point':<{width}} {'runs':>5} {'ep 1-10':>15} "
-              f"{'near-optimal at':>16} {'last 10':>13} {'I':>7}")
+    header = (
+        f"{'#':>3} {'point':<{width}} {'runs':>5} {'ep 1-10':>15} "
+        f"{'near-optimal at':>16} {'last 10':>13} {'I':>7}"
+    )
     lines = [header, "-" * len(header)]
     for row, label in zip(rows, labels):
-        lines.append(f"{row['point']:>3} {label:<{width}} {row.get('runs', 0):>5} "
-                     f"{_mean_and_spread(row, 'early'):>15} "
-                     f"{_mean_and_spread(row, 'near_optimal_episode'):>16} "
-                     f"{_mean_and_spread(row, 'final'):>13} "
-                     f"{100 * row.get('feedback_rate', 0.0):6.2f}%")
+        lines.append(
+            f"{row['point']:>3} {label:<{width}} {row.get('runs', 0):>5} "
+            f"{_mean_and_spread(row, 'early'):>15} "
+            f"{_mean_and_spread(row, 'near_optimal_episode'):>16} "
+            f"{_mean_and_spread(row, 'final'):>13} "
+            f"{100 * row.get('feedback_rate', 0.0):6.2f}%"
+        )
     return "\n".join(lines)

@@ -48,7 +48,7 @@ class SessionResult:
     episode_actions: np.ndarray
     advice: int
     followed: int
-    ended: str        # "done" | "stopped" | "interrupted"
+    ended: str  # "done" | "stopped" | "interrupted"
     out: Path
 
 
@@ -107,23 +107,34 @@ def actions_plot_png(episode_actions: np.ndarray, records: typing.Sequence) -> b
 class TeachingSession:
     """One learning run taught by a person; ``run()`` steps it until done, stopped or Ctrl-C."""
 
-    def __init__(self, config, out: str | Path, meshcat=None, channels=None,
-                 announce: typing.Callable[[str], None] = print):
+    def __init__(
+        self,
+        config,
+        out: str | Path,
+        meshcat=None,
+        channels=None,
+        announce: typing.Callable[[str], None] = print,
+    ):
         from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram
         from apprentice.diagrams.config import dump_config
 
         self.out = Path(out)
         if (self.out / "advice.csv").exists():
-            raise UsageError(f"--out {str(out)!r} already holds a teaching session "
-                             "(advice.csv); choose another folder")
+            raise UsageError(
+                f"--out {str(out)!r} already holds a teaching session "
+                "(advice.csv); choose another folder"
+            )
         RunFolder(self.out, COMMAND).claim(dump_config(config))
         self.config = config
         self._announce = announce
         self.cleaning = MakeCleaningDiagram(
-            config, SETUP, [0], meshcat=meshcat,
-            human={"channels": channels, "announce": announce})
-        self.teacher = next(system for system in self.cleaning.diagram.GetSystems()
-                            if system.get_name() == "human_teacher")
+            config, SETUP, [0], meshcat=meshcat, human={"channels": channels, "announce": announce}
+        )
+        self.teacher = next(
+            system
+            for system in self.cleaning.diagram.GetSystems()
+            if system.get_name() == "human_teacher"
+        )
         self._written_sequence = -1
         self._plotted_episodes = -1
 
@@ -134,15 +145,25 @@ class TeachingSession:
         actions = state.episode_actions[:, :finished]
         records = list(self.teacher.desk.records)
         write_atomically(self.out / "advice.csv", advice_csv(records))
-        write_atomically(self.out / "episodes.csv", episodes_csv({SETUP: {
-            "runs": np.array([0]), "episode_actions": actions,
-            "episode_rewards": state.episode_rewards[:, :finished]}}))
+        write_atomically(
+            self.out / "episodes.csv",
+            episodes_csv(
+                {
+                    SETUP: {
+                        "runs": np.array([0]),
+                        "episode_actions": actions,
+                        "episode_rewards": state.episode_rewards[:, :finished],
+                    }
+                }
+            ),
+        )
         write_atomically(self.out / "qtable.npz", npz_bytes({SETUP: state.q.copy()}))
         if finished > max(self._plotted_episodes, 0):
             self._announce(f"episode {finished}: {int(actions[0, -1])} actions")
         if plot or finished != self._plotted_episodes:
-            write_atomically(self.out / "actions_per_episode.png",
-                             actions_plot_png(actions[0], records))
+            write_atomically(
+                self.out / "actions_per_episode.png", actions_plot_png(actions[0], records)
+            )
             self._plotted_episodes = finished
 
     def run(self) -> SessionResult:
@@ -165,8 +186,14 @@ class TeachingSession:
                 self._written_sequence = int(state.command_sequence[0])
 
         try:
-            AdvanceUntilDone(simulator, learner, done, self.cleaning.time_bound, on_step=keep,
-                             on_termination=self.cleaning.on_termination)
+            AdvanceUntilDone(
+                simulator,
+                learner,
+                done,
+                self.cleaning.time_bound,
+                on_step=keep,
+                on_termination=self.cleaning.on_termination,
+            )
             if self.teacher.stopped:
                 ended = "stopped"
         except KeyboardInterrupt:
@@ -179,7 +206,9 @@ class TeachingSession:
         self._write(state, plot=True)
         records = self.teacher.desk.records
         return SessionResult(
-            episode_actions=state.episode_actions[0, :int(state.episode[0])].copy(),
+            episode_actions=state.episode_actions[0, : int(state.episode[0])].copy(),
             advice=sum(1 for record in records if record.understood),
             followed=sum(1 for record in records if record.followed),
-            ended=ended, out=self.out)
+            ended=ended,
+            out=self.out,
+        )

@@ -52,5 +52,7 @@ def simulate_task_from_text(config_text: str, task: Task) -> tuple[Task, dict[st
 
 def default_workers() -> int:
     """All the cores this process may use."""
-    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-               else (os.cpu_count() or 1))
+    return max(
+        1,
+        len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1),
+    )

@@ -55,9 +55,15 @@ def lookup_microseconds(runs: int = 100, repeats: int = 2000) -> float:
     observations = []
     for _ in range(16):
         template = Observation.initial(runs, task_model.START)
-        observations.append(Observation(
-            state=rng.integers(0, task_model.NUM_STATES, runs), reward=template.reward,
-            terminated=template.terminated, succeeded=template.succeeded, step=template.step))
+        observations.append(
+            Observation(
+                state=rng.integers(0, task_model.NUM_STATES, runs),
+                reward=template.reward,
+                terminated=template.terminated,
+                succeeded=template.succeeded,
+                step=template.step,
+            )
+        )
     output = predictor.GetOutputPort("affordances")
     started = time.perf_counter()
     for i in range(repeats):
@@ -70,8 +76,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seeds", type=int, default=3, help="cross-validation seeds (spread)")
     parser.add_argument("--folds", type=int, default=5)
-    parser.add_argument("--draws", type=int, default=10,
-                        help="single Nguyen-Widrow draws to fit with LM (0: skip)")
+    parser.add_argument(
+        "--draws", type=int, default=10, help="single Nguyen-Widrow draws to fit with LM (0: skip)"
+    )
     args = parser.parse_args()
     print_calibration()
     torch.set_num_threads(1)
@@ -81,15 +88,21 @@ def main() -> None:
     for name in MODEL_NAMES:
         shipped = load_affordance_model(name)
         spread = held_out_spread(name, args.seeds, args.folds)
-        results[name] = {"all_pairs": accuracy(shipped.predict(states, actions), targets),
-                         "held_out": spread[0]}
+        results[name] = {
+            "all_pairs": accuracy(shipped.predict(states, actions), targets),
+            "held_out": spread[0],
+        }
         exact = [s["exact"] for s in spread]
         decision = [s["decision"] for s in spread]
-        results[name]["spread"] = (f"held out over {args.seeds} seeds: exact "
-                                   f"{100 * min(exact):.1f}-{100 * max(exact):.1f} %, decision "
-                                   f"{100 * min(decision):.1f}-{100 * max(decision):.1f} %")
-    print(f"affordance accuracy: shipped weights on all pairs; held out: {args.folds}-fold "
-          f"cross-validation, seed 0")
+        results[name]["spread"] = (
+            f"held out over {args.seeds} seeds: exact "
+            f"{100 * min(exact):.1f}-{100 * max(exact):.1f} %, decision "
+            f"{100 * min(decision):.1f}-{100 * max(decision):.1f} %"
+        )
+    print(
+        f"affordance accuracy: shipped weights on all pairs; held out: {args.folds}-fold "
+        f"cross-validation, seed 0"
+    )
     print(accuracy_table(results))
     for name, entry in results.items():
         print(f"{name}: {entry['spread']}")
@@ -97,15 +110,21 @@ def main() -> None:
     for name in MODEL_NAMES:
         started = time.perf_counter()
         model = train_model(name, seed=0)
-        print(f"{name}: training on all 368 pairs (seed 0) took "
-              f"{time.perf_counter() - started:.1f} s, {model.metadata['epochs']} epochs")
+        print(
+            f"{name}: training on all 368 pairs (seed 0) took "
+            f"{time.perf_counter() - started:.1f} s, {model.metadata['epochs']} epochs"
+        )
     if args.draws:
         fitted, seconds, epochs = single_draw_fits(args.draws)
-        print(f"dmlp: LM from a single Nguyen-Widrow draw fits 368/368 in {fitted} of "
-              f"{args.draws} draws (median {np.median(seconds):.1f} s, "
-              f"median {int(np.median(epochs))} epochs, at most 1000)")
-    print(f"AffordancePredictor: {lookup_microseconds():.1f} us per decision for 100 runs "
-          f"(new observation fixed, mask evaluated)")
+        print(
+            f"dmlp: LM from a single Nguyen-Widrow draw fits 368/368 in {fitted} of "
+            f"{args.draws} draws (median {np.median(seconds):.1f} s, "
+            f"median {int(np.median(epochs))} epochs, at most 1000)"
+        )
+    print(
+        f"AffordancePredictor: {lookup_microseconds():.1f} us per decision for 100 runs "
+        f"(new observation fixed, mask evaluated)"
+    )
 
 
 if __name__ == "__main__":

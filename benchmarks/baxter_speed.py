@@ -58,8 +58,15 @@ def run_episodes(driver: BaxterDriver, episodes: int) -> list:
         succeeded = sum(driver.execute(action) for action in optimal_plan())
         final = driver.task_state().is_final
         driver.execute(RESET)
-        results.append((time.perf_counter() - wall_start, driver.time - sim_start,
-                        time.process_time() - cpu_start, succeeded, final))
+        results.append(
+            (
+                time.perf_counter() - wall_start,
+                driver.time - sim_start,
+                time.process_time() - cpu_start,
+                succeeded,
+                final,
+            )
+        )
     return results
 
 
@@ -69,10 +76,12 @@ def bare_plant_speed(config, start_arm, log) -> tuple:
     physics = AddBaxterPlant(builder, config)
     physics.set_start_as_default(config, start_arm)
     times, values = log.sample_times(), log.data()
-    source = builder.AddSystem(TrajectorySource(
-        PiecewisePolynomial.FirstOrderHold(times - times[0], values)))
-    builder.Connect(source.get_output_port(),
-                    physics.plant.get_desired_state_input_port(physics.baxter))
+    source = builder.AddSystem(
+        TrajectorySource(PiecewisePolynomial.FirstOrderHold(times - times[0], values))
+    )
+    builder.Connect(
+        source.get_output_port(), physics.plant.get_desired_state_input_port(physics.baxter)
+    )
     simulator = Simulator(builder.Build())
     simulator.Initialize()
     duration = float(times[-1] - times[0])
@@ -83,8 +92,10 @@ def bare_plant_speed(config, start_arm, log) -> tuple:
 
 def planning_times(station, driver, repeats: int) -> list:
     planner, config = station.planner, station.config
-    spots = {name: planner.hover_q(name, getattr(config, name))
-             for name in ("home", "left_zone", "right_zone")}
+    spots = {
+        name: planner.hover_q(name, getattr(config, name))
+        for name in ("home", "left_zone", "right_zone")
+    }
     standing = {name: station.object_pose(driver.context, name) for name in ("sponge", "cup")}
     times = []
     for held in (None, "sponge", "cup"):
@@ -102,8 +113,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=3)
     parser.add_argument("--repeats", type=int, default=10)
-    parser.add_argument("--profile", action="store_true",
-                        help="profile one more episode and print the top Python functions")
+    parser.add_argument(
+        "--profile",
+        action="store_true",
+        help="profile one more episode and print the top Python functions",
+    )
     args = parser.parse_args()
     print_calibration()
     config = ExperimentConfig().baxter
@@ -113,27 +127,36 @@ def main() -> None:
     print(f"station built in {time.perf_counter() - began:.2f} s")
     results = run_episodes(driver, args.episodes)
     for episode, (wall, sim, cpu, succeeded, final) in enumerate(results, start=1):
-        print(f"optimal episode {episode}: {succeeded}/13 actions succeeded, final {final}; "
-              f"wall {wall:.2f} s (CPU {cpu:.2f} s), simulated {sim:.1f} s, real-time factor "
-              f"{sim / wall:.2f}")
+        print(
+            f"optimal episode {episode}: {succeeded}/13 actions succeeded, final {final}; "
+            f"wall {wall:.2f} s (CPU {cpu:.2f} s), simulated {sim:.1f} s, real-time factor "
+            f"{sim / wall:.2f}"
+        )
     wall, sim, cpu = (sum(r[i] for r in results) for i in range(3))
     bare_wall, bare_sim, bare_cpu = bare_plant_speed(
-        config, station.start_arm, station.command_log.FindLog(driver.context))
-    print(f"real-time factor, simulated s per wall s (per CPU s): full station "
-          f"{sim / wall:.2f} ({sim / cpu:.2f}) over {sim:.1f} s simulated; bare plant (same "
-          f"plant, controller, objects and arm motion) {bare_sim / bare_wall:.2f} "
-          f"({bare_sim / bare_cpu:.2f}) over {bare_sim:.1f} s; station / bare "
-          f"{(sim / wall) / (bare_sim / bare_wall):.2f} "
-          f"({(sim / cpu) / (bare_sim / bare_cpu):.2f})")
+        config, station.start_arm, station.command_log.FindLog(driver.context)
+    )
+    print(
+        f"real-time factor, simulated s per wall s (per CPU s): full station "
+        f"{sim / wall:.2f} ({sim / cpu:.2f}) over {sim:.1f} s simulated; bare plant (same "
+        f"plant, controller, objects and arm motion) {bare_sim / bare_wall:.2f} "
+        f"({bare_sim / bare_cpu:.2f}) over {bare_sim:.1f} s; station / bare "
+        f"{(sim / wall) / (bare_sim / bare_wall):.2f} "
+        f"({(sim / cpu) / (bare_sim / bare_cpu):.2f})"
+    )
     print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     times = planning_times(station, driver, args.repeats)
-    print(f"OMPL {config.planner} per go: {len(times)} plans, median "
-          f"{1000 * statistics.median(times):.1f} ms, p90 "
-          f"{1000 * times[int(0.9 * len(times))]:.1f} ms, max {1000 * times[-1]:.1f} ms")
+    print(
+        f"OMPL {config.planner} per go: {len(times)} plans, median "
+        f"{1000 * statistics.median(times):.1f} ms, p90 "
+        f"{1000 * times[int(0.9 * len(times))]:.1f} ms, max {1000 * times[-1]:.1f} ms"
+    )
     wipe = wipe_tracking(driver)
-    print(f"tip tracking along the table during the last clean's strokes: RMS "
-          f"{1000 * wipe.rms:.1f} mm, largest {1000 * wipe.largest:.1f} mm over "
-          f"{wipe.samples} samples")
+    print(
+        f"tip tracking along the table during the last clean's strokes: RMS "
+        f"{1000 * wipe.rms:.1f} mm, largest {1000 * wipe.largest:.1f} mm over "
+        f"{wipe.samples} samples"
+    )
     if args.profile:
         profiler = cProfile.Profile()
         profiler.enable()

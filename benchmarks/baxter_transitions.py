@@ -37,10 +37,16 @@ from apprentice.systems.task.task_model import (
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--unafforded", action="store_true",
-                        help="also force the 250 pairs that are not afforded")
-    parser.add_argument("--random-walk", type=int, default=0, metavar="N",
-                        help="then N random afforded actions in a row")
+    parser.add_argument(
+        "--unafforded", action="store_true", help="also force the 250 pairs that are not afforded"
+    )
+    parser.add_argument(
+        "--random-walk",
+        type=int,
+        default=0,
+        metavar="N",
+        help="then N random afforded actions in a row",
+    )
     args = parser.parse_args()
     print_calibration()
     driver = BaxterDriver(MakeBaxterStation(ExperimentConfig().baxter))
@@ -61,8 +67,10 @@ def main() -> int:
                 checked += 1
                 if not succeeded or reached != expected:
                     mismatched += 1
-                    print(f"MISMATCH {STATES[state].describe()} + {ACTIONS[action]}: got "
-                          f"{STATES[reached].describe()} ({driver.last_failure})")
+                    print(
+                        f"MISMATCH {STATES[state].describe()} + {ACTIONS[action]}: got "
+                        f"{STATES[reached].describe()} ({driver.last_failure})"
+                    )
                 elif expected not in snapshots:
                     snapshots[expected] = driver.snapshot()
                     queue.append(expected)
@@ -96,14 +104,18 @@ def random_walk(driver, steps: int, seed: int = 0) -> int:
         expected = int(TRANSITIONS[state, action])
         if not succeeded or reached != expected:
             wrong += 1
-            print(f"WALK MISMATCH {STATES[state].describe()} + {ACTIONS[action]}: got "
-                  f"{STATES[reached].describe()} ({driver.last_failure})")
+            print(
+                f"WALK MISMATCH {STATES[state].describe()} + {ACTIONS[action]}: got "
+                f"{STATES[reached].describe()} ({driver.last_failure})"
+            )
         state = reached
         if state == FINAL:
             driver.reset()
             state, episodes = START, episodes + 1
-    print(f"random walk: {steps} actions, {episodes} episodes finished, {wrong} mismatches; "
-          f"wall time {time.perf_counter() - began:.1f} s")
+    print(
+        f"random walk: {steps} actions, {episodes} episodes finished, {wrong} mismatches; "
+        f"wall time {time.perf_counter() - began:.1f} s"
+    )
     return wrong
 
 

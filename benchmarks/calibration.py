@@ -40,8 +40,9 @@ def cpu_model() -> str:
 
 
 def usable_cores() -> int:
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else \
-        (os.cpu_count() or 1)
+    return (
+        len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    )
 
 
 def _best_of(kernel) -> float:
@@ -71,10 +72,12 @@ def numpy_sort_seconds() -> float:
 def calibration_line() -> str:
     """The one-line calibration (takes about a second on a 2.0 GHz Xeon core)."""
     load = "/".join(f"{value:.2f}" for value in os.getloadavg())
-    return (f"calibration: {cpu_model()}, {os.cpu_count()} cores ({usable_cores()} usable), "
-            f"load {load}; pure-Python loop of {PYTHON_LOOP:.0e} adds "
-            f"{python_loop_seconds():.3f} s, numpy sort of {NUMPY_SORT:.0e} floats "
-            f"{numpy_sort_seconds():.3f} s (best of {REPEATS})")
+    return (
+        f"calibration: {cpu_model()}, {os.cpu_count()} cores ({usable_cores()} usable), "
+        f"load {load}; pure-Python loop of {PYTHON_LOOP:.0e} adds "
+        f"{python_loop_seconds():.3f} s, numpy sort of {NUMPY_SORT:.0e} floats "
+        f"{numpy_sort_seconds():.3f} s (best of {REPEATS})"
+    )
 
 
 def print_calibration() -> None:

@@ -33,26 +33,39 @@ COMPARED = ("episodes.csv", "summary.json", "summary.csv", "qtables.npz", "fig11
 
 
 def run_once(arguments: list[str], pythonpath: str | None, out: Path, checkout: Path) -> float:
-    arguments = [str(checkout / part) if part.startswith("scenarios/") else part
-                 for part in arguments]
+    arguments = [
+        str(checkout / part) if part.startswith("scenarios/") else part for part in arguments
+    ]
     env = dict(os.environ)
     if pythonpath:
         env["PYTHONPATH"] = pythonpath
     started = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "apprentice.cli", *arguments, "--out", str(out)],
-                   env=env, cwd="/", check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [sys.executable, "-m", "apprentice.cli", *arguments, "--out", str(out)],
+        env=env,
+        cwd="/",
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
     return time.perf_counter() - started
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--compare", metavar="PYTHONPATH",
-                        help="also time the code importable from this PYTHONPATH")
-    parser.add_argument("--compare-checkout", metavar="DIR", type=Path, default=CHECKOUT,
-                        help="the compared code's checkout, for its scenarios/ files")
+    parser.add_argument(
+        "--compare", metavar="PYTHONPATH", help="also time the code importable from this PYTHONPATH"
+    )
+    parser.add_argument(
+        "--compare-checkout",
+        metavar="DIR",
+        type=Path,
+        default=CHECKOUT,
+        help="the compared code's checkout, for its scenarios/ files",
+    )
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("command", nargs=argparse.REMAINDER,
-                        help="the apprentice command and its options, after --")
+    parser.add_argument(
+        "command", nargs=argparse.REMAINDER, help="the apprentice command and its options, after --"
+    )
     args = parser.parse_args()
     command = [part for part in args.command if part != "--"]
     print(calibration_line())

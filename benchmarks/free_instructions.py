@@ -65,8 +65,9 @@ class Hypotheses:
         key = json.dumps([text, voice, microphone.key, self.decoder.settings_key])
         if key not in self.table:
             clean = self.synthesizer.render(text, voice)
-            captured = microphone.capture(clean, noise_generator("free instructions", text,
-                                                                 voice, microphone.key, 0))
+            captured = microphone.capture(
+                clean, noise_generator("free instructions", text, voice, microphone.key, 0)
+            )
             self.table[key] = list(self.decoder.decode(captured).hypotheses)
             self.decoded += 1
             if self.decoded % SAVE_EVERY == 0:
@@ -86,22 +87,27 @@ class Hypotheses:
 def typed(understanding: InstructionUnderstanding, items, instructions) -> list[str]:
     right = sum(understanding.understand_text(t).action == a for t, a in items if a is not None)
     refused = sum(understanding.understand_text(t).action is None for t, a in items if a is None)
-    sentences = sum(understanding.understand_text(s).action == c
-                    for s, c in zip(instructions.sentences, instructions.classes))
+    sentences = sum(
+        understanding.understand_text(s).action == c
+        for s, c in zip(instructions.sentences, instructions.classes)
+    )
     n_free = sum(a is not None for _, a in items)
-    return [f"typed free instructions, right class: {percent(right, n_free)}   (goal >= 95 %)",
-            f"typed not-instructions, refused:     {percent(refused, len(items) - n_free)}"
-            "   (goal >= 90 %)",
-            "typed 33 sentences, right class:     "
-            f"{percent(sentences, len(instructions.sentences))}"]
+    return [
+        f"typed free instructions, right class: {percent(right, n_free)}   (goal >= 95 %)",
+        f"typed not-instructions, refused:     {percent(refused, len(items) - n_free)}"
+        "   (goal >= 90 %)",
+        f"typed 33 sentences, right class:     {percent(sentences, len(instructions.sentences))}",
+    ]
 
 
 def spoken(understanding, hypotheses: Hypotheses, items, instructions, voices, show: bool):
     microphone = MicrophoneModel("headset", "normal")
     matcher = understanding.matcher
-    groups = {"free instructions": [(t, a) for t, a in items if a is not None],
-              "33 sentences": list(zip(instructions.sentences, instructions.classes)),
-              "not-instructions": [(t, a) for t, a in items if a is None]}
+    groups = {
+        "free instructions": [(t, a) for t, a in items if a is not None],
+        "33 sentences": list(zip(instructions.sentences, instructions.classes)),
+        "not-instructions": [(t, a) for t, a in items if a is None],
+    }
     lines, failures = [], []
     for name, group in groups.items():
         old = new = 0
@@ -121,17 +127,24 @@ def spoken(understanding, hypotheses: Hypotheses, items, instructions, voices, s
                 new += ok
                 hits += ok
                 if not ok and show:
-                    failures.append(f"  {voice:<12} {text!r} -> {result.action} "
-                                    f"({result.confidence:.2f}, {result.reason}) {heard[:3]}")
+                    failures.append(
+                        f"  {voice:<12} {text!r} -> {result.action} "
+                        f"({result.confidence:.2f}, {result.reason}) {heard[:3]}"
+                    )
             per_voice[voice] = hits / len(group)
         total = len(group) * len(voices)
         what = "refused" if name == "not-instructions" else "right class"
-        goal = {"free instructions": "   (goal >= 85 %)",
-                "33 sentences": "   (goal: no worse than the matcher alone)"}.get(name, "")
-        lines.append(f"spoken {name}, {what}: phonetic matcher alone {percent(old, total)}, "
-                     f"with free understanding {percent(new, total)}{goal}")
-        lines.append("    per voice: " + ", ".join(f"{v} {100 * r:.1f} %"
-                                                   for v, r in per_voice.items()))
+        goal = {
+            "free instructions": "   (goal >= 85 %)",
+            "33 sentences": "   (goal: no worse than the matcher alone)",
+        }.get(name, "")
+        lines.append(
+            f"spoken {name}, {what}: phonetic matcher alone {percent(old, total)}, "
+            f"with free understanding {percent(new, total)}{goal}"
+        )
+        lines.append(
+            "    per voice: " + ", ".join(f"{v} {100 * r:.1f} %" for v, r in per_voice.items())
+        )
     return lines, failures
 
 
@@ -163,12 +176,15 @@ def main() -> None:
     decoder = SpeechDecoder(instructions, "generic")
     hypotheses = Hypotheses(args.hypotheses_cache, decoder, Synthesizer(instructions))
     try:
-        lines, failures = spoken(understanding, hypotheses, items, instructions, args.voices,
-                                 args.show_failures)
+        lines, failures = spoken(
+            understanding, hypotheses, items, instructions, args.voices, args.show_failures
+        )
     finally:
         hypotheses.save()
-    print(f"spoken through the headset at normal distance, voices {', '.join(args.voices)}; "
-          f"{hypotheses.decoded} utterances decoded in {time.perf_counter() - started:.0f} s")
+    print(
+        f"spoken through the headset at normal distance, voices {', '.join(args.voices)}; "
+        f"{hypotheses.decoded} utterances decoded in {time.perf_counter() - started:.0f} s"
+    )
     for line in lines + failures:
         print(line)
 

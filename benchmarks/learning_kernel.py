@@ -59,8 +59,9 @@ def _mix(z: np.ndarray) -> np.ndarray:
 _GATHER = np.uint64(0x0102040810204080)
 _BITS = (np.arange(256)[:, None] >> np.arange(8)) & 1
 _COUNT = _BITS.sum(axis=1)
-_KTH = np.array([np.pad(np.flatnonzero(row), (0, 8 - row.sum()), constant_values=-1)
-                 for row in _BITS])
+_KTH = np.array(
+    [np.pad(np.flatnonzero(row), (0, 8 - row.sum()), constant_values=-1) for row in _BITS]
+)
 
 
 def _choose(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -84,14 +85,17 @@ class KernelResult:
     decisions: np.ndarray
 
 
-def RunKernel(config: ExperimentConfig, setup_name: str,
-              run_indices: typing.Sequence[int]) -> KernelResult:
+def RunKernel(
+    config: ExperimentConfig, setup_name: str, run_indices: typing.Sequence[int]
+) -> KernelResult:
     """Learn the given runs of a set-up (symbolic robot; channel or cached speech hearing)."""
     setup = config.setup(setup_name)
     keys = setup_run_keys(config, setup, run_indices)
     learner, teacher = sarsa_parameters(config), advise_parameters(config, setup)
-    afforded_table = load_affordance_answers(config.affordance.model,
-                                             config.affordance.weights).predict_table() >= 0
+    afforded_table = (
+        load_affordance_answers(config.affordance.model, config.affordance.weights).predict_table()
+        >= 0
+    )
     speech = config.hearing.mode == "speech" and setup.teacher
     if speech:
         from apprentice.diagrams.speech_hearing import load_replay_table, speech_settings
@@ -114,15 +118,23 @@ def RunKernel(config: ExperimentConfig, setup_name: str,
         episode_actions=np.zeros((runs, episodes), np.int64),
         episode_rewards=np.zeros((runs, episodes)),
         q=np.zeros((runs, *TRANSITIONS.shape)),
-        **{name: np.zeros(runs, np.int64) for name in (
-            "advice_heard", "advice_followed", "advice_correct", "hearing_failures",
-            "decisions")})
+        **{
+            name: np.zeros(runs, np.int64)
+            for name in (
+                "advice_heard",
+                "advice_followed",
+                "advice_correct",
+                "hearing_failures",
+                "decisions",
+            )
+        },
+    )
     # The active runs' arrays (compacted when runs finish); ``run`` maps them back.
     run = np.arange(runs)
     key = np.asarray(keys, np.uint64)
     q = out.q.copy()
-    table_state = np.full(runs, START)     # the robot's state
-    state = np.zeros(runs, np.int64)       # s_t and a_t of the learner
+    table_state = np.full(runs, START)  # the robot's state
+    state = np.zeros(runs, np.int64)  # s_t and a_t of the learner
     action = np.zeros(runs, np.int64)
     in_episode = np.zeros(runs, bool)
     actions_in_episode = np.zeros(runs, np.int64)
@@ -179,8 +191,7 @@ def RunKernel(config: ExperimentConfig, setup_name: str,
             else:
                 offset = 1 + np.minimum((u[8] * 7).astype(np.int64), 6)
                 recognised = u[7] < accuracy
-                heard = np.where(speaks, np.where(recognised, advice, (advice + offset) % 8),
-                                 -1)
+                heard = np.where(speaks, np.where(recognised, advice, (advice + offset) % 8), -1)
                 failed = np.zeros(run.size, bool)
                 correct = speaks & recognised & right
             was_heard = continuing & (heard >= 0)
@@ -197,14 +208,16 @@ def RunKernel(config: ExperimentConfig, setup_name: str,
         bootstrap = np.where(continuing, q[rows, table_state, np.maximum(choice, 0)], 0.0)
         update = continuing | terminal
         target = reward + learner.gamma * bootstrap
-        q[rows[update], state[update], action[update]] = (
-            q_old[update] + learner.alpha * (target[update] - q_old[update]))
+        q[rows[update], state[update], action[update]] = q_old[update] + learner.alpha * (
+            target[update] - q_old[update]
+        )
 
         ending = np.flatnonzero(terminal | truncated)
         if ending.size:
             out.episode_actions[run[ending], episode[ending]] = actions_in_episode[ending]
             out.episode_rewards[run[ending], episode[ending]] = np.where(
-                terminal[ending], reward[ending], 0.0)
+                terminal[ending], reward[ending], 0.0
+            )
             episode[ending] += 1
             actions_in_episode[ending] = 0
         acting = ~(terminal | truncated)
@@ -220,12 +233,28 @@ def RunKernel(config: ExperimentConfig, setup_name: str,
         if finished.any():
             gone, kept = run[finished], ~finished
             out.q[gone] = q[finished]
-            for row, name in enumerate(("advice_heard", "advice_followed", "advice_correct",
-                                        "hearing_failures", "decisions")):
+            for row, name in enumerate(
+                (
+                    "advice_heard",
+                    "advice_followed",
+                    "advice_correct",
+                    "hearing_failures",
+                    "decisions",
+                )
+            ):
                 getattr(out, name)[gone] = counts[row, finished]
             run, key, q, table_state, state, action = (
-                run[kept], key[kept], q[kept], table_state[kept], state[kept], action[kept])
+                run[kept],
+                key[kept],
+                q[kept],
+                table_state[kept],
+                state[kept],
+                action[kept],
+            )
             in_episode, actions_in_episode, episode = (
-                in_episode[kept], actions_in_episode[kept], episode[kept])
+                in_episode[kept],
+                actions_in_episode[kept],
+                episode[kept],
+            )
             counts, command = counts[:, kept], command[kept]
     return out

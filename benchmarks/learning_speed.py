@@ -50,44 +50,61 @@ def check_equal(name: str, reference, other) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", default="100",
-                        help="comma-separated numbers of runs stepped together (default 100)")
+    parser.add_argument(
+        "--runs",
+        default="100",
+        help="comma-separated numbers of runs stepped together (default 100)",
+    )
     parser.add_argument("--setups", default="rl,irl_pro1_1m")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-reproduce", action="store_true")
     args = parser.parse_args()
     print_calibration()
     config = load_config()
-    print(f"hearing: {config.hearing.mode} ({config.hearing.speech}); "
-          f"{config.episodes} episodes; best of {args.repeats}")
-    print(f"{'set-up':<14} {'runs':>5} {'kernel dec/s':>13} {'Diagram dec/s':>14} "
-          f"{'plain loop dec/s':>17} {'Diagram/kernel':>15}")
+    print(
+        f"hearing: {config.hearing.mode} ({config.hearing.speech}); "
+        f"{config.episodes} episodes; best of {args.repeats}"
+    )
+    print(
+        f"{'set-up':<14} {'runs':>5} {'kernel dec/s':>13} {'Diagram dec/s':>14} "
+        f"{'plain loop dec/s':>17} {'Diagram/kernel':>15}"
+    )
     for runs in (int(value) for value in args.runs.split(",")):
         for setup in args.setups.split(","):
             indices = range(runs)
             runners = {
                 "kernel": functools.partial(RunKernel, config, setup, indices),
                 "Diagram": lambda setup=setup, indices=indices: SimulateUntilDone(
-                    MakeCleaningDiagram(config, setup, indices)),
+                    MakeCleaningDiagram(config, setup, indices)
+                ),
                 "plain": functools.partial(RunReferenceLoop, config, setup, indices),
             }
             rates, results = {}, {}
             for name, runner in runners.items():
                 rates[name], results[name] = best_rate(runner, args.repeats)
             kernel, diagram, plain = rates["kernel"], rates["Diagram"], rates["plain"]
-            by_diagram, by_kernel, by_plain = (results[name] for name in ("Diagram", "kernel",
-                                                                           "plain"))
+            by_diagram, by_kernel, by_plain = (
+                results[name] for name in ("Diagram", "kernel", "plain")
+            )
             check_equal("the kernel", by_diagram, by_kernel)
             check_equal("the plain loop", by_diagram, by_plain)
-            print(f"{setup:<14} {runs:>5} {kernel:13,.0f} {diagram:14,.0f} {plain:17,.0f} "
-                  f"{diagram / kernel:15.2f}", flush=True)
+            print(
+                f"{setup:<14} {runs:>5} {kernel:13,.0f} {diagram:14,.0f} {plain:17,.0f} "
+                f"{diagram / kernel:15.2f}",
+                flush=True,
+            )
     if not args.no_reproduce:
         with tempfile.TemporaryDirectory() as out:
             started = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "apprentice.cli", "reproduce", "--out", out,
-                            "--quiet"], check=True, stdout=subprocess.DEVNULL)
-            print(f"default `apprentice reproduce` (fresh --out, all cores): "
-                  f"{time.perf_counter() - started:.1f} s wall")
+            subprocess.run(
+                [sys.executable, "-m", "apprentice.cli", "reproduce", "--out", out, "--quiet"],
+                check=True,
+                stdout=subprocess.DEVNULL,
+            )
+            print(
+                f"default `apprentice reproduce` (fresh --out, all cores): "
+                f"{time.perf_counter() - started:.1f} s wall"
+            )
     print_calibration()
 
 

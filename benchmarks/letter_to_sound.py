@@ -34,8 +34,10 @@ def main() -> None:
         edits += Levenshtein.distance(truth, guess)
         length += len(truth)
         exact += truth == guess
-    print(f"{args.words} CMUdict words: phoneme error rate {100 * edits / length:.1f} %, "
-          f"words exactly right {100 * exact / args.words:.1f} %")
+    print(
+        f"{args.words} CMUdict words: phoneme error rate {100 * edits / length:.1f} %, "
+        f"words exactly right {100 * exact / args.words:.1f} %"
+    )
 
 
 if __name__ == "__main__":

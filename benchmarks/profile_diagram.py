@@ -26,10 +26,20 @@ import time
 from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 from apprentice.diagrams.config import load_config
 
-WRAPPERS = ("learner.py", "teacher.py", "symbolic_table.py", "predictor.py",
-            "affordance_predictor.py", "teacher_voice.py", "microphone.py",
-            "speech_recognizer.py", "recognition_channel.py", "run_until.py",
-            "cleaning_diagram.py", "<string>")
+WRAPPERS = (
+    "learner.py",
+    "teacher.py",
+    "symbolic_table.py",
+    "predictor.py",
+    "affordance_predictor.py",
+    "teacher_voice.py",
+    "microphone.py",
+    "speech_recognizer.py",
+    "recognition_channel.py",
+    "run_until.py",
+    "cleaning_diagram.py",
+    "<string>",
+)
 COPIES = ("copy.py", "__deepcopy__", "make_writable", "'copy' of 'numpy.ndarray'")
 
 
@@ -65,9 +75,11 @@ def main() -> None:
         totals[name] = totals.get(name, 0.0) + tottime
     whole = sum(totals.values())
     periods = int(learner.command_sequence.max())
-    print(f"{args.setup}, {args.runs} runs: {int(learner.episode_actions.sum()):,} decisions, "
-          f"{periods:,} periods, {elapsed:.2f} s under cProfile "
-          f"({1e6 * elapsed / periods:.0f} us per period)")
+    print(
+        f"{args.setup}, {args.runs} runs: {int(learner.episode_actions.sum()):,} decisions, "
+        f"{periods:,} periods, {elapsed:.2f} s under cProfile "
+        f"({1e6 * elapsed / periods:.0f} us per period)"
+    )
     for name in ("Drake", "state copies", "system wrappers", "cores"):
         print(f"  {name:<16} {100 * totals.get(name, 0.0) / whole:5.1f} %")
     if args.top:

@@ -32,8 +32,14 @@ from apprentice.worker import task_arrays
 
 def assembly_peak(runs: int, episodes: int) -> int:
     """Peak traced bytes of gathering and writing the results of ``runs`` x ``episodes``."""
-    config = load_config(overrides=[f"runs={runs}", f"episodes={episodes}", "runs_per_task=50",
-                                    "hearing.mode=channel"])
+    config = load_config(
+        overrides=[
+            f"runs={runs}",
+            f"episodes={episodes}",
+            "runs_per_task=50",
+            "hearing.mode=channel",
+        ]
+    )
     names = [setup.name for setup in config.setups]
     tasks = plan_tasks(config, names)
     rng = np.random.default_rng(0)
@@ -47,8 +53,10 @@ def assembly_peak(runs: int, episodes: int) -> int:
             folder.save_part(task, task_arrays(task, learner))
         tracemalloc.start()
         results = {name: gather_setup(folder, tasks, name) for name in names}
-        summaries = [summarise_setup(config, config.setup(name), arrays, 0.5)
-                     for name, arrays in results.items()]
+        summaries = [
+            summarise_setup(config, config.setup(name), arrays, 0.5)
+            for name, arrays in results.items()
+        ]
         text = episodes_csv(results).encode()
         q = npz_bytes({name: arrays["q"] for name, arrays in results.items()})
         peak = tracemalloc.get_traced_memory()[1]
@@ -79,17 +87,21 @@ def main() -> None:
     cells = [setups * args.runs * e for e in args.episodes]
     per_cell = (large - small) / (cells[1] - cells[0])
     per_run = (small - per_cell * cells[0]) / (setups * args.runs)
-    print(f"driver: {small / 2**20:.1f} MiB at {args.runs} runs x {args.episodes[0]} episodes "
-          f"x {setups} set-ups, {large / 2**20:.1f} MiB at {args.episodes[1]} episodes: "
-          f"{per_cell:.0f} B per run-episode, {per_run:.0f} B per run "
-          f"(size_plan uses {size_plan.DRIVER_BYTES_PER_EPISODE} and "
-          f"{size_plan.DRIVER_BYTES_PER_RUN})")
+    print(
+        f"driver: {small / 2**20:.1f} MiB at {args.runs} runs x {args.episodes[0]} episodes "
+        f"x {setups} set-ups, {large / 2**20:.1f} MiB at {args.episodes[1]} episodes: "
+        f"{per_cell:.0f} B per run-episode, {per_run:.0f} B per run "
+        f"(size_plan uses {size_plan.DRIVER_BYTES_PER_EPISODE} and "
+        f"{size_plan.DRIVER_BYTES_PER_RUN})"
+    )
     small, large = (learner_peak(50, e) for e in args.episodes)
     per_cell = (large - small) / (50 * (args.episodes[1] - args.episodes[0]))
     per_run = (small - per_cell * 50 * args.episodes[0]) / 50
-    print(f"worker learner state (+ 2 copies): {per_cell:.0f} B per run-episode, "
-          f"{per_run:.0f} B per run (size_plan uses {size_plan.WORKER_BYTES_PER_EPISODE} "
-          f"and {size_plan.WORKER_BYTES_PER_RUN})")
+    print(
+        f"worker learner state (+ 2 copies): {per_cell:.0f} B per run-episode, "
+        f"{per_run:.0f} B per run (size_plan uses {size_plan.WORKER_BYTES_PER_EPISODE} "
+        f"and {size_plan.WORKER_BYTES_PER_RUN})"
+    )
 
 
 if __name__ == "__main__":

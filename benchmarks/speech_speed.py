@@ -41,7 +41,8 @@ from apprentice.systems.speech.voices import Synthesizer
 def decoding_rtf(settings, synthesizer, utterances: int) -> dict:
     audio = []
     for index, (microphone, placement) in enumerate(
-            [(m, p) for m in MICROPHONES for p in PLACEMENTS]):
+        [(m, p) for m in MICROPHONES for p in PLACEMENTS]
+    ):
         model = MicrophoneModel(microphone, placement)
         for k in range(utterances // 10 + 1):
             sentence = settings.instructions.sentences[(index * 7 + k * 3) % 33]
@@ -54,14 +55,18 @@ def decoding_rtf(settings, synthesizer, utterances: int) -> dict:
         settings.decoder.decode(samples)
     cpu = time.process_time() - started
     seconds = sum(len(a) for a in audio) / SAMPLE_RATE
-    return {"utterances": len(audio), "audio_s": round(seconds, 1),
-            "cpu_rtf": round(cpu / seconds, 3),
-            "wall_rtf": round((time.perf_counter() - wall) / seconds, 3)}
+    return {
+        "utterances": len(audio),
+        "audio_s": round(seconds, 1),
+        "cpu_rtf": round(cpu / seconds, 3),
+        "wall_rtf": round((time.perf_counter() - wall) / seconds, 3),
+    }
 
 
 def postprocessing_time(settings) -> dict:
-    lists = [entry["h"] for entry in _cache(settings.cache_path).recognitions.values()
-             if entry["h"]]
+    lists = [
+        entry["h"] for entry in _cache(settings.cache_path).recognitions.values() if entry["h"]
+    ]
     matcher = settings.matcher
     times = []
     for hypotheses in lists:
@@ -69,8 +74,11 @@ def postprocessing_time(settings) -> dict:
         started = time.perf_counter()
         matcher.match(hypotheses)
         times.append(time.perf_counter() - started)
-    return {"lists": len(lists), "mean_ms": round(1e3 * statistics.fmean(times), 3),
-            "p95_ms": round(1e3 * float(np.quantile(times, 0.95)), 3)}
+    return {
+        "lists": len(lists),
+        "mean_ms": round(1e3 * statistics.fmean(times), 3),
+        "p95_ms": round(1e3 * float(np.quantile(times, 0.95)), 3),
+    }
 
 
 def corpus_time(settings, synthesizer, fraction: float) -> dict:
@@ -82,18 +90,26 @@ def corpus_time(settings, synthesizer, fraction: float) -> dict:
             model = MicrophoneModel(microphone, placement)
             for entry in chosen:
                 started = time.perf_counter()
-                samples = render_entry(synthesizer, model,
-                                       settings.instructions.sentences[entry.sentence],
-                                       settings.voices[entry.voice], entry.draw)
+                samples = render_entry(
+                    synthesizer,
+                    model,
+                    settings.instructions.sentences[entry.sentence],
+                    settings.voices[entry.voice],
+                    entry.draw,
+                )
                 middle = time.perf_counter()
                 settings.decoder.decode(samples)
                 render += middle - started
                 decode += time.perf_counter() - middle
     scale = len(entries) / len(chosen)
     total = len(entries) * len(MICROPHONES) * len(PLACEMENTS)
-    return {"utterances": total, "measured": len(chosen) * len(MICROPHONES) * len(PLACEMENTS),
-            "render_s": round(render * scale, 1), "decode_s": round(decode * scale, 1),
-            "total_min": round((render + decode) * scale / 60, 2)}
+    return {
+        "utterances": total,
+        "measured": len(chosen) * len(MICROPHONES) * len(PLACEMENTS),
+        "render_s": round(render * scale, 1),
+        "decode_s": round(decode * scale, 1),
+        "total_min": round((render + decode) * scale / 60, 2),
+    }
 
 
 def reset_cost(settings) -> dict:
@@ -130,8 +146,9 @@ def main() -> None:
     parser.add_argument("--corpus-fraction", type=float, default=0.1)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--skip-reproduce", action="store_true")
-    parser.add_argument("--reset-only", action="store_true",
-                        help="measure only the decoder reset (4.)")
+    parser.add_argument(
+        "--reset-only", action="store_true", help="measure only the decoder reset (4.)"
+    )
     args = parser.parse_args()
     print_calibration()
     settings = speech_settings(load_config(overrides=["hearing.mode=speech"]).hearing)
@@ -139,11 +156,15 @@ def main() -> None:
     if args.reset_only:
         return
     synthesizer = Synthesizer(settings.instructions)
-    print("decoding (generic LM, 10-best, one core):", decoding_rtf(settings, synthesizer,
-                                                                   args.rtf_utterances))
+    print(
+        "decoding (generic LM, 10-best, one core):",
+        decoding_rtf(settings, synthesizer, args.rtf_utterances),
+    )
     print("post-processing per utterance:", postprocessing_time(settings))
-    print(f"Table II corpus, voices {', '.join(settings.voices)}:",
-          corpus_time(settings, synthesizer, args.corpus_fraction))
+    print(
+        f"Table II corpus, voices {', '.join(settings.voices)}:",
+        corpus_time(settings, synthesizer, args.corpus_fraction),
+    )
     if not args.skip_reproduce:
         print(f"default reproduce, {args.workers} workers (s):", reproduce_time(args.workers))
 

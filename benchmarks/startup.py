@@ -44,16 +44,20 @@ def one_start(pythonpath: str | None) -> tuple[float, str]:
     if pythonpath:
         env["PYTHONPATH"] = pythonpath
     started = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", PROBE], env=env, check=True, cwd="/",
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", PROBE], env=env, check=True, cwd="/", capture_output=True, text=True
+    )
     return time.perf_counter() - started, done.stdout.strip()
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--compare", metavar="PYTHONPATH",
-                        help="also time the code importable from this PYTHONPATH (e.g. an old "
-                             "checkout's package folder)")
+    parser.add_argument(
+        "--compare",
+        metavar="PYTHONPATH",
+        help="also time the code importable from this PYTHONPATH (e.g. an old "
+        "checkout's package folder)",
+    )
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     print(calibration_line())
@@ -67,8 +71,10 @@ def main() -> None:
             seconds, notes[name] = one_start(path)
             times[name].append(seconds)
     for name, values in times.items():
-        print(f"{name:<40} median {statistics.median(values):5.2f} s to the first decision "
-              f"({notes[name]}; {', '.join(f'{v:.2f}' for v in values)} s)")
+        print(
+            f"{name:<40} median {statistics.median(values):5.2f} s to the first decision "
+            f"({notes[name]}; {', '.join(f'{v:.2f}' for v in values)} s)"
+        )
     print(calibration_line())
 
 

@@ -29,8 +29,10 @@ from apprentice.worker import default_workers, simulate_task_from_text
 
 def timed_pass(backend, jobs) -> float:
     """Seconds to run every job on ``backend`` (a failure aborts the benchmark)."""
+
     def fail(failure):
         raise RuntimeError(f"{failure.job.description}: {failure.error}")
+
     started = time.perf_counter()
     run_jobs(backend, jobs, on_done=lambda job, arrays: None, on_failure=fail, retries=0)
     return time.perf_counter() - started
@@ -39,8 +41,11 @@ def timed_pass(backend, jobs) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="scenarios/consistency_study.yaml")
-    parser.add_argument("--grid", action="append",
-                        help="axes as for apprentice sweep (default L=0.1,0.2,0.5,1 C=0.7,1)")
+    parser.add_argument(
+        "--grid",
+        action="append",
+        help="axes as for apprentice sweep (default L=0.1,0.2,0.5,1 C=0.7,1)",
+    )
     parser.add_argument("--runs", type=int, default=20)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--runs-per-task", type=int, default=10)
@@ -48,8 +53,10 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=2, help="timed passes per backend")
     args = parser.parse_args()
     print_calibration()
-    config = load_config(args.scenario, [f"runs={args.runs}", f"episodes={args.episodes}",
-                                         f"runs_per_task={args.runs_per_task}"])
+    config = load_config(
+        args.scenario,
+        [f"runs={args.runs}", f"episodes={args.episodes}", f"runs_per_task={args.runs_per_task}"],
+    )
     setup = config.setups[0].name
     grid = parse_grid(args.grid or ["L=0.1,0.2,0.5,1", "C=0.7,1"], setup)
     jobs = plan_jobs(grid, grid.points(sweep_base(config, setup)))
@@ -57,9 +64,11 @@ def main() -> None:
     started = time.perf_counter()
     simulate_task_from_text(jobs[0].config_text, jobs[0].task)
     one_task = time.perf_counter() - started
-    print(f"sweep: {grid.size} points, {len(jobs)} tasks of {args.runs_per_task} runs x "
-          f"{args.episodes} episodes; one task alone in this process: {one_task:.2f} s; "
-          f"{args.workers} worker(s)")
+    print(
+        f"sweep: {grid.size} points, {len(jobs)} tasks of {args.runs_per_task} runs x "
+        f"{args.episodes} episodes; one task alone in this process: {one_task:.2f} s; "
+        f"{args.workers} worker(s)"
+    )
 
     from apprentice.ray_backend import RayBackend
 
@@ -73,15 +82,21 @@ def main() -> None:
                 local_times.append(timed_pass(backend, jobs))
             ray_times.append(timed_pass(ray_backend, jobs))
     local, warm = min(local_times), min(ray_times)
-    print(f"local pool   : {local:6.2f} s  {len(jobs) / local:6.2f} tasks/s "
-          f"(best of {args.repeats}: {', '.join(f'{t:.2f}' for t in local_times)} s)")
-    print(f"local Ray    : {warm:6.2f} s  {len(jobs) / warm:6.2f} tasks/s "
-          f"(best of {args.repeats}: {', '.join(f'{t:.2f}' for t in ray_times)} s); "
-          f"ray.init {startup:.1f} s, first pass {cold:.2f} s (starts the workers)")
+    print(
+        f"local pool   : {local:6.2f} s  {len(jobs) / local:6.2f} tasks/s "
+        f"(best of {args.repeats}: {', '.join(f'{t:.2f}' for t in local_times)} s)"
+    )
+    print(
+        f"local Ray    : {warm:6.2f} s  {len(jobs) / warm:6.2f} tasks/s "
+        f"(best of {args.repeats}: {', '.join(f'{t:.2f}' for t in ray_times)} s); "
+        f"ray.init {startup:.1f} s, first pass {cold:.2f} s (starts the workers)"
+    )
     overhead = (warm - local) * args.workers / len(jobs)
-    print(f"Ray / pool   : {warm / local:.2f}x steady ({cold / local:.2f}x first pass); "
-          f"overhead per task {1000 * overhead:+.0f} ms of worker time "
-          f"({'meets' if warm / local <= 1.3 else 'misses'} the 1.3x goal)")
+    print(
+        f"Ray / pool   : {warm / local:.2f}x steady ({cold / local:.2f}x first pass); "
+        f"overhead per task {1000 * overhead:+.0f} ms of worker time "
+        f"({'meets' if warm / local <= 1.3 else 'misses'} the 1.3x goal)"
+    )
 
 
 if __name__ == "__main__":

@@ -73,58 +73,123 @@ class BaxterStationConfig:
 
 def check_station_config(config: BaxterStationConfig, check) -> None:
     """Validate the ``baxter`` section with ``check(condition, field, value, requirement)``."""
-    check(0.0005 <= config.time_step <= 0.01, "baxter.time_step", config.time_step,
-          "between 0.0005 and 0.01 s")
+    check(
+        0.0005 <= config.time_step <= 0.01,
+        "baxter.time_step",
+        config.time_step,
+        "between 0.0005 and 0.01 s",
+    )
     for name in ("table_center", "home", "left_zone", "right_zone"):
         value = getattr(config, name)
         check(len(value) == 2, f"baxter.{name}", value, "a list of two numbers [x, y]")
     for name in ("home", "left_zone", "right_zone"):
         x, y = getattr(config, name)
-        check(0.4 <= x <= 0.72 and -0.8 <= y <= 0.2, f"baxter.{name}", [x, y],
-              "within the arm's reach (x 0.4..0.72 m, y -0.8..0.2 m, SPEC 5)")
-    check(0.05 <= config.zone_size <= 0.3, "baxter.zone_size", config.zone_size,
-          "between 0.05 and 0.3 m")
-    for name, margin in (("home", HOME_MARGIN), ("left_zone", config.zone_size / 2),
-                         ("right_zone", config.zone_size / 2)):
+        check(
+            0.4 <= x <= 0.72 and -0.8 <= y <= 0.2,
+            f"baxter.{name}",
+            [x, y],
+            "within the arm's reach (x 0.4..0.72 m, y -0.8..0.2 m, SPEC 5)",
+        )
+    check(
+        0.05 <= config.zone_size <= 0.3,
+        "baxter.zone_size",
+        config.zone_size,
+        "between 0.05 and 0.3 m",
+    )
+    for name, margin in (
+        ("home", HOME_MARGIN),
+        ("left_zone", config.zone_size / 2),
+        ("right_zone", config.zone_size / 2),
+    ):
         spot = getattr(config, name)
-        inside = all(abs(spot[i] - config.table_center[i]) + margin <= TABLE_SIZE[i] / 2
-                     for i in range(2))
-        check(inside, f"baxter.{name}", spot,
-              f"on the table top ({TABLE_SIZE[0]} m x {TABLE_SIZE[1]} m around "
-              f"baxter.table_center = {config.table_center}), {margin:g} m inside its edge")
+        inside = all(
+            abs(spot[i] - config.table_center[i]) + margin <= TABLE_SIZE[i] / 2 for i in range(2)
+        )
+        check(
+            inside,
+            f"baxter.{name}",
+            spot,
+            f"on the table top ({TABLE_SIZE[0]} m x {TABLE_SIZE[1]} m around "
+            f"baxter.table_center = {config.table_center}), {margin:g} m inside its edge",
+        )
     (lx, ly), (rx, ry), (hx, hy) = config.left_zone, config.right_zone, config.home
-    check(max(abs(lx - rx), abs(ly - ry)) >= config.zone_size, "baxter.right_zone",
-          config.right_zone, f"clear of the left zone {config.left_zone} (the zones are "
-          f"baxter.zone_size = {config.zone_size} m squares and must not overlap)")
+    check(
+        max(abs(lx - rx), abs(ly - ry)) >= config.zone_size,
+        "baxter.right_zone",
+        config.right_zone,
+        f"clear of the left zone {config.left_zone} (the zones are "
+        f"baxter.zone_size = {config.zone_size} m squares and must not overlap)",
+    )
     for name, (x, y) in (("left_zone", (lx, ly)), ("right_zone", (rx, ry))):
-        check(max(abs(hx - x), abs(hy - y)) - HOME_MARGIN >= config.zone_size / 2, "baxter.home",
-              config.home, f"clear of the {name.replace('_', ' ')} {[x, y]} (the sponge kept at "
-              "home must not stand on a zone's dirt)")
-    check(2 <= config.dirt_cells <= 12, "baxter.dirt_cells", config.dirt_cells,
-          "between 2 and 12")
-    check(0.5 <= config.clean_fraction <= 1.0, "baxter.clean_fraction", config.clean_fraction,
-          "between 0.5 and 1")
-    check(0.14 <= config.hover_height <= 0.35, "baxter.hover_height", config.hover_height,
-          "between 0.14 and 0.35 m (a held cup must clear the table)")
-    check(config.planner in PLANNERS, "baxter.planner", config.planner,
-          f"one of {', '.join(PLANNERS)}")
-    check(config.planning_timeout > 0, "baxter.planning_timeout", config.planning_timeout,
-          "positive")
-    check(0 < config.speed_fraction <= 1, "baxter.speed_fraction", config.speed_fraction,
-          "in (0, 1]")
-    check(0 < config.cartesian_speed <= 0.5, "baxter.cartesian_speed", config.cartesian_speed,
-          "in (0, 0.5] m/s")
-    check(0.001 <= config.suction_tolerance <= 0.02, "baxter.suction_tolerance",
-          config.suction_tolerance, "between 0.001 and 0.02 m")
-    check(0.001 <= config.suction_range <= 0.02, "baxter.suction_range", config.suction_range,
-          "between 0.001 and 0.02 m (a vacuum cup acts within a few mm)")
+        check(
+            max(abs(hx - x), abs(hy - y)) - HOME_MARGIN >= config.zone_size / 2,
+            "baxter.home",
+            config.home,
+            f"clear of the {name.replace('_', ' ')} {[x, y]} (the sponge kept at "
+            "home must not stand on a zone's dirt)",
+        )
+    check(2 <= config.dirt_cells <= 12, "baxter.dirt_cells", config.dirt_cells, "between 2 and 12")
+    check(
+        0.5 <= config.clean_fraction <= 1.0,
+        "baxter.clean_fraction",
+        config.clean_fraction,
+        "between 0.5 and 1",
+    )
+    check(
+        0.14 <= config.hover_height <= 0.35,
+        "baxter.hover_height",
+        config.hover_height,
+        "between 0.14 and 0.35 m (a held cup must clear the table)",
+    )
+    check(
+        config.planner in PLANNERS,
+        "baxter.planner",
+        config.planner,
+        f"one of {', '.join(PLANNERS)}",
+    )
+    check(
+        config.planning_timeout > 0, "baxter.planning_timeout", config.planning_timeout, "positive"
+    )
+    check(
+        0 < config.speed_fraction <= 1, "baxter.speed_fraction", config.speed_fraction, "in (0, 1]"
+    )
+    check(
+        0 < config.cartesian_speed <= 0.5,
+        "baxter.cartesian_speed",
+        config.cartesian_speed,
+        "in (0, 0.5] m/s",
+    )
+    check(
+        0.001 <= config.suction_tolerance <= 0.02,
+        "baxter.suction_tolerance",
+        config.suction_tolerance,
+        "between 0.001 and 0.02 m",
+    )
+    check(
+        0.001 <= config.suction_range <= 0.02,
+        "baxter.suction_range",
+        config.suction_range,
+        "between 0.001 and 0.02 m (a vacuum cup acts within a few mm)",
+    )
     check(config.wipe_force > 0, "baxter.wipe_force", config.wipe_force, "positive (N)")
     check(config.wipe_speed > 0, "baxter.wipe_speed", config.wipe_speed, "positive (m/s)")
     check(config.wipe_time > 0, "baxter.wipe_time", config.wipe_time, "positive (s)")
-    check(config.wipe_force <= config.press_force <= 30.0, "baxter.press_force",
-          config.press_force, f"between baxter.wipe_force = {config.wipe_force} and 30 N")
-    check(0.002 <= config.press_depth <= 0.03, "baxter.press_depth", config.press_depth,
-          "between 0.002 and 0.03 m")
+    check(
+        config.wipe_force <= config.press_force <= 30.0,
+        "baxter.press_force",
+        config.press_force,
+        f"between baxter.wipe_force = {config.wipe_force} and 30 N",
+    )
+    check(
+        0.002 <= config.press_depth <= 0.03,
+        "baxter.press_depth",
+        config.press_depth,
+        "between 0.002 and 0.03 m",
+    )
     check(config.poll_period > 0, "baxter.poll_period", config.poll_period, "positive")
-    check(config.realtime_rate >= 0, "baxter.realtime_rate", config.realtime_rate,
-          "0 (as fast as possible) or a positive rate")
+    check(
+        config.realtime_rate >= 0,
+        "baxter.realtime_rate",
+        config.realtime_rate,
+        "0 (as fast as possible) or a positive rate",
+    )

@@ -58,8 +58,10 @@ class BaxterDriver:
         """Send ``action`` (an action code or RESET); True when it succeeded."""
         self._sequence += 1
         step = int(self.observation.step[0])
-        self.station.GetInputPort("command").FixValue(self.context, ActionCommand(
-            action=np.array([action]), sequence=np.array([self._sequence])))
+        self.station.GetInputPort("command").FixValue(
+            self.context,
+            ActionCommand(action=np.array([action]), sequence=np.array([self._sequence])),
+        )
         limit = self.time + ACTION_TIME_LIMIT
         while int(self.observation.step[0]) == step:
             if self.time > limit:

@@ -80,8 +80,9 @@ class BaxterPlant:
         home and the cup on the left zone, at rest."""
         self.plant.SetDefaultPositions(self.baxter, np.concatenate([arm_q, LEFT_ARM_PARK]))
         for name, xy in (("sponge", config.home), ("cup", config.left_zone)):
-            self.plant.SetDefaultFloatingBaseBodyPose(self.bodies[name],
-                                              RigidTransform([xy[0], xy[1], config.table_top_z]))
+            self.plant.SetDefaultFloatingBaseBodyPose(
+                self.bodies[name], RigidTransform([xy[0], xy[1], config.table_top_z])
+            )
         return self.plant.GetPositionsAndVelocities(self.plant.CreateDefaultContext())
 
 
@@ -91,24 +92,38 @@ def AddBaxterPlant(builder, config) -> BaxterPlant:
     The plant's ``desired_state`` input for the Baxter is left for the caller to connect (the
     right arm's and the parked left arm's [q; v]); so is its applied spatial force input.
     """
-    plant_config = MultibodyPlantConfig(time_step=config.time_step,
-                                        discrete_contact_approximation="sap")
+    plant_config = MultibodyPlantConfig(
+        time_step=config.time_step, discrete_contact_approximation="sap"
+    )
     plant, scene_graph = AddMultibodyPlant(plant_config, _contact_config(), builder)
     parser = Parser(plant)
     register_models(parser)
     baxter = add_baxter(plant, parser)
     add_table(plant, parser, config)
-    plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform([0, 0, FLOOR_Z - 0.05]),
-                                    Box(4.0, 4.0, 0.1), "floor", CoulombFriction(0.8, 0.6))
-    bodies = {name: plant.GetBodyByName(name, parser.AddModelsFromUrl(url)[0])
-              for name, url in (("sponge", SPONGE_URL), ("cup", CUP_URL))}
+    plant.RegisterCollisionGeometry(
+        plant.world_body(),
+        RigidTransform([0, 0, FLOOR_Z - 0.05]),
+        Box(4.0, 4.0, 0.1),
+        "floor",
+        CoulombFriction(0.8, 0.6),
+    )
+    bodies = {
+        name: plant.GetBodyByName(name, parser.AddModelsFromUrl(url)[0])
+        for name, url in (("sponge", SPONGE_URL), ("cup", CUP_URL))
+    }
     for side in ("right", "left"):
         for j, joint in enumerate(("s0", "s1", "e0", "e1", "w0", "w1", "w2")):
             plant.GetJointActuatorByName(f"{side}_{joint}_motor").set_controller_gains(
-                PdControllerGains(p=KP[j], d=KD[j]))
+                PdControllerGains(p=KP[j], d=KD[j])
+            )
     plant.Finalize()
-    robot = GeometrySet([g for body_index in plant.GetBodyIndices(baxter)
-                         for g in plant.GetCollisionGeometriesForBody(plant.get_body(body_index))])
+    robot = GeometrySet(
+        [
+            g
+            for body_index in plant.GetBodyIndices(baxter)
+            for g in plant.GetCollisionGeometriesForBody(plant.get_body(body_index))
+        ]
+    )
     # No self-contact inside the robot: the planner keeps the arm clear of the torso, the
     # parked arm and its own links three or more joints apart. The gripper does touch the
     # objects: a held object is pressed (and a sponge onto the table) through that contact.
@@ -119,20 +134,28 @@ def AddBaxterPlant(builder, config) -> BaxterPlant:
     register_models(control_parser)
     add_baxter(control_plant, control_parser)
     control_plant.Finalize()
-    gravity = builder.AddNamedSystem("gravity_compensation", InverseDynamics(
-        control_plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation))
+    gravity = builder.AddNamedSystem(
+        "gravity_compensation",
+        InverseDynamics(control_plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation),
+    )
     builder.Connect(plant.get_state_output_port(baxter), gravity.get_input_port_estimated_state())
-    builder.Connect(gravity.get_output_port_generalized_force(),
-                    plant.get_actuation_input_port(baxter))
-    return BaxterPlant(plant=plant, scene_graph=scene_graph, baxter=baxter, bodies=bodies,
-                       tip=plant.GetBodyByName("right_suction_tip"),
-                       gripper=plant.GetBodyByName("right_suction_gripper"),
-                       table=plant.GetBodyByName("table_top"), gravity=gravity,
-                       control_plant=control_plant)
+    builder.Connect(
+        gravity.get_output_port_generalized_force(), plant.get_actuation_input_port(baxter)
+    )
+    return BaxterPlant(
+        plant=plant,
+        scene_graph=scene_graph,
+        baxter=baxter,
+        bodies=bodies,
+        tip=plant.GetBodyByName("right_suction_tip"),
+        gripper=plant.GetBodyByName("right_suction_gripper"),
+        table=plant.GetBodyByName("table_top"),
+        gravity=gravity,
+        control_plant=control_plant,
+    )
 
 
 def grasp_pose_in_body(plant, body) -> RigidTransform:
     """Frame ``grasp`` of an object (the centre of its top face, z into the object) in the
     object's body frame."""
     return plant.GetFrameByName("grasp", body.model_instance()).GetFixedPoseInBodyFrame()
-

@@ -20,8 +20,11 @@ def AddBaxterVisualizer(builder, scene_graph, meshcat):
     meshcat.SetCameraPose(CAMERA_POSITION, CAMERA_TARGET)
     meshcat.SetProperty("/Cameras/default/rotated/<object>", "zoom", CAMERA_ZOOM)
     return MeshcatVisualizer.AddToBuilder(
-        builder, scene_graph, meshcat,
-        MeshcatVisualizerParams(publish_period=1 / 30, role=Role.kIllustration))
+        builder,
+        scene_graph,
+        meshcat,
+        MeshcatVisualizerParams(publish_period=1 / 30, role=Role.kIllustration),
+    )
 
 
 class RecordingError(ApprenticeError):
@@ -44,8 +47,10 @@ class Recording:
     def save(self, path) -> None:
         """Write the Meshcat animation so far as a self-contained HTML page."""
         if self._visualizer is None:
-            raise RecordingError("the station was built without a Meshcat (meshcat=None): "
-                                 "there is no recording to save; drop --no-viewer")
+            raise RecordingError(
+                "the station was built without a Meshcat (meshcat=None): "
+                "there is no recording to save; drop --no-viewer"
+            )
         self._visualizer.StopRecording()
         self._visualizer.PublishRecording()
         write_atomically(Path(path), self._meshcat.StaticHtml())

@@ -43,8 +43,9 @@ ACTION_TIME = 30.0
 class BaxterStation(Diagram):
     """The station Diagram and handles to its systems (see the module's docstring)."""
 
-    def __init__(self, config, planner: ArmPlanner, key: int, meshcat=None,
-                 log_period: float | None = None):
+    def __init__(
+        self, config, planner: ArmPlanner, key: int, meshcat=None, log_period: float | None = None
+    ):
         """``log_period``: given, the arm's desired state (the switch's output) is logged at
         that period into ``command_log`` (the speed benchmark replays it on the bare plant)."""
         super().__init__()
@@ -61,46 +62,81 @@ class BaxterStation(Diagram):
         switch = builder.AddNamedSystem("arm_switch", PortSwitch(4 * ARM_DOF))
         joint_port = switch.DeclareInputPort("joint_trajectory").get_index()
         pose_port = switch.DeclareInputPort("differential_ik").get_index()
-        builder.Connect(switch.get_output_port(),
-                        plant.get_desired_state_input_port(physics.baxter))
+        builder.Connect(
+            switch.get_output_port(), plant.get_desired_state_input_port(physics.baxter)
+        )
 
-        diff_ik = builder.AddNamedSystem("differential_ik", DifferentialIK(
-            physics.control_plant, pose_port, planner.velocity_limits, start_arm))
-        builder.Connect(plant.get_state_output_port(physics.baxter),
-                        diff_ik.GetInputPort("robot_state"))
+        diff_ik = builder.AddNamedSystem(
+            "differential_ik",
+            DifferentialIK(physics.control_plant, pose_port, planner.velocity_limits, start_arm),
+        )
+        builder.Connect(
+            plant.get_state_output_port(physics.baxter), diff_ik.GetInputPort("robot_state")
+        )
         builder.Connect(diff_ik.GetOutputPort("desired_state"), switch.get_input_port(pose_port))
 
         X_OG = {name: grasp_pose_in_body(plant, body) for name, body in physics.bodies.items()}
-        suction = builder.AddNamedSystem("suction_cup", SuctionCup(
-            plant, physics.tip, physics.bodies, X_OG, config.suction_range,
-            config.suction_tolerance))
+        suction = builder.AddNamedSystem(
+            "suction_cup",
+            SuctionCup(
+                plant,
+                physics.tip,
+                physics.bodies,
+                X_OG,
+                config.suction_range,
+                config.suction_tolerance,
+            ),
+        )
         builder.Connect(state_port, suction.GetInputPort("plant_state"))
-        builder.Connect(suction.GetOutputPort("applied_forces"),
-                        plant.get_applied_spatial_force_input_port())
+        builder.Connect(
+            suction.GetOutputPort("applied_forces"), plant.get_applied_spatial_force_input_port()
+        )
 
-        wiper = builder.AddNamedSystem("dirt_wiper", DirtWiper(
-            config, plant, physics.bodies["sponge"], physics.table, meshcat))
+        wiper = builder.AddNamedSystem(
+            "dirt_wiper", DirtWiper(config, plant, physics.bodies["sponge"], physics.table, meshcat)
+        )
         builder.Connect(state_port, wiper.GetInputPort("plant_state"))
-        builder.Connect(plant.get_contact_results_output_port(),
-                        wiper.GetInputPort("contact_results"))
-        estimator = builder.AddNamedSystem("task_state_estimator", TaskStateEstimator(
-            config, plant, physics.tip, physics.bodies["sponge"], physics.bodies["cup"],
-            GRASP_HEIGHTS))
+        builder.Connect(
+            plant.get_contact_results_output_port(), wiper.GetInputPort("contact_results")
+        )
+        estimator = builder.AddNamedSystem(
+            "task_state_estimator",
+            TaskStateEstimator(
+                config,
+                plant,
+                physics.tip,
+                physics.bodies["sponge"],
+                physics.bodies["cup"],
+                GRASP_HEIGHTS,
+            ),
+        )
         builder.Connect(state_port, estimator.GetInputPort("plant_state"))
-        builder.Connect(wiper.GetOutputPort("wiped_fraction"),
-                        estimator.GetInputPort("wiped_fraction"))
+        builder.Connect(
+            wiper.GetOutputPort("wiped_fraction"), estimator.GetInputPort("wiped_fraction")
+        )
 
-        executor = builder.AddNamedSystem("skill_executor", SkillExecutor(
-            SkillPlanner(config, planner, GRASP_HEIGHTS), plant, physics.tip,
-            {name: physics.bodies[name] for name in suction.names}, physics.baxter, start_arm,
-            key, joint_port, pose_port))
-        for source, sink in ((state_port, "plant_state"),
-                             (estimator.GetOutputPort("task_state"), "task_state"),
-                             (suction.GetOutputPort("held"), "held"),
-                             (wiper.GetOutputPort("press_force"), "press_force")):
+        executor = builder.AddNamedSystem(
+            "skill_executor",
+            SkillExecutor(
+                SkillPlanner(config, planner, GRASP_HEIGHTS),
+                plant,
+                physics.tip,
+                {name: physics.bodies[name] for name in suction.names},
+                physics.baxter,
+                start_arm,
+                key,
+                joint_port,
+                pose_port,
+            ),
+        )
+        for source, sink in (
+            (state_port, "plant_state"),
+            (estimator.GetOutputPort("task_state"), "task_state"),
+            (suction.GetOutputPort("held"), "held"),
+            (wiper.GetOutputPort("press_force"), "press_force"),
+        ):
             builder.Connect(source, executor.GetInputPort(sink))
-        builder.Connect(executor.GetOutputPort("desired_state"),
-                        switch.get_input_port(joint_port))
+        builder.Connect(executor.GetOutputPort("desired_state"), switch.get_input_port(joint_port))
         builder.Connect(executor.GetOutputPort("tip_command"), diff_ik.GetInputPort("tip_command"))
         builder.Connect(executor.GetOutputPort("arm_mode"), switch.get_port_selector_input_port())
         builder.Connect(executor.GetOutputPort("arm_mode"), diff_ik.GetInputPort("arm_mode"))
@@ -120,7 +156,6 @@ class BaxterStation(Diagram):
         self.wiper, self.estimator = wiper, estimator
         self.recording = Recording(visualizer, meshcat, wiper)
         self.start_arm = start_arm
-
 
     # --- reading the scene (``context``: the root context, or this Diagram's) ----------------
     def _sub(self, system, context):
@@ -149,8 +184,9 @@ class BaxterStation(Diagram):
         return self.plant.EvalBodyPoseInWorld(self.plant_context(context), self.physics.tip)
 
     def object_pose(self, context, name: str):
-        return self.plant.EvalBodyPoseInWorld(self.plant_context(context),
-                                              self.physics.bodies[name])
+        return self.plant.EvalBodyPoseInWorld(
+            self.plant_context(context), self.physics.bodies[name]
+        )
 
     def last_failure(self, context) -> str:
         return self.executor.last_failure(self._sub(self.executor, context))
@@ -160,8 +196,7 @@ class BaxterStation(Diagram):
         """The start of an episode, on a (mutable) Context: arm at home, sponge at home, cup
         on the left zone, all at rest, suction off, all dirt back. Objects, dirt and arm are
         put back directly (teleported), not carried back."""
-        self.plant.SetPositionsAndVelocities(self._sub(self.plant, context),
-                                             self._start_state)
+        self.plant.SetPositionsAndVelocities(self._sub(self.plant, context), self._start_state)
         self.suction.release(self._sub(self.suction, context))
         self.wiper.reset(self._sub(self.wiper, context))
         self.diff_ik.set_arm(self._sub(self.diff_ik, context), self.start_arm)
@@ -176,8 +211,9 @@ class BaxterStation(Diagram):
         return True
 
 
-def MakeBaxterStation(config, meshcat=None, key: int = 0,
-                      log_period: float | None = None) -> BaxterStation:
+def MakeBaxterStation(
+    config, meshcat=None, key: int = 0, log_period: float | None = None
+) -> BaxterStation:
     """The station of ``config`` (a BaxterStationConfig); ``key``: the run's counter_rng key,
     which seeds each OMPL plan with the action's step; ``log_period``: see BaxterStation.
 
@@ -188,9 +224,11 @@ def MakeBaxterStation(config, meshcat=None, key: int = 0,
         try:
             planner.hover_q(spot, getattr(config, spot))
         except PlanningError as error:
-            raise ConfigError(f"baxter.{spot} = {getattr(config, spot)!r} is invalid: {error}; "
-                              "move the spot within reach (SPEC 5) or change "
-                              "baxter.hover_height") from None
+            raise ConfigError(
+                f"baxter.{spot} = {getattr(config, spot)!r} is invalid: {error}; "
+                "move the spot within reach (SPEC 5) or change "
+                "baxter.hover_height"
+            ) from None
     return BaxterStation(config, planner, key, meshcat, log_period)
 
 
@@ -204,5 +242,10 @@ def AddBaxterRobot(builder, config, key: int, meshcat=None) -> tuple:
     Simulator's owner, see the module docstring): the fields of ``RobotPorts``.
     """
     station = builder.AddSystem(MakeBaxterStation(config.baxter, meshcat, key))
-    return (station.GetInputPort("command"), station.GetOutputPort("observation"),
-            config.baxter.poll_period, ACTION_TIME, station.handle_termination)
+    return (
+        station.GetInputPort("command"),
+        station.GetOutputPort("observation"),
+        config.baxter.poll_period,
+        ACTION_TIME,
+        station.handle_termination,
+    )

@@ -53,17 +53,23 @@ class CleaningDiagram:
 
 def sarsa_parameters(config: ExperimentConfig) -> SarsaParameters:
     """The learner's parameters from a config."""
-    return SarsaParameters(alpha=config.learner.alpha, gamma=config.learner.gamma,
-                           epsilon=config.learner.epsilon, episodes=config.episodes,
-                           max_actions=config.max_actions_per_episode)
+    return SarsaParameters(
+        alpha=config.learner.alpha,
+        gamma=config.learner.gamma,
+        epsilon=config.learner.epsilon,
+        episodes=config.episodes,
+        max_actions=config.max_actions_per_episode,
+    )
 
 
 def advise_parameters(config: ExperimentConfig, setup: SetupConfig) -> AdviseParameters:
     """The teacher's parameters for a set-up (disabled for RL alone)."""
-    return AdviseParameters(feedback_probability=config.teacher.feedback_probability,
-                            consistency=config.teacher.consistency,
-                            inconsistency=config.teacher.inconsistency,
-                            enabled=setup.teacher)
+    return AdviseParameters(
+        feedback_probability=config.teacher.feedback_probability,
+        consistency=config.teacher.consistency,
+        inconsistency=config.teacher.inconsistency,
+        enabled=setup.teacher,
+    )
 
 
 def channel_accuracy(config: ExperimentConfig, setup: SetupConfig) -> float:
@@ -75,20 +81,24 @@ def channel_accuracy(config: ExperimentConfig, setup: SetupConfig) -> float:
     return sentence_accuracy(setup.microphone, setup.placement)
 
 
-def setup_run_keys(config: ExperimentConfig, setup: SetupConfig,
-                   run_indices: typing.Sequence[int]) -> np.ndarray:
+def setup_run_keys(
+    config: ExperimentConfig, setup: SetupConfig, run_indices: typing.Sequence[int]
+) -> np.ndarray:
     """The counter_rng keys of the given runs of a set-up (from the config's one seed)."""
     return counter_rng.run_keys(config.seed, setup.name, run_indices)
 
 
-def _add_hearing(builder: DiagramBuilder, config: ExperimentConfig, setup: SetupConfig,
-                 keys: np.ndarray):
+def _add_hearing(
+    builder: DiagramBuilder, config: ExperimentConfig, setup: SetupConfig, keys: np.ndarray
+):
     """Add the hearing systems; return their "advice" input and "heard" output ports."""
     if config.hearing.mode == "speech" and setup.teacher:
         from apprentice.diagrams.speech_hearing import AddSpeechHearing
+
         return AddSpeechHearing(builder, config, setup, keys)
     channel = builder.AddNamedSystem(
-        "recognition_channel", RecognitionChannel(channel_accuracy(config, setup), keys))
+        "recognition_channel", RecognitionChannel(channel_accuracy(config, setup), keys)
+    )
     return channel.GetInputPort("advice"), channel.GetOutputPort("heard")
 
 
@@ -108,34 +118,56 @@ class RobotPorts(typing.NamedTuple):
     RESET); returns whether it handled it. None for a robot that never does."""
 
 
-def AddRobot(builder: DiagramBuilder, config: ExperimentConfig, runs: int, meshcat,
-             keys: np.ndarray | None = None) -> RobotPorts:
+def AddRobot(
+    builder: DiagramBuilder,
+    config: ExperimentConfig,
+    runs: int,
+    meshcat,
+    keys: np.ndarray | None = None,
+) -> RobotPorts:
     """Add the robot chosen by ``config.robot`` (the symbolic table, drawn in ``meshcat`` when
     one is given, or the Baxter station for one run, whose OMPL plans are seeded from
     ``keys[0]``, the run's key)."""
     if config.robot == "baxter":
         if runs != 1:
-            raise ConfigError(f"the Baxter station is one physical robot: it runs one run at a "
-                             f"time, not {runs} (set runs_per_task: 1)")
+            raise ConfigError(
+                f"the Baxter station is one physical robot: it runs one run at a "
+                f"time, not {runs} (set runs_per_task: 1)"
+            )
         from apprentice.diagrams.baxter_station import AddBaxterRobot
-        key = int(keys[0]) if keys is not None else int(
-            counter_rng.run_keys(config.seed, "baxter", [0])[0])
+
+        key = (
+            int(keys[0])
+            if keys is not None
+            else int(counter_rng.run_keys(config.seed, "baxter", [0])[0])
+        )
         return RobotPorts(*AddBaxterRobot(builder, config, key, meshcat=meshcat))
     robot = builder.AddNamedSystem(
-        "symbolic_table", SymbolicTable(runs, period=SYMBOLIC_PERIOD, offset=0.0))
+        "symbolic_table", SymbolicTable(runs, period=SYMBOLIC_PERIOD, offset=0.0)
+    )
     if meshcat is not None:
         from apprentice.systems.task.table_drawing import TableDrawing
+
         drawing = builder.AddNamedSystem(
-            "table_drawing", TableDrawing(meshcat, SYMBOLIC_PERIOD, SYMBOLIC_PERIOD / 8))
+            "table_drawing", TableDrawing(meshcat, SYMBOLIC_PERIOD, SYMBOLIC_PERIOD / 8)
+        )
         builder.Connect(robot.GetOutputPort("observation"), drawing.GetInputPort("observation"))
-    return RobotPorts(robot.GetInputPort("command"), robot.GetOutputPort("observation"),
-                      SYMBOLIC_PERIOD, SYMBOLIC_PERIOD)
+    return RobotPorts(
+        robot.GetInputPort("command"),
+        robot.GetOutputPort("observation"),
+        SYMBOLIC_PERIOD,
+        SYMBOLIC_PERIOD,
+    )
 
 
-def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
-                        run_indices: typing.Sequence[int], meshcat=None,
-                        affordance_model: AffordanceModel | AffordanceAnswers | None = None,
-                        human: dict | None = None) -> CleaningDiagram:
+def MakeCleaningDiagram(
+    config: ExperimentConfig,
+    setup_name: str,
+    run_indices: typing.Sequence[int],
+    meshcat=None,
+    affordance_model: AffordanceModel | AffordanceAnswers | None = None,
+    human: dict | None = None,
+) -> CleaningDiagram:
     """Build the Diagram that steps the given runs of one set-up of ``config``.
 
     ``affordance_model`` is the trained predictor the learner asks, or its answers table; give
@@ -155,21 +187,24 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     robot = AddRobot(builder, config, len(keys), meshcat, keys)
     command_in, observation_out, period = robot.command, robot.observation, robot.period
     if affordance_model is None:
-        affordance_model = load_affordance_answers(config.affordance.model,
-                                                   config.affordance.weights)
-    affordances = builder.AddNamedSystem("affordance_predictor",
-                                         AffordancePredictor(affordance_model))
+        affordance_model = load_affordance_answers(
+            config.affordance.model, config.affordance.weights
+        )
+    affordances = builder.AddNamedSystem(
+        "affordance_predictor", AffordancePredictor(affordance_model)
+    )
     learner = builder.AddNamedSystem(
-        "learner", Learner(sarsa_parameters(config), keys, period=period, offset=period / 2))
+        "learner", Learner(sarsa_parameters(config), keys, period=period, offset=period / 2)
+    )
     if config.teacher.kind == "human":
         from apprentice.diagrams.human_teaching import AddHumanTeacher
+
         teacher = AddHumanTeacher(builder, config, period, meshcat, **(human or {}))
         builder.Connect(learner.GetOutputPort("command"), teacher.GetInputPort("command"))
         heard_out = teacher.GetOutputPort("heard")
-        seen_out = teacher.GetOutputPort("observation")   # what the person has had a say on
+        seen_out = teacher.GetOutputPort("observation")  # what the person has had a say on
     else:
-        teacher = builder.AddNamedSystem("teacher",
-                                         Teacher(advise_parameters(config, setup), keys))
+        teacher = builder.AddNamedSystem("teacher", Teacher(advise_parameters(config, setup), keys))
         advice_in, heard_out = _add_hearing(builder, config, setup, keys)
         builder.Connect(teacher.GetOutputPort("advice"), advice_in)
         seen_out = observation_out
@@ -181,12 +216,17 @@ def MakeCleaningDiagram(config: ExperimentConfig, setup_name: str,
     builder.Connect(learner.GetOutputPort("command"), command_in)
     diagram = builder.Build()
     diagram.set_name(f"cleaning_{setup.name}")
-    return CleaningDiagram(diagram=diagram, learner=learner, setup=setup,
-                           run_indices=run_indices, decision_period=period,
-                           time_bound=episode_time_bound(config.episodes,
-                                                         config.max_actions_per_episode,
-                                                         robot.action_time),
-                           on_termination=robot.on_termination)
+    return CleaningDiagram(
+        diagram=diagram,
+        learner=learner,
+        setup=setup,
+        run_indices=run_indices,
+        decision_period=period,
+        time_bound=episode_time_bound(
+            config.episodes, config.max_actions_per_episode, robot.action_time
+        ),
+        on_termination=robot.on_termination,
+    )
 
 
 def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
@@ -196,6 +236,11 @@ def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
     """
     simulator = Simulator(cleaning.diagram)
     learner = cleaning.learner
-    AdvanceUntilDone(simulator, learner, lambda context: learner.learner_state(context).done.all(),
-                     cleaning.time_bound, on_termination=cleaning.on_termination)
+    AdvanceUntilDone(
+        simulator,
+        learner,
+        lambda context: learner.learner_state(context).done.all(),
+        cleaning.time_bound,
+        on_termination=cleaning.on_termination,
+    )
     return learner.learner_state(learner.GetMyContextFromRoot(simulator.get_context()))

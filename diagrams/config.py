@@ -6,7 +6,6 @@ single fields with ``--set section.field=value``. Loading goes through Drake's
 is checked by ``validate`` before anything runs, with an error that names the field.
 """
 
-
 import dataclasses
 import math
 import typing
@@ -58,8 +57,7 @@ class HumanTeacherConfig:
     """
 
     pace: float = 3.0
-    channels: list[str] = dataclasses.field(default_factory=lambda: ["buttons",
-                                                                            "keyboard"])
+    channels: list[str] = dataclasses.field(default_factory=lambda: ["buttons", "keyboard"])
     listen: str = ""
     microphone_device: str = ""
 
@@ -180,16 +178,21 @@ def _check(condition: bool, field: str, value, requirement: str) -> None:
 
 
 def _check_probability(field: str, value) -> None:
-    _check(isinstance(value, (int, float)) and 0.0 <= value <= 1.0, field, value,
-           "a probability between 0 and 1")
+    _check(
+        isinstance(value, (int, float)) and 0.0 <= value <= 1.0,
+        field,
+        value,
+        "a probability between 0 and 1",
+    )
 
 
 def _numbers(data, name: str = ""):
     """Every float of a config (its dataclasses and lists) as (field name, value)."""
     if dataclasses.is_dataclass(data):
         for field in dataclasses.fields(data):
-            yield from _numbers(getattr(data, field.name),
-                                f"{name}.{field.name}" if name else field.name)
+            yield from _numbers(
+                getattr(data, field.name), f"{name}.{field.name}" if name else field.name
+            )
     elif isinstance(data, list):
         for index, item in enumerate(data):
             yield from _numbers(item, f"{name}[{index}]")
@@ -210,76 +213,143 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
     _check(config.episodes >= 1, "episodes", config.episodes, "at least 1")
     _check(config.seed >= 0, "seed", config.seed, "a non-negative integer")
     _check(config.robot in ROBOTS, "robot", config.robot, f"one of {', '.join(ROBOTS)}")
-    _check(config.max_actions_per_episode >= 13, "max_actions_per_episode",
-           config.max_actions_per_episode, "at least 13 (the shortest solution)")
+    _check(
+        config.max_actions_per_episode >= 13,
+        "max_actions_per_episode",
+        config.max_actions_per_episode,
+        "at least 13 (the shortest solution)",
+    )
     _check(config.runs_per_task >= 1, "runs_per_task", config.runs_per_task, "at least 1")
-    _check(config.robot != "baxter" or min(config.runs, config.runs_per_task) == 1,
-           "runs_per_task", config.runs_per_task,
-           "1 with robot = baxter (one physical robot runs one run at a time: add "
-           "--set runs_per_task=1)")
-    _check(0.0 < config.learner.alpha <= 1.0, "learner.alpha", config.learner.alpha,
-           "in (0, 1]")
-    _check(0.0 <= config.learner.gamma <= 1.0, "learner.gamma", config.learner.gamma,
-           "in [0, 1]")
+    _check(
+        config.robot != "baxter" or min(config.runs, config.runs_per_task) == 1,
+        "runs_per_task",
+        config.runs_per_task,
+        "1 with robot = baxter (one physical robot runs one run at a time: add "
+        "--set runs_per_task=1)",
+    )
+    _check(0.0 < config.learner.alpha <= 1.0, "learner.alpha", config.learner.alpha, "in (0, 1]")
+    _check(0.0 <= config.learner.gamma <= 1.0, "learner.gamma", config.learner.gamma, "in [0, 1]")
     _check_probability("learner.epsilon", config.learner.epsilon)
     _check_probability("teacher.feedback_probability", config.teacher.feedback_probability)
     _check_probability("teacher.consistency", config.teacher.consistency)
-    _check(config.teacher.inconsistency in READINGS, "teacher.inconsistency",
-           config.teacher.inconsistency, f"one of {', '.join(READINGS)}")
-    _check(config.teacher.kind in TEACHER_KINDS, "teacher.kind", config.teacher.kind,
-           f"one of {', '.join(TEACHER_KINDS)}")
+    _check(
+        config.teacher.inconsistency in READINGS,
+        "teacher.inconsistency",
+        config.teacher.inconsistency,
+        f"one of {', '.join(READINGS)}",
+    )
+    _check(
+        config.teacher.kind in TEACHER_KINDS,
+        "teacher.kind",
+        config.teacher.kind,
+        f"one of {', '.join(TEACHER_KINDS)}",
+    )
     if config.teacher.kind == "human":
         _check_human_teacher(config)
-    _check(config.hearing.mode in HEARING_MODES, "hearing.mode", config.hearing.mode,
-           f"one of {', '.join(HEARING_MODES)}")
+    _check(
+        config.hearing.mode in HEARING_MODES,
+        "hearing.mode",
+        config.hearing.mode,
+        f"one of {', '.join(HEARING_MODES)}",
+    )
     if config.hearing.sentence_accuracy is not None:
         _check_probability("hearing.sentence_accuracy", config.hearing.sentence_accuracy)
-    _check(config.hearing.speech in SPEECH_MODES, "hearing.speech", config.hearing.speech,
-           f"one of {', '.join(SPEECH_MODES)}")
-    _check(len(config.hearing.voices) >= 1 and all(map(is_voice_name, config.hearing.voices)),
-           "hearing.voices", config.hearing.voices,
-           f"a non-empty list of engine:name voices, engine one of {', '.join(VOICE_ENGINES)}")
-    _check(1 <= config.hearing.noise_draws <= 100, "hearing.noise_draws",
-           config.hearing.noise_draws, "between 1 and 100")
-    _check(config.hearing.language_model in LANGUAGE_MODELS, "hearing.language_model",
-           config.hearing.language_model, f"one of {', '.join(LANGUAGE_MODELS)}")
+    _check(
+        config.hearing.speech in SPEECH_MODES,
+        "hearing.speech",
+        config.hearing.speech,
+        f"one of {', '.join(SPEECH_MODES)}",
+    )
+    _check(
+        len(config.hearing.voices) >= 1 and all(map(is_voice_name, config.hearing.voices)),
+        "hearing.voices",
+        config.hearing.voices,
+        f"a non-empty list of engine:name voices, engine one of {', '.join(VOICE_ENGINES)}",
+    )
+    _check(
+        1 <= config.hearing.noise_draws <= 100,
+        "hearing.noise_draws",
+        config.hearing.noise_draws,
+        "between 1 and 100",
+    )
+    _check(
+        config.hearing.language_model in LANGUAGE_MODELS,
+        "hearing.language_model",
+        config.hearing.language_model,
+        f"one of {', '.join(LANGUAGE_MODELS)}",
+    )
     _check_probability("hearing.rejection_threshold", config.hearing.rejection_threshold)
-    _check(config.affordance.model in AFFORDANCE_MODELS, "affordance.model",
-           config.affordance.model, f"one of {', '.join(AFFORDANCE_MODELS)}")
+    _check(
+        config.affordance.model in AFFORDANCE_MODELS,
+        "affordance.model",
+        config.affordance.model,
+        f"one of {', '.join(AFFORDANCE_MODELS)}",
+    )
     if config.affordance.weights:
-        _check(Path(config.affordance.weights).is_file(), "affordance.weights",
-               config.affordance.weights, "an existing weights file (train one with "
-               "`apprentice train-affordances`)")
+        _check(
+            Path(config.affordance.weights).is_file(),
+            "affordance.weights",
+            config.affordance.weights,
+            "an existing weights file (train one with `apprentice train-affordances`)",
+        )
     _check(len(config.setups) >= 1, "setups", config.setups, "a non-empty list")
     names = [s.name for s in config.setups]
     _check(len(set(names)) == len(names), "setups", names, "a list of distinct names")
     for i, setup in enumerate(config.setups):
         field = f"setups[{i}] ({setup.name})"
-        _check(bool(setup.name) and setup.name.replace("_", "").replace("-", "").isalnum(),
-               f"{field}.name", setup.name, "a name of letters, digits, '_' or '-'")
+        _check(
+            bool(setup.name) and setup.name.replace("_", "").replace("-", "").isalnum(),
+            f"{field}.name",
+            setup.name,
+            "a name of letters, digits, '_' or '-'",
+        )
         if setup.teacher:
-            _check(setup.microphone in MICROPHONES, f"{field}.microphone", setup.microphone,
-                   f"one of {', '.join(MICROPHONES)}")
-            _check(setup.placement in PLACEMENTS, f"{field}.placement", setup.placement,
-                   f"one of {', '.join(PLACEMENTS)}")
+            _check(
+                setup.microphone in MICROPHONES,
+                f"{field}.microphone",
+                setup.microphone,
+                f"one of {', '.join(MICROPHONES)}",
+            )
+            _check(
+                setup.placement in PLACEMENTS,
+                f"{field}.placement",
+                setup.placement,
+                f"one of {', '.join(PLACEMENTS)}",
+            )
     check_station_config(config.baxter, _check)
     return config
 
 
 def _check_human_teacher(config: ExperimentConfig) -> None:
     human = config.teacher.human
-    _check(config.runs == 1 and config.runs_per_task == 1, "runs", config.runs,
-           "1 with teacher.kind = human (one person teaches one robot; set runs: 1 and "
-           "runs_per_task: 1)")
-    _check(isinstance(human.pace, (int, float)) and human.pace >= 0, "teacher.human.pace",
-           human.pace, "at least 0 seconds")
-    _check(len(human.channels) >= 1 and set(human.channels) <= set(HUMAN_CHANNELS)
-           and len(set(human.channels)) == len(human.channels), "teacher.human.channels",
-           human.channels, f"a non-empty list of distinct channels among "
-           f"{', '.join(HUMAN_CHANNELS)}")
+    _check(
+        config.runs == 1 and config.runs_per_task == 1,
+        "runs",
+        config.runs,
+        "1 with teacher.kind = human (one person teaches one robot; set runs: 1 and "
+        "runs_per_task: 1)",
+    )
+    _check(
+        isinstance(human.pace, (int, float)) and human.pace >= 0,
+        "teacher.human.pace",
+        human.pace,
+        "at least 0 seconds",
+    )
+    _check(
+        len(human.channels) >= 1
+        and set(human.channels) <= set(HUMAN_CHANNELS)
+        and len(set(human.channels)) == len(human.channels),
+        "teacher.human.channels",
+        human.channels,
+        f"a non-empty list of distinct channels among {', '.join(HUMAN_CHANNELS)}",
+    )
     if "voice" in human.channels:
-        _check(bool(human.listen) and Path(human.listen).is_dir(), "teacher.human.listen",
-               human.listen, "an existing folder the voice channel watches for WAV files")
+        _check(
+            bool(human.listen) and Path(human.listen).is_dir(),
+            "teacher.human.listen",
+            human.listen,
+            "an existing folder the voice channel watches for WAV files",
+        )
 
 
 def parse_override(text: str) -> dict:
@@ -300,8 +370,9 @@ def parse_override(text: str) -> dict:
     return data
 
 
-def load_config(scenario_file: str | Path | None = None,
-                overrides: typing.Sequence[str] = ()) -> ExperimentConfig:
+def load_config(
+    scenario_file: str | Path | None = None, overrides: typing.Sequence[str] = ()
+) -> ExperimentConfig:
     """Load a scenario file (or the defaults), apply overrides in order, and validate."""
     config = ExperimentConfig()
     if scenario_file is not None:
@@ -310,8 +381,7 @@ def load_config(scenario_file: str | Path | None = None,
             raise ConfigError(f"scenario file {str(path)!r} does not exist")
         config = _load_yaml_text(_read_text(path), config, f"scenario file {path}")
     for text in overrides:
-        config = _load_yaml_text(yaml.safe_dump(parse_override(text)), config,
-                                 f"override {text!r}")
+        config = _load_yaml_text(yaml.safe_dump(parse_override(text)), config, f"override {text!r}")
     return validate(config)
 
 
@@ -319,8 +389,9 @@ def _read_text(path: Path) -> str:
     try:
         return path.read_bytes().decode("utf-8")
     except UnicodeDecodeError as error:
-        raise ConfigError(f"scenario file {path}: not UTF-8 text (byte {error.start}); save "
-                          f"it as UTF-8") from None
+        raise ConfigError(
+            f"scenario file {path}: not UTF-8 text (byte {error.start}); save it as UTF-8"
+        ) from None
     except OSError as error:
         raise ConfigError(f"scenario file {path}: cannot be read ({error.strerror})") from None
 
@@ -330,8 +401,10 @@ def _check_sections(data, schema, origin: str, where: str = "") -> None:
     each element of a list of sections inside it (Drake's loader asserts rather than saying
     which). Unknown keys are left to Drake's loader, which names them."""
     if not isinstance(data, dict):
-        raise ConfigError(f"{origin}: {where or 'the file'} must be a mapping of fields "
-                          f"(field: value), not {data!r}")
+        raise ConfigError(
+            f"{origin}: {where or 'the file'} must be a mapping of fields "
+            f"(field: value), not {data!r}"
+        )
     hints = typing.get_type_hints(schema)
     for key, value in data.items():
         hint = hints.get(key)

@@ -51,8 +51,9 @@ def instruction_understanding():
     return InstructionUnderstanding(load_instructions())
 
 
-def MakeAdviceChannels(config, meshcat=None, understanding=None,
-                       stream: typing.TextIO | None = None) -> list:
+def MakeAdviceChannels(
+    config, meshcat=None, understanding=None, stream: typing.TextIO | None = None
+) -> list:
     """The channels of ``config.teacher.human`` (``stream``: the keyboard's, default stdin)."""
     human = config.teacher.human
     needs_words = {"keyboard", "voice", "microphone"} & set(human.channels)
@@ -75,9 +76,14 @@ def MakeAdviceChannels(config, meshcat=None, understanding=None,
     return channels
 
 
-def AddHumanTeacher(builder: DiagramBuilder, config, period: float, meshcat=None,
-                    channels: typing.Sequence | None = None,
-                    announce: typing.Callable[[str], None] | None = None) -> HumanTeacher:
+def AddHumanTeacher(
+    builder: DiagramBuilder,
+    config,
+    period: float,
+    meshcat=None,
+    channels: typing.Sequence | None = None,
+    announce: typing.Callable[[str], None] | None = None,
+) -> HumanTeacher:
     """Add a ``HumanTeacher`` (its "observation" and "command" inputs and its "heard" output
     are left to connect) listening on ``channels`` (default: the config's)."""
     if channels is None:

@@ -39,26 +39,36 @@ def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram
     builder = DiagramBuilder()
     robot = AddRobot(builder, config, 1, meshcat)
     command_in, observation_out, period = robot.command, robot.observation, robot.period
-    affordances = builder.AddNamedSystem("affordance_predictor", AffordancePredictor(
-        load_affordance_answers(config.affordance.model, config.affordance.weights)))
-    driver = builder.AddNamedSystem("policy", PolicyDriver(
-        values, config.episodes, config.max_actions_per_episode, period, period / 2))
+    affordances = builder.AddNamedSystem(
+        "affordance_predictor",
+        AffordancePredictor(
+            load_affordance_answers(config.affordance.model, config.affordance.weights)
+        ),
+    )
+    driver = builder.AddNamedSystem(
+        "policy",
+        PolicyDriver(values, config.episodes, config.max_actions_per_episode, period, period / 2),
+    )
     builder.Connect(observation_out, affordances.GetInputPort("observation"))
     builder.Connect(observation_out, driver.GetInputPort("observation"))
-    builder.Connect(affordances.GetOutputPort("affordances"),
-                    driver.GetInputPort("affordances"))
+    builder.Connect(affordances.GetOutputPort("affordances"), driver.GetInputPort("affordances"))
     builder.Connect(driver.GetOutputPort("command"), command_in)
     diagram = builder.Build()
     diagram.set_name("policy")
-    return PolicyDiagram(diagram=diagram, driver=driver, decision_period=period,
-                         time_bound=episode_time_bound(config.episodes,
-                                                       config.max_actions_per_episode,
-                                                       robot.action_time),
-                         on_termination=robot.on_termination)
+    return PolicyDiagram(
+        diagram=diagram,
+        driver=driver,
+        decision_period=period,
+        time_bound=episode_time_bound(
+            config.episodes, config.max_actions_per_episode, robot.action_time
+        ),
+        on_termination=robot.on_termination,
+    )
 
 
-def SimulatePolicy(policy: PolicyDiagram,
-                   on_start: typing.Callable[[Diagram], None] | None = None) -> tuple:
+def SimulatePolicy(
+    policy: PolicyDiagram, on_start: typing.Callable[[Diagram], None] | None = None
+) -> tuple:
     """Run until the driver has finished its episodes; return (actions, rewards), each (1, E).
 
     ``on_start(diagram)`` is called before the first step (e.g. to start a recording).
@@ -67,7 +77,12 @@ def SimulatePolicy(policy: PolicyDiagram,
     if on_start is not None:
         on_start(policy.diagram)
     driver = policy.driver
-    AdvanceUntilDone(simulator, driver, lambda context: driver.episodes(context).done,
-                     policy.time_bound, on_termination=policy.on_termination)
+    AdvanceUntilDone(
+        simulator,
+        driver,
+        lambda context: driver.episodes(context).done,
+        policy.time_bound,
+        on_termination=policy.on_termination,
+    )
     record = driver.episodes(driver.GetMyContextFromRoot(simulator.get_context()))
     return np.array([record.episode_actions]), np.array([record.episode_rewards])

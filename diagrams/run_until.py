@@ -17,10 +17,14 @@ class SimulationDidNotFinish(RuntimeError):
     """The time bound passed before the runs finished: a bug (the bound covers every action)."""
 
 
-def AdvanceUntilDone(simulator: Simulator, system: System,
-                     done: typing.Callable[[Context], bool], time_bound: float,
-                     on_step: typing.Callable[[Context], None] | None = None,
-                     on_termination: typing.Callable[[Context], bool] | None = None) -> None:
+def AdvanceUntilDone(
+    simulator: Simulator,
+    system: System,
+    done: typing.Callable[[Context], bool],
+    time_bound: float,
+    on_step: typing.Callable[[Context], None] | None = None,
+    on_termination: typing.Callable[[Context], bool] | None = None,
+) -> None:
     """Advance ``simulator`` until ``done(context of system)`` holds, at most to ``time_bound``.
 
     ``on_step`` (if given) sees ``system``'s context after every step, e.g. to show progress.
@@ -43,8 +47,9 @@ def AdvanceUntilDone(simulator: Simulator, system: System,
         simulator.Initialize()
         if done(system.GetMyContextFromRoot(simulator.get_context())):
             return
-        while (simulator.get_context().get_time() < time_bound
-               and not done(system.GetMyContextFromRoot(simulator.get_context()))):
+        while simulator.get_context().get_time() < time_bound and not done(
+            system.GetMyContextFromRoot(simulator.get_context())
+        ):
             simulator.AdvanceTo(time_bound)
             if on_termination is None or not on_termination(simulator.get_mutable_context()):
                 break
@@ -52,11 +57,11 @@ def AdvanceUntilDone(simulator: Simulator, system: System,
         simulator.clear_monitor()
     if not done(system.GetMyContextFromRoot(simulator.get_context())):
         raise SimulationDidNotFinish(
-            f"{system.get_name()} had not finished at t = {time_bound:g} s")
+            f"{system.get_name()} had not finished at t = {time_bound:g} s"
+        )
 
 
 def episode_time_bound(episodes: int, max_actions: int, action_time: float) -> float:
     """A time by which every run has surely finished, when no action takes longer than
     ``action_time`` (one decision period for the symbolic robot)."""
     return (episodes * (max_actions + 1) + 2) * action_time
-

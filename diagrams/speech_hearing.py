@@ -21,8 +21,9 @@ from apprentice.systems.speech.voices import shared_synthesizer
 from apprentice.systems.task.messages import Advice, HeardInstruction
 
 
-def PlainSpeechHearing(config: ExperimentConfig, setup: SetupConfig,
-                       run_keys: np.ndarray) -> typing.Callable[[Advice], HeardInstruction]:
+def PlainSpeechHearing(
+    config: ExperimentConfig, setup: SetupConfig, run_keys: np.ndarray
+) -> typing.Callable[[Advice], HeardInstruction]:
     """The speech path as one plain function of the advice (the cores of the three systems
     chained, no Diagram), for the reference loop that checks the Diagram."""
     settings = speech_settings(config.hearing)
@@ -32,17 +33,28 @@ def PlainSpeechHearing(config: ExperimentConfig, setup: SetupConfig,
         model = shared_model(setup.microphone, setup.placement)
 
         def hear(advice: Advice) -> HeardInstruction:
-            utterance = speak(settings.instructions, len(settings.voices),
-                              settings.noise_draws, keys, advice, synthesizer, settings.voices)
+            utterance = speak(
+                settings.instructions,
+                len(settings.voices),
+                settings.noise_draws,
+                keys,
+                advice,
+                synthesizer,
+                settings.voices,
+            )
             return hear_live(settings.decoder, settings.matcher, capture(model, keys, utterance))
+
         return hear
     table = load_replay_table(settings, setup.microphone, setup.placement)
-    return lambda advice: hear_cached(table, speak(settings.instructions, len(settings.voices),
-                                                   settings.noise_draws, keys, advice))
+    return lambda advice: hear_cached(
+        table,
+        speak(settings.instructions, len(settings.voices), settings.noise_draws, keys, advice),
+    )
 
 
-def AddSpeechHearing(builder: DiagramBuilder, config: ExperimentConfig, setup: SetupConfig,
-                     run_keys: np.ndarray) -> tuple[InputPort, OutputPort]:
+def AddSpeechHearing(
+    builder: DiagramBuilder, config: ExperimentConfig, setup: SetupConfig, run_keys: np.ndarray
+) -> tuple[InputPort, OutputPort]:
     """Add TeacherVoice, Microphone and SpeechRecognizer for ``setup``'s microphone and
     placement; return the voice's "advice" input and the recogniser's "heard" output."""
     from apprentice.systems.speech.microphone import Microphone
@@ -51,11 +63,16 @@ def AddSpeechHearing(builder: DiagramBuilder, config: ExperimentConfig, setup: S
 
     settings = speech_settings(config.hearing)
     keys = np.asarray(run_keys, dtype=np.uint64)
-    voice = builder.AddNamedSystem("teacher_voice", TeacherVoice(
-        settings.instructions, settings.voices, settings.noise_draws, keys, live=settings.live))
+    voice = builder.AddNamedSystem(
+        "teacher_voice",
+        TeacherVoice(
+            settings.instructions, settings.voices, settings.noise_draws, keys, live=settings.live
+        ),
+    )
     microphone = builder.AddNamedSystem(
         f"microphone_{setup.microphone}_{setup.placement}",
-        Microphone(setup.microphone, setup.placement, keys, live=settings.live))
+        Microphone(setup.microphone, setup.placement, keys, live=settings.live),
+    )
     if settings.live:
         recognizer = SpeechRecognizer.live(settings.decoder, settings.matcher, len(keys))
     else:

@@ -71,13 +71,25 @@ def _cache(path: Path | None) -> SpeechCache:
 def load_replay_table(settings: SpeechSettings, microphone: str, placement: str) -> ReplayTable:
     """The pool's recognitions for a microphone and placement (SpeechCacheError if missing),
     matched once per process for each distinct set of settings."""
-    key = (settings.cache_path, settings.voices, settings.noise_draws,
-           settings.decoder.settings_key, settings.matcher.distance,
-           settings.matcher.rejection_threshold, settings.microphone_key(microphone, placement))
+    key = (
+        settings.cache_path,
+        settings.voices,
+        settings.noise_draws,
+        settings.decoder.settings_key,
+        settings.matcher.distance,
+        settings.matcher.rejection_threshold,
+        settings.microphone_key(microphone, placement),
+    )
     if key not in _REPLAY_TABLES:
         _REPLAY_TABLES[key] = replay_table(
-            _cache(settings.cache_path), settings.instructions, settings.voices, key[-1],
-            settings.noise_draws, settings.decoder.settings_key, settings.matcher)
+            _cache(settings.cache_path),
+            settings.instructions,
+            settings.voices,
+            key[-1],
+            settings.noise_draws,
+            settings.decoder.settings_key,
+            settings.matcher,
+        )
     return _REPLAY_TABLES[key]
 
 
@@ -109,8 +121,9 @@ def check_speech_hearing(config: ExperimentConfig) -> None:
 def pool_sentence_accuracy(config: ExperimentConfig, microphone: str, placement: str) -> float:
     """S_acc measured on the speech pool of ``config.hearing`` for a microphone and placement:
     the fraction of utterances (sentence x voice x noise draw) heard as their own class."""
-    return load_replay_table(speech_settings(config.hearing), microphone,
-                             placement).sentence_accuracy
+    return load_replay_table(
+        speech_settings(config.hearing), microphone, placement
+    ).sentence_accuracy
 
 
 def measured_sentence_accuracy(config: ExperimentConfig, setup: SetupConfig) -> float:

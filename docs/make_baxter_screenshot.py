@@ -22,10 +22,19 @@ from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.task.task_model import ACTIONS, CLEAN, GET_SPONGE, GO_RIGHT
 
 HERE = Path(__file__).resolve().parent
-CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                  "--no-first-run", "--disable-background-networking",
-                  "--disable-component-update", "--disable-sync", "--hide-scrollbars",
-                  "--window-size=1280,800", "--virtual-time-budget=8000"]
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--hide-scrollbars",
+    "--window-size=1280,800",
+    "--virtual-time-budget=8000",
+]
 
 
 def main() -> int:
@@ -41,8 +50,11 @@ def main() -> int:
     driver = BaxterDriver(MakeBaxterStation(ExperimentConfig().baxter, meshcat))
     for action in (GET_SPONGE, GO_RIGHT, CLEAN):
         if not driver.execute(action):
-            print(f"{ACTIONS[action]} failed ({driver.last_failure}): the scene would not be "
-                  "the one the picture shows", file=sys.stderr)
+            print(
+                f"{ACTIONS[action]} failed ({driver.last_failure}): the scene would not be "
+                "the one the picture shows",
+                file=sys.stderr,
+            )
             return 1
     driver.station.ForcedPublish(driver.context)
     meshcat.SetProperty("/Grid", "visible", False)
@@ -50,9 +62,18 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         page = Path(args.html) if args.html else Path(tmp) / "baxter.html"
         page.write_text(meshcat.StaticHtml())
-        subprocess.run([browser, *CHROMIUM_FLAGS, f"--user-data-dir={tmp}/profile",
-                        f"--screenshot={Path(args.png).resolve()}", page.resolve().as_uri()],
-                       check=True, capture_output=True, timeout=120)
+        subprocess.run(
+            [
+                browser,
+                *CHROMIUM_FLAGS,
+                f"--user-data-dir={tmp}/profile",
+                f"--screenshot={Path(args.png).resolve()}",
+                page.resolve().as_uri(),
+            ],
+            check=True,
+            capture_output=True,
+            timeout=120,
+        )
     print(f"screenshot: {args.png}")
     return 0
 

@@ -40,29 +40,52 @@ def button(label: str) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--clicks", type=int, default=6, help="decisions advised before the "
-                        "picture (default 6: the right zone is clean, the cup comes next)")
+    parser.add_argument(
+        "--clicks",
+        type=int,
+        default=6,
+        help="decisions advised before the "
+        "picture (default 6: the right zone is clean, the cup comes next)",
+    )
     parser.add_argument("--png", default=str(HERE / "teach_meshcat.png"))
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         teach = subprocess.Popen(
-            [sys.executable, "-m", "apprentice.cli", "teach", "--channels", "buttons",
-             "--pace", "300", "--episodes", "1", "--seed", "1", "--out", f"{tmp}/out"],
-            stdout=subprocess.PIPE, text=True, bufsize=1,
-            env=dict(os.environ, PYTHONUNBUFFERED="1"))
+            [
+                sys.executable,
+                "-m",
+                "apprentice.cli",
+                "teach",
+                "--channels",
+                "buttons",
+                "--pace",
+                "300",
+                "--episodes",
+                "1",
+                "--seed",
+                "1",
+                "--out",
+                f"{tmp}/out",
+            ],
+            stdout=subprocess.PIPE,
+            text=True,
+            bufsize=1,
+            env=dict(os.environ, PYTHONUNBUFFERED="1"),
+        )
         try:
             lines = iter(teach.stdout)
             url = next(line for line in lines if "teaching page" in line).split(": ", 1)[1]
             with HeadlessChromium(width=1280, height=800) as browser:
                 browser.open(url.strip())
-                browser.click("//div[contains(@class,'close-button')]"
-                              "[normalize-space()='Open Controls']")
+                browser.click(
+                    "//div[contains(@class,'close-button')][normalize-space()='Open Controls']"
+                )
                 for _ in range(args.clicks):
                     state = next_waiting_state(lines)
                     action = ACTIONS[int(np.flatnonzero(OPTIMAL_ACTIONS[state])[0])]
                     browser.click(button(button_label(action)))
                 next_waiting_state(lines)
-                time.sleep(1.0)          # let the page draw the last update
+                time.sleep(1.0)  # let the page draw the last update
                 browser.screenshot(args.png)
                 browser.click(button(button_label("stop")))
             teach.wait(timeout=60)

@@ -42,7 +42,7 @@ which the lip's bellows still seal on it."""
 
 def suction_cup_force_limit() -> float:
     """The most force (N) the cup can exert: its lip's area times its vacuum."""
-    return float(np.pi * SUCTION_CUP_RADIUS ** 2 * SUCTION_VACUUM)
+    return float(np.pi * SUCTION_CUP_RADIUS**2 * SUCTION_VACUUM)
 
 
 def register_models(parser) -> None:
@@ -63,6 +63,9 @@ def add_table(plant, parser, config):
     """Add the table with its top's centre at ``config.table_center``, ``config.table_top_z``
     (``config``: a BaxterStationConfig); returns its model instance."""
     table = parser.AddModelsFromUrl(TABLE_URL)[0]
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("table_top", table),
-                     RigidTransform([*config.table_center, config.table_top_z]))
+    plant.WeldFrames(
+        plant.world_frame(),
+        plant.GetFrameByName("table_top", table),
+        RigidTransform([*config.table_center, config.table_top_z]),
+    )
     return table

@@ -29,8 +29,8 @@ def sentence_accuracy(microphone: str, placement: str) -> float:
     """S_acc = 1 - SER of Table II for a microphone and placement, with a clear error."""
     if microphone not in TABLE_II:
         raise ValueError(
-            f"unknown microphone {microphone!r}; choose one of: {', '.join(MICROPHONES)}")
+            f"unknown microphone {microphone!r}; choose one of: {', '.join(MICROPHONES)}"
+        )
     if placement not in PLACEMENTS:
-        raise ValueError(
-            f"unknown placement {placement!r}; choose one of: {', '.join(PLACEMENTS)}")
+        raise ValueError(f"unknown placement {placement!r}; choose one of: {', '.join(PLACEMENTS)}")
     return 1.0 - TABLE_II[microphone][placement][1] / 100.0

@@ -30,8 +30,9 @@ def write_atomically(path: Path, data: bytes | str) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     payload = data.encode() if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}{TEMPORARY_MARK}",
-                               suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(
+        dir=path.parent, prefix=f".{path.name}{TEMPORARY_MARK}", suffix=".tmp"
+    )
     try:
         os.fchmod(fd, 0o644)
         with os.fdopen(fd, "wb") as handle:

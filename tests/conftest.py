@@ -1,9 +1,9 @@
 """Markers by domain, so a developer can run the fast part alone.
 
-``python -m pytest`` runs everything. ``python -m pytest -m "not slow and not notebook and not
-speech and not baxter and not ray and not rl"`` runs the fast core in seconds. The domain markers are
-given here from where a test lives (one place, no decorator to forget); ``slow`` is put on a
-test by hand where it takes more than about 20 s on a 2-core machine.
+``python -m pytest`` runs everything. ``python -m pytest -m "not slow and not notebook and
+not speech and not baxter and not ray and not rl"`` runs the fast core. The domain markers
+are given here from where a test lives (one place, no decorator to forget); ``slow`` is put
+on a test by hand where it takes more than about 20 s on a 2-core machine.
 """
 
 from pathlib import Path

@@ -24,14 +24,23 @@ HELP = "Reproduce Table II: WER and SER per microphone and placement."
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
     parser.add_argument("--scenario", metavar="FILE", help="scenario YAML (default: the paper's)")
-    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
-                        help="override a hearing field, e.g. --set hearing.language_model=grammar"
-                             " or --set 'hearing.voices=[piper:joe]'")
-    parser.add_argument("--microphones", metavar="NAMES",
-                        help="comma-separated microphones (default: all five)")
-    parser.add_argument("--package-cache", action="store_true",
-                        help="read and extend the package's own models/speech_cache.json.gz "
-                             "(maintainers); default: your cache over the shipped entries")
+    parser.add_argument(
+        "--set",
+        metavar="FIELD=VALUE",
+        action="append",
+        default=[],
+        help="override a hearing field, e.g. --set hearing.language_model=grammar"
+        " or --set 'hearing.voices=[piper:joe]'",
+    )
+    parser.add_argument(
+        "--microphones", metavar="NAMES", help="comma-separated microphones (default: all five)"
+    )
+    parser.add_argument(
+        "--package-cache",
+        action="store_true",
+        help="read and extend the package's own models/speech_cache.json.gz "
+        "(maintainers); default: your cache over the shipped entries",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -43,8 +52,10 @@ def run(args: argparse.Namespace) -> int:
     microphones = args.microphones.split(",") if args.microphones else list(MICROPHONES)
     unknown = [m for m in microphones if m not in MICROPHONES]
     if unknown:
-        raise UsageError(f"--microphones: unknown microphone {unknown[0]!r}; choose from "
-                         f"{', '.join(MICROPHONES)}")
+        raise UsageError(
+            f"--microphones: unknown microphone {unknown[0]!r}; choose from "
+            f"{', '.join(MICROPHONES)}"
+        )
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} is a file; give a folder")
@@ -68,31 +79,55 @@ def run(args: argparse.Namespace) -> int:
             except MicrophoneError as error:
                 raise UsageError(str(error)) from None
             entries = pool_entries(settings.instructions, settings.voices, 1)
-            bar = tqdm(entries, desc=f"{microphone} {placement}", unit="utt",
-                       disable=args.quiet, leave=False)
+            bar = tqdm(
+                entries,
+                desc=f"{microphone} {placement}",
+                unit="utt",
+                disable=args.quiet,
+                leave=False,
+            )
             try:
-                if build_pool(cache, settings.instructions, settings.voices, model, 1,
-                              settings.decoder, synthesizer, progress=lambda e: bar,
-                              entries=entries):
+                if build_pool(
+                    cache,
+                    settings.instructions,
+                    settings.voices,
+                    model,
+                    1,
+                    settings.decoder,
+                    synthesizer,
+                    progress=lambda _total, bar=bar: bar,
+                    entries=entries,
+                ):
                     cache.save()
             except VoiceError as error:
                 raise UsageError(f"hearing.voices: {error}") from None
             scores = asr_evaluation.evaluate(settings, cache, microphone, placement)
-            rows.append({"microphone": microphone, "placement": placement,
-                         **vars(scores)})
+            rows.append({"microphone": microphone, "placement": placement, **vars(scores)})
             for index, voice in enumerate(settings.voices):
-                scores = asr_evaluation.evaluate(settings, cache, microphone, placement,
-                                                 voices=(index,))
-                by_voice.append({"microphone": microphone, "placement": placement,
-                                 "voice": voice, **vars(scores)})
+                scores = asr_evaluation.evaluate(
+                    settings, cache, microphone, placement, voices=(index,)
+                )
+                by_voice.append(
+                    {
+                        "microphone": microphone,
+                        "placement": placement,
+                        "voice": voice,
+                        **vars(scores),
+                    }
+                )
     out.mkdir(parents=True, exist_ok=True)
     asr_evaluation.write_table(rows, out / "table2.csv")
     asr_evaluation.write_table(by_voice, out / "table2_by_voice.csv")
-    asr_evaluation.plot(rows, out / "table2.png",
-                        f"Table II on our offline path: pocketsphinx ({config.hearing.language_model}"
-                        f" LM), {len(settings.voices)} voice(s), emulated microphones")
+    asr_evaluation.plot(
+        rows,
+        out / "table2.png",
+        f"Table II on our offline path: pocketsphinx ({config.hearing.language_model}"
+        f" LM), {len(settings.voices)} voice(s), emulated microphones",
+    )
     print(asr_evaluation.format_beside_paper(rows))
-    print(f"(%; ours: {len(settings.voices)} voice(s) x {len(settings.instructions.sentences)} "
-          f"sentences per row; paper: one speaker)\nwrote {out / 'table2.csv'}, "
-          f"{out / 'table2_by_voice.csv'}, {out / 'table2.png'}")
+    print(
+        f"(%; ours: {len(settings.voices)} voice(s) x {len(settings.instructions.sentences)} "
+        f"sentences per row; paper: one speaker)\nwrote {out / 'table2.csv'}, "
+        f"{out / 'table2_by_voice.csv'}, {out / 'table2.png'}"
+    )
     return 0

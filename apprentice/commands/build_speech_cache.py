@@ -29,20 +29,37 @@ CORPORA = ("reproduce", "table2", "all", "every-pool")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", metavar="FILE", help="scenario YAML (default: the paper's)")
-    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
-                        help="override a config field, e.g. --set hearing.noise_draws=5")
-    parser.add_argument("--corpus", choices=CORPORA, default="all",
-                        help="which pools to build (default all)")
-    parser.add_argument("--verify", type=int, default=0, metavar="N",
-                        help="re-render N entries per pool and re-decode any whose audio "
-                             "changed (default 0; espeak-ng entries are not checked)")
+    parser.add_argument(
+        "--set",
+        metavar="FIELD=VALUE",
+        action="append",
+        default=[],
+        help="override a config field, e.g. --set hearing.noise_draws=5",
+    )
+    parser.add_argument(
+        "--corpus", choices=CORPORA, default="all", help="which pools to build (default all)"
+    )
+    parser.add_argument(
+        "--verify",
+        type=int,
+        default=0,
+        metavar="N",
+        help="re-render N entries per pool and re-decode any whose audio "
+        "changed (default 0; espeak-ng entries are not checked)",
+    )
     where = parser.add_mutually_exclusive_group()
-    where.add_argument("--out", metavar="FILE",
-                       help="the cache file to extend (default: your cache under "
-                            "$XDG_CACHE_HOME/apprentice, ~/.cache/apprentice if unset)")
-    where.add_argument("--package-cache", action="store_true",
-                       help="write the package's own models/speech_cache.json.gz (the "
-                            "maintainers' rebuild of the shipped cache)")
+    where.add_argument(
+        "--out",
+        metavar="FILE",
+        help="the cache file to extend (default: your cache under "
+        "$XDG_CACHE_HOME/apprentice, ~/.cache/apprentice if unset)",
+    )
+    where.add_argument(
+        "--package-cache",
+        action="store_true",
+        help="write the package's own models/speech_cache.json.gz (the "
+        "maintainers' rebuild of the shipped cache)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -53,8 +70,15 @@ def cache_file(out: str | None, package_cache: bool, hearing_cache: str):
 
     from apprentice.systems.speech.speech_cache import SHIPPED_CACHE
 
-    chosen = [name for name, given in (("--out", out), ("--package-cache", package_cache),
-                                       ("hearing.speech_cache", hearing_cache)) if given]
+    chosen = [
+        name
+        for name, given in (
+            ("--out", out),
+            ("--package-cache", package_cache),
+            ("hearing.speech_cache", hearing_cache),
+        )
+        if given
+    ]
     if len(chosen) > 1:
         raise UsageError(f"{' and '.join(chosen)} both name the speech cache; give one")
     if package_cache:
@@ -77,8 +101,7 @@ def pools(config, corpus: str) -> list[tuple[str, str, int]]:
         draws = config.hearing.noise_draws if corpus == "every-pool" else 1
         for microphone in MICROPHONES:
             for placement in PLACEMENTS:
-                wanted[(microphone, placement)] = max(wanted.get((microphone, placement), 0),
-                                                      draws)
+                wanted[(microphone, placement)] = max(wanted.get((microphone, placement), 0), draws)
     return [(m, p, d) for (m, p), d in wanted.items()]
 
 
@@ -116,20 +139,37 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(str(error)) from None
         entries = pool_entries(settings.instructions, settings.voices, draws)
         if args.verify:
-            stale = verify_pool(cache, settings.instructions, settings.voices, microphone,
-                                entries[:: max(len(entries) // args.verify, 1)][:args.verify],
-                                synthesizer)
+            stale = verify_pool(
+                cache,
+                settings.instructions,
+                settings.voices,
+                microphone,
+                entries[:: max(len(entries) // args.verify, 1)][: args.verify],
+                synthesizer,
+            )
             print(f"{microphone_name} {placement}: {len(stale)} re-rendered entries differ")
             if stale:
                 cache.save()
-        bar = tqdm(total=len(entries), desc=f"{microphone_name} {placement}", unit="utt",
-                   disable=args.quiet)
+        bar = tqdm(
+            total=len(entries),
+            desc=f"{microphone_name} {placement}",
+            unit="utt",
+            disable=args.quiet,
+        )
         per_sentence = len(settings.voices) * draws
         for start in range(0, len(entries), per_sentence):
-            chunk = entries[start:start + per_sentence]
+            chunk = entries[start : start + per_sentence]
             renders = len(cache.renders)
-            decoded += build_pool(cache, settings.instructions, settings.voices, microphone,
-                                  draws, settings.decoder, synthesizer, entries=chunk)
+            decoded += build_pool(
+                cache,
+                settings.instructions,
+                settings.voices,
+                microphone,
+                draws,
+                settings.decoder,
+                synthesizer,
+                entries=chunk,
+            )
             if len(cache.renders) != renders:
                 cache.save()
             bar.update(len(chunk))

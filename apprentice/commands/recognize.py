@@ -28,12 +28,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS
 
     parser.add_argument("files", nargs="*", metavar="FILE.wav", help="recordings to recognise")
-    parser.add_argument("--text", action="append", default=[], metavar="TEXT",
-                        help="a typed instruction to understand (repeat for several)")
-    parser.add_argument("--language-model", default="generic", choices=LANGUAGE_MODELS,
-                        help="the recogniser's language model (default generic)")
-    parser.add_argument("--rejection-threshold", type=float, default=0.0, metavar="C",
-                        help="hear nothing under this confidence (0..1, default 0)")
+    parser.add_argument(
+        "--text",
+        action="append",
+        default=[],
+        metavar="TEXT",
+        help="a typed instruction to understand (repeat for several)",
+    )
+    parser.add_argument(
+        "--language-model",
+        default="generic",
+        choices=LANGUAGE_MODELS,
+        help="the recogniser's language model (default generic)",
+    )
+    parser.add_argument(
+        "--rejection-threshold",
+        type=float,
+        default=0.0,
+        metavar="C",
+        help="hear nothing under this confidence (0..1, default 0)",
+    )
 
 
 def recognize_file(path: str, decoder, matcher, instructions) -> dict:
@@ -52,8 +66,14 @@ def recognize_file(path: str, decoder, matcher, instructions) -> dict:
     )
     from apprentice.systems.task.task_model import ACTIONS
 
-    record = {"file": path, "sentence": None, "class": None, "confidence": 0.0,
-              "hypotheses": [], "failure": None}
+    record = {
+        "file": path,
+        "sentence": None,
+        "class": None,
+        "confidence": 0.0,
+        "hypotheses": [],
+        "failure": None,
+    }
     try:
         data, rate = read_wav(path)
     except AudioLimitError as error:
@@ -90,9 +110,17 @@ def understand_texts(texts: list[str], instructions) -> None:
     understanding = InstructionUnderstanding(instructions)
     for text in texts:
         result = understanding.understand_text(text)
-        print(json.dumps({"text": text, "class": result.action_name,
-                          "confidence": round(result.confidence, 4), "reason": result.reason}),
-              flush=True)
+        print(
+            json.dumps(
+                {
+                    "text": text,
+                    "class": result.action_name,
+                    "confidence": round(result.confidence, 4),
+                    "reason": result.reason,
+                }
+            ),
+            flush=True,
+        )
 
 
 def run(args: argparse.Namespace) -> int:

@@ -16,28 +16,46 @@ DEFAULT_OUT = "results/reproduce"
 
 def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
     """The options every experiment command shares: scenario, overrides, size and seed."""
-    parser.add_argument("--scenario", metavar="FILE",
-                        help="scenario YAML (see scenarios/); default: the paper's set-ups")
-    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
-                        dest="overrides",
-                        help="override one config field, e.g. --set learner.epsilon=0.1 "
-                             "(repeatable; applied after the scenario)")
+    parser.add_argument(
+        "--scenario",
+        metavar="FILE",
+        help="scenario YAML (see scenarios/); default: the paper's set-ups",
+    )
+    parser.add_argument(
+        "--set",
+        metavar="FIELD=VALUE",
+        action="append",
+        default=[],
+        dest="overrides",
+        help="override one config field, e.g. --set learner.epsilon=0.1 "
+        "(repeatable; applied after the scenario)",
+    )
     parser.add_argument("--runs", type=int, help="runs per set-up (default 100)")
     parser.add_argument("--episodes", type=int, help="episodes per run (default 100)")
     parser.add_argument("--seed", type=int, help="the one seed all randomness flows from")
-    parser.add_argument("--workers", type=int, default=None,
-                        help="processes of the local pool (default: all cores); results do "
-                             "not depend on it")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="processes of the local pool (default: all cores); results do not depend on it",
+    )
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_experiment_arguments(parser)
-    parser.add_argument("--setups", metavar="NAMES",
-                        help="comma-separated set-ups to run (default: all of the scenario's: "
-                             "rl, irl_pro1_1m, irl_snowflake_1m)")
-    parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR",
-                        help=f"run folder (default {DEFAULT_OUT}); rerun with the same folder "
-                             "to finish a killed run")
+    parser.add_argument(
+        "--setups",
+        metavar="NAMES",
+        help="comma-separated set-ups to run (default: all of the scenario's: "
+        "rl, irl_pro1_1m, irl_snowflake_1m)",
+    )
+    parser.add_argument(
+        "--out",
+        default=DEFAULT_OUT,
+        metavar="DIR",
+        help=f"run folder (default {DEFAULT_OUT}); rerun with the same folder "
+        "to finish a killed run",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     add_graphviz_argument(parser)
 
@@ -56,6 +74,7 @@ def resolve_config(args: argparse.Namespace):
         config.setups = [config.setup(name) for name in parse_setups(args.setups)]
     if config.hearing.mode == "speech":
         from apprentice.diagrams.speech_settings import check_speech_hearing
+
         check_speech_hearing(config)
     return config
 
@@ -64,12 +83,15 @@ def parse_setups(text: str) -> list[str]:
     """``--setups a,b``: the names in order; none, or one named twice, is a UsageError."""
     names = [name.strip() for name in text.split(",") if name.strip()]
     if not names:
-        raise UsageError(f"--setups {text!r} names no set-up; give comma-separated names "
-                         f"such as rl,irl_pro1_1m, or leave --setups out for all")
+        raise UsageError(
+            f"--setups {text!r} names no set-up; give comma-separated names "
+            f"such as rl,irl_pro1_1m, or leave --setups out for all"
+        )
     twice = sorted({name for name in names if names.count(name) > 1})
     if twice:
-        raise UsageError(f"--setups {text!r} names {', '.join(twice)} more than once; name "
-                         f"each set-up once")
+        raise UsageError(
+            f"--setups {text!r} names {', '.join(twice)} more than once; name each set-up once"
+        )
     return names
 
 
@@ -90,8 +112,9 @@ def write_setup_graphs(config, path: str) -> None:
 
     for setup in config.setups:
         cleaning = MakeCleaningDiagram(config, setup.name, [0])
-        written = write_graphviz(cleaning.diagram,
-                                 setup_graph_path(path, setup.name, len(config.setups)))
+        written = write_graphviz(
+            cleaning.diagram, setup_graph_path(path, setup.name, len(config.setups))
+        )
         print(f"Diagram of {setup.name}: {written}")
 
 
@@ -109,13 +132,19 @@ def run(args: argparse.Namespace) -> int:
         summary = reproduce(config, args.out, workers, progress=not args.quiet)
     except KeyboardInterrupt:
         from apprentice.results import interrupted_note
+
         raise KeyboardInterrupt(interrupted_note(args.out)) from None
     except TasksFailed as failed:
-        print(f"apprentice reproduce: {failed}\nthe finished tasks are kept in {args.out}/; "
-              f"rerun the same command to try the failed ones again", file=sys.stderr)
+        print(
+            f"apprentice reproduce: {failed}\nthe finished tasks are kept in {args.out}/; "
+            f"rerun the same command to try the failed ones again",
+            file=sys.stderr,
+        )
         return 1
     print(format_table(summary))
-    print(f"\n{config.runs} runs x {config.episodes} episodes per set-up on {workers} "
-          f"worker(s) in {time.perf_counter() - started:.1f} s; results in {args.out}/ "
-          f"(fig11.png, episodes.csv, summary.json, qtables.npz, config.yaml)")
+    print(
+        f"\n{config.runs} runs x {config.episodes} episodes per set-up on {workers} "
+        f"worker(s) in {time.perf_counter() - started:.1f} s; results in {args.out}/ "
+        f"(fig11.png, episodes.csv, summary.json, qtables.npz, config.yaml)"
+    )
     return 0

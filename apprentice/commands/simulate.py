@@ -24,48 +24,84 @@ POLICIES = ("learn", "optimal", "qtable")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--scenario", metavar="FILE",
-                        help="scenario YAML, e.g. scenarios/baxter.yaml (default: the built-in "
-                             "settings, which that file spells out)")
-    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
-                        dest="overrides", help="override one config field (repeatable)")
+    parser.add_argument(
+        "--scenario",
+        metavar="FILE",
+        help="scenario YAML, e.g. scenarios/baxter.yaml (default: the built-in "
+        "settings, which that file spells out)",
+    )
+    parser.add_argument(
+        "--set",
+        metavar="FIELD=VALUE",
+        action="append",
+        default=[],
+        dest="overrides",
+        help="override one config field (repeatable)",
+    )
     from apprentice.diagrams.config import ROBOTS
 
-    parser.add_argument("--robot", choices=ROBOTS, default="baxter",
-                        help="the robot (default baxter)")
-    parser.add_argument("--policy", choices=POLICIES, default="optimal",
-                        help="learn (SARSA + teacher), optimal (the teacher's policy) or "
-                             "qtable (greedy on a saved Q-table); default optimal")
-    parser.add_argument("--episodes", type=int, default=1,
-                        help="episodes to run (default 1; replaces the scenario's)")
-    parser.add_argument("--max-actions", type=int, default=None,
-                        help="actions before an episode is cut short (default: the config's "
-                             "max_actions_per_episode)")
+    parser.add_argument(
+        "--robot", choices=ROBOTS, default="baxter", help="the robot (default baxter)"
+    )
+    parser.add_argument(
+        "--policy",
+        choices=POLICIES,
+        default="optimal",
+        help="learn (SARSA + teacher), optimal (the teacher's policy) or "
+        "qtable (greedy on a saved Q-table); default optimal",
+    )
+    parser.add_argument(
+        "--episodes",
+        type=int,
+        default=1,
+        help="episodes to run (default 1; replaces the scenario's)",
+    )
+    parser.add_argument(
+        "--max-actions",
+        type=int,
+        default=None,
+        help="actions before an episode is cut short (default: the config's "
+        "max_actions_per_episode)",
+    )
     parser.add_argument("--seed", type=int, help="the one seed all randomness flows from")
-    parser.add_argument("--setup", default="irl_snowflake_1m",
-                        help="set-up whose teacher and hearing --policy learn uses "
-                             "(default irl_snowflake_1m)")
-    parser.add_argument("--qtable", metavar="FILE",
-                        help="qtables.npz written by `apprentice reproduce` (--policy qtable)")
-    parser.add_argument("--qtable-setup", default="irl_snowflake_1m",
-                        help="which set-up's Q-tables of the file (default irl_snowflake_1m)")
-    parser.add_argument("--qtable-run", type=int, default=0,
-                        help="which run's Q-table (default 0)")
+    parser.add_argument(
+        "--setup",
+        default="irl_snowflake_1m",
+        help="set-up whose teacher and hearing --policy learn uses (default irl_snowflake_1m)",
+    )
+    parser.add_argument(
+        "--qtable",
+        metavar="FILE",
+        help="qtables.npz written by `apprentice reproduce` (--policy qtable)",
+    )
+    parser.add_argument(
+        "--qtable-setup",
+        default="irl_snowflake_1m",
+        help="which set-up's Q-tables of the file (default irl_snowflake_1m)",
+    )
+    parser.add_argument("--qtable-run", type=int, default=0, help="which run's Q-table (default 0)")
     parser.add_argument("--html", metavar="FILE", help="save the Meshcat recording here")
     parser.add_argument("--out", metavar="DIR", help="write episodes.csv and config.yaml here")
     add_graphviz_argument(parser)
-    parser.add_argument("--no-viewer", action="store_true",
-                        help="no Meshcat (faster; --html needs the viewer)")
-    parser.add_argument("--realtime", action="store_true",
-                        help="pace the physics at real time, to watch it live (default: as "
-                             "fast as it runs)")
+    parser.add_argument(
+        "--no-viewer", action="store_true", help="no Meshcat (faster; --html needs the viewer)"
+    )
+    parser.add_argument(
+        "--realtime",
+        action="store_true",
+        help="pace the physics at real time, to watch it live (default: as fast as it runs)",
+    )
 
 
 def _config(args):
     from apprentice.diagrams.config import load_config
 
-    overrides = list(args.overrides) + [f"robot={args.robot}", "runs=1", "runs_per_task=1",
-                                        f"episodes={args.episodes}"]
+    overrides = list(args.overrides) + [
+        f"robot={args.robot}",
+        "runs=1",
+        "runs_per_task=1",
+        f"episodes={args.episodes}",
+    ]
     if args.seed is not None:
         overrides.append(f"seed={args.seed}")
     if args.realtime:
@@ -82,39 +118,55 @@ def _qtable_values(args) -> np.ndarray:
     """The chosen run's Q-table from ``--qtable``: a UsageError naming the file for anything
     but a finite, not all-zero float table of the shape `apprentice reproduce` saves."""
     if not args.qtable:
-        raise UsageError("--policy qtable needs --qtable FILE (the qtables.npz of a run "
-                         "folder of `apprentice reproduce`)")
+        raise UsageError(
+            "--policy qtable needs --qtable FILE (the qtables.npz of a run "
+            "folder of `apprentice reproduce`)"
+        )
     path = Path(args.qtable)
     if not path.is_file():
-        raise UsageError(f"--qtable {args.qtable!r} does not exist; run `apprentice reproduce` "
-                         "and give its qtables.npz")
+        raise UsageError(
+            f"--qtable {args.qtable!r} does not exist; run `apprentice reproduce` "
+            "and give its qtables.npz"
+        )
     try:
         if not zipfile.is_zipfile(path):
             raise ValueError("not an .npz archive, or a truncated one")
         with np.load(path) as tables:
             if args.qtable_setup not in tables:
-                raise UsageError(f"--qtable-setup {args.qtable_setup!r} is not in {path}; it "
-                                 f"holds: {', '.join(tables.files) or 'nothing'}")
+                raise UsageError(
+                    f"--qtable-setup {args.qtable_setup!r} is not in {path}; it "
+                    f"holds: {', '.join(tables.files) or 'nothing'}"
+                )
             q = tables[args.qtable_setup]
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as error:
-        raise UsageError(f"--qtable {path} cannot be read as the qtables.npz of `apprentice "
-                         f"reproduce` ({_first_line(error)}); give that file") from None
+        raise UsageError(
+            f"--qtable {path} cannot be read as the qtables.npz of `apprentice "
+            f"reproduce` ({_first_line(error)}); give that file"
+        ) from None
     where = f"{path}[{args.qtable_setup!r}]"
     if q.ndim != 3 or q.shape[1:] != (NUM_STATES, NUM_ACTIONS) or q.dtype.kind not in "fiu":
-        raise UsageError(f"{where} is a {q.dtype} array of shape {q.shape}; Q-tables of "
-                         f"`apprentice reproduce` are numbers of shape (runs, {NUM_STATES}, "
-                         f"{NUM_ACTIONS})")
+        raise UsageError(
+            f"{where} is a {q.dtype} array of shape {q.shape}; Q-tables of "
+            f"`apprentice reproduce` are numbers of shape (runs, {NUM_STATES}, "
+            f"{NUM_ACTIONS})"
+        )
     if not 0 <= args.qtable_run < len(q):
-        raise UsageError(f"--qtable-run {args.qtable_run} is out of range: {path} holds "
-                         f"runs 0..{len(q) - 1} of {args.qtable_setup}")
+        raise UsageError(
+            f"--qtable-run {args.qtable_run} is out of range: {path} holds "
+            f"runs 0..{len(q) - 1} of {args.qtable_setup}"
+        )
     values = q[args.qtable_run].astype(float)
     if not np.isfinite(values).all():
-        raise UsageError(f"{where} run {args.qtable_run} holds NaN or infinite values; give "
-                         f"the Q-tables of a finished `apprentice reproduce` run")
+        raise UsageError(
+            f"{where} run {args.qtable_run} holds NaN or infinite values; give "
+            f"the Q-tables of a finished `apprentice reproduce` run"
+        )
     if not values.any():
-        raise UsageError(f"{where} run {args.qtable_run} is all zeros (a learner that never "
-                         f"learned): its greedy policy repeats one action and never cleans "
-                         f"the table; give the Q-tables of a finished run")
+        raise UsageError(
+            f"{where} run {args.qtable_run} is all zeros (a learner that never "
+            f"learned): its greedy policy repeats one action and never cleans "
+            f"the table; give the Q-tables of a finished run"
+        )
     return values
 
 
@@ -141,24 +193,34 @@ def _run_learning(config, meshcat, on_start):
 def run(args: argparse.Namespace) -> int:
     config = _config(args)
     from apprentice.size_plan import Block, check_fits
-    check_fits([Block(1, config.episodes, 1)], 1, f"1 run x {config.episodes} episodes",
-               remedy="use fewer --episodes")
+
+    check_fits(
+        [Block(1, config.episodes, 1)],
+        1,
+        f"1 run x {config.episodes} episodes",
+        remedy="use fewer --episodes",
+    )
     if args.html and (args.robot != "baxter" or args.no_viewer):
-        raise UsageError("--html records the Meshcat scene: it needs --robot baxter and "
-                         "the viewer (drop --no-viewer)")
+        raise UsageError(
+            "--html records the Meshcat scene: it needs --robot baxter and "
+            "the viewer (drop --no-viewer)"
+        )
     if args.policy == "qtable":
         values = _qtable_values(args)
     elif args.policy == "optimal":
         from apprentice.systems.learning.policy_driver import optimal_policy
+
         values = optimal_policy(np.random.default_rng(config.seed))
     if args.out:
         # Claim the folder before any work: one holding another config's results is refused.
         from apprentice.diagrams.config import dump_config
         from apprentice.results import RunFolder
+
         RunFolder(args.out, NAME).claim(dump_config(config))
     meshcat = None
     if args.robot == "baxter" and not args.no_viewer:
         from pydrake.geometry import Meshcat
+
         meshcat = Meshcat()
         print(f"Meshcat: {meshcat.web_url()}", flush=True)
     station = []
@@ -166,6 +228,7 @@ def run(args: argparse.Namespace) -> int:
     def on_start(diagram):
         if args.graphviz:
             from apprentice.graphviz import write_graphviz
+
             print(f"Diagram: {write_graphviz(diagram, args.graphviz)}")
         if config.robot == "baxter":
             station.append(diagram.GetSubsystemByName("baxter_station"))
@@ -189,9 +252,11 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         from apprentice.experiment import episodes_csv
         from apprentice.systems.atomic_file import write_atomically
+
         out = Path(args.out)
-        results = {label: {"runs": np.array([0]), "episode_actions": actions,
-                           "episode_rewards": rewards}}
+        results = {
+            label: {"runs": np.array([0]), "episode_actions": actions, "episode_rewards": rewards}
+        }
         write_atomically(out / "episodes.csv", episodes_csv(results))
         print(f"results: {out / 'episodes.csv'}")
     return 0

@@ -18,31 +18,64 @@ HELP = "Teach the robot live: click in Meshcat, type, or speak; it learns from y
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--robot", choices=("symbolic", "baxter"), default="symbolic",
-                        help="the robot (default symbolic: a drawing of the table)")
-    parser.add_argument("--episodes", type=int, default=20,
-                        help="episodes to teach (default 20)")
-    parser.add_argument("--pace", type=float, default=3.0, metavar="SECONDS",
-                        help="how long the robot waits for advice before each decision "
-                             "(default 3; 0 = do not wait)")
-    parser.add_argument("--out", metavar="DIR", default="results/teach",
-                        help="where advice.csv, episodes.csv, qtable.npz and the plot go "
-                             "(default results/teach; must not hold a session already)")
-    parser.add_argument("--channels", default="buttons,keyboard",
-                        help="comma-separated channels to listen on: buttons, keyboard, "
-                             "voice, microphone, scripted (default buttons,keyboard)")
-    parser.add_argument("--listen", metavar="DIR",
-                        help="folder to watch for WAV files, one utterance each (adds the "
-                             "voice channel)")
-    parser.add_argument("--microphone", nargs="?", const="", metavar="DEVICE",
-                        help="listen on a microphone through sounddevice (optional extra; "
-                             "DEVICE as `python -m sounddevice` lists; default device)")
-    parser.add_argument("--seed", type=int, default=0,
-                        help="the seed of the learner's own random choices (default 0)")
-    parser.add_argument("--scenario", metavar="FILE",
-                        help="scenario YAML for the learner and robot settings")
-    parser.add_argument("--set", metavar="FIELD=VALUE", action="append", default=[],
-                        dest="overrides", help="override one config field (repeatable)")
+    parser.add_argument(
+        "--robot",
+        choices=("symbolic", "baxter"),
+        default="symbolic",
+        help="the robot (default symbolic: a drawing of the table)",
+    )
+    parser.add_argument("--episodes", type=int, default=20, help="episodes to teach (default 20)")
+    parser.add_argument(
+        "--pace",
+        type=float,
+        default=3.0,
+        metavar="SECONDS",
+        help="how long the robot waits for advice before each decision "
+        "(default 3; 0 = do not wait)",
+    )
+    parser.add_argument(
+        "--out",
+        metavar="DIR",
+        default="results/teach",
+        help="where advice.csv, episodes.csv, qtable.npz and the plot go "
+        "(default results/teach; must not hold a session already)",
+    )
+    parser.add_argument(
+        "--channels",
+        default="buttons,keyboard",
+        help="comma-separated channels to listen on: buttons, keyboard, "
+        "voice, microphone, scripted (default buttons,keyboard)",
+    )
+    parser.add_argument(
+        "--listen",
+        metavar="DIR",
+        help="folder to watch for WAV files, one utterance each (adds the voice channel)",
+    )
+    parser.add_argument(
+        "--microphone",
+        nargs="?",
+        const="",
+        metavar="DEVICE",
+        help="listen on a microphone through sounddevice (optional extra; "
+        "DEVICE as `python -m sounddevice` lists; default device)",
+    )
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="the seed of the learner's own random choices (default 0)",
+    )
+    parser.add_argument(
+        "--scenario", metavar="FILE", help="scenario YAML for the learner and robot settings"
+    )
+    parser.add_argument(
+        "--set",
+        metavar="FIELD=VALUE",
+        action="append",
+        default=[],
+        dest="overrides",
+        help="override one config field (repeatable)",
+    )
 
 
 def _channels(args) -> list[str]:
@@ -52,8 +85,7 @@ def _channels(args) -> list[str]:
     if args.microphone is not None and "microphone" not in channels:
         channels.append("microphone")
     if "voice" in channels and not args.listen:
-        raise UsageError("the voice channel needs --listen DIR (the folder to watch for WAV "
-                         "files)")
+        raise UsageError("the voice channel needs --listen DIR (the folder to watch for WAV files)")
     return channels
 
 
@@ -65,9 +97,15 @@ def _config(args):
     if args.pace < 0:
         raise UsageError(f"--pace {args.pace:g} must be at least 0 seconds (0 = do not wait)")
     overrides = list(args.overrides) + [
-        f"robot={args.robot}", "runs=1", "runs_per_task=1", f"episodes={args.episodes}",
-        f"seed={args.seed}", "teacher.kind=human", f"teacher.human.pace={args.pace}",
-        f"teacher.human.channels=[{','.join(_channels(args))}]"]
+        f"robot={args.robot}",
+        "runs=1",
+        "runs_per_task=1",
+        f"episodes={args.episodes}",
+        f"seed={args.seed}",
+        "teacher.kind=human",
+        f"teacher.human.pace={args.pace}",
+        f"teacher.human.channels=[{','.join(_channels(args))}]",
+    ]
     if args.listen:
         overrides.append(f"teacher.human.listen={args.listen}")
     if args.microphone:
@@ -94,15 +132,24 @@ def run(args: argparse.Namespace) -> int:
 
     session = TeachingSession(config, args.out, meshcat=meshcat, announce=announce)
     channels = ", ".join(config.teacher.human.channels)
-    print(f"listening on: {channels}; the robot waits {args.pace:g} s for advice before each "
-          f"decision; Ctrl-C or the stop button ends the session", flush=True)
+    print(
+        f"listening on: {channels}; the robot waits {args.pace:g} s for advice before each "
+        f"decision; Ctrl-C or the stop button ends the session",
+        flush=True,
+    )
     result = session.run()
     actions = " ".join(str(int(count)) for count in result.episode_actions)
-    print(f"{len(result.episode_actions)} episode(s) finished ({result.ended}); actions per "
-          f"episode: {actions or '-'}", flush=True)
-    print(f"advice understood: {result.advice}, followed: {result.followed}; results: "
-          f"{result.out}", flush=True)
+    print(
+        f"{len(result.episode_actions)} episode(s) finished ({result.ended}); actions per "
+        f"episode: {actions or '-'}",
+        flush=True,
+    )
+    print(
+        f"advice understood: {result.advice}, followed: {result.followed}; results: {result.out}",
+        flush=True,
+    )
     if result.ended == "interrupted":
-        raise KeyboardInterrupt(f"everything up to the last finished action is kept in "
-                                f"{result.out}/")
+        raise KeyboardInterrupt(
+            f"everything up to the last finished action is kept in {result.out}/"
+        )
     return 0

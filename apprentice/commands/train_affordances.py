@@ -22,17 +22,28 @@ HELP = "Train the affordance networks and save their weights (default: the user 
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--seed", type=int, default=0,
-                        help="seed of every initialisation and of the folds (default 0)")
-    parser.add_argument("--out", default="",
-                        help="folder for dmlp.pt, onehot.pt and report.json (default: "
-                             "affordance/ in the user cache, ~/.cache/apprentice or "
-                             "$XDG_CACHE_HOME/apprentice)")
-    parser.add_argument("--into-package", action="store_true",
-                        help="replace the shipped weights in the package's models/affordance "
-                             "(what the learner loads by default) instead")
-    parser.add_argument("--folds", type=int, default=5,
-                        help="folds of the held-out cross-validation (default 5)")
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="seed of every initialisation and of the folds (default 0)",
+    )
+    parser.add_argument(
+        "--out",
+        default="",
+        help="folder for dmlp.pt, onehot.pt and report.json (default: "
+        "affordance/ in the user cache, ~/.cache/apprentice or "
+        "$XDG_CACHE_HOME/apprentice)",
+    )
+    parser.add_argument(
+        "--into-package",
+        action="store_true",
+        help="replace the shipped weights in the package's models/affordance "
+        "(what the learner loads by default) instead",
+    )
+    parser.add_argument(
+        "--folds", type=int, default=5, help="folds of the held-out cross-validation (default 5)"
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -41,18 +52,22 @@ def _validate(args: argparse.Namespace) -> None:
         raise UsageError(f"--seed {args.seed} must be 0 or more")
     pairs = task_model.NUM_STATES * task_model.NUM_ACTIONS
     if not 2 <= args.folds <= pairs:
-        raise UsageError(f"--folds {args.folds} must be between 2 and {pairs} (the number of "
-                         f"state-action pairs)")
+        raise UsageError(
+            f"--folds {args.folds} must be between 2 and {pairs} (the number of state-action pairs)"
+        )
     if args.out and args.into_package:
         raise UsageError("--out and --into-package both choose where the weights go; give one")
     if args.out and pathlib.Path(args.out).exists() and not pathlib.Path(args.out).is_dir():
         raise UsageError(f"--out {args.out} is a file; give a folder")
     if args.out:
         from apprentice.results import COMMAND_FILE, RunFolder
+
         owner = RunFolder(args.out, NAME).owner()
         if owner is not None:
-            raise UsageError(f"--out {args.out} holds the results of `apprentice {owner}` "
-                             f"(see its {COMMAND_FILE}); write the weights to another --out")
+            raise UsageError(
+                f"--out {args.out} holds the results of `apprentice {owner}` "
+                f"(see its {COMMAND_FILE}); write the weights to another --out"
+            )
 
 
 def weights_folder(args: argparse.Namespace) -> pathlib.Path:
@@ -61,8 +76,10 @@ def weights_folder(args: argparse.Namespace) -> pathlib.Path:
         return pathlib.Path(args.out)
     if args.into_package:
         from apprentice.systems.affordance.models import shipped_weights_folder
+
         return shipped_weights_folder()
     from apprentice.user_cache import user_cache_dir
+
     return user_cache_dir() / "affordance"
 
 
@@ -83,11 +100,11 @@ def run(args: argparse.Namespace) -> int:
     try:  # before the training, so that a folder we cannot write is said at once
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
-        raise UsageError(f"cannot create {out} ({error.strerror}); give a writable --out") \
-            from None
+        raise UsageError(f"cannot create {out} ({error.strerror}); give a writable --out") from None
     states, actions, targets = all_pairs()
-    bar = tqdm(total=len(MODEL_NAMES) * (1 + args.folds), unit="fit", disable=args.quiet,
-               desc="training")
+    bar = tqdm(
+        total=len(MODEL_NAMES) * (1 + args.folds), unit="fit", disable=args.quiet, desc="training"
+    )
 
     def progress(message: str) -> None:
         bar.set_postfix_str(message, refresh=True)
@@ -98,8 +115,9 @@ def run(args: argparse.Namespace) -> int:
         model = train_model(name, args.seed, progress=progress)
         bar.update(1)
         trained[name] = model
-        held_out = cross_validate(name, args.seed, args.folds, progress=progress,
-                                  fold_done=lambda: bar.update(1))
+        held_out = cross_validate(
+            name, args.seed, args.folds, progress=progress, fold_done=lambda: bar.update(1)
+        )
         report["models"][name] = {
             "weights": weights_file_name(name),
             "all_pairs": accuracy(model.predict(states, actions), targets),
@@ -115,10 +133,14 @@ def run(args: argparse.Namespace) -> int:
 
     print(f"affordance accuracy (seed {args.seed}; held out: {args.folds}-fold cross-validation)")
     print(accuracy_table(report["models"]))
-    print(f"wrote {', '.join(weights_file_name(n) for n in trained)} (and their answers "
-          f"tables) and report.json to {out}")
+    print(
+        f"wrote {', '.join(weights_file_name(n) for n in trained)} (and their answers "
+        f"tables) and report.json to {out}"
+    )
     if not args.into_package:
         dmlp, onehot = (out / weights_file_name(name) for name in ("dmlp", "onehot"))
-        print(f"the learner uses them with --set affordance.weights={dmlp} (or "
-              f"--set affordance.model=onehot --set affordance.weights={onehot})")
+        print(
+            f"the learner uses them with --set affordance.weights={dmlp} (or "
+            f"--set affordance.model=onehot --set affordance.weights={onehot})"
+        )
     return 0

@@ -39,8 +39,9 @@ class AffordanceWeightsError(UsageError):
 
 def all_pairs() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The 368 (state, action, next-state-or--1) triples, in row-major (state, action) order."""
-    states, actions = np.meshgrid(np.arange(task_model.NUM_STATES),
-                                  np.arange(task_model.NUM_ACTIONS), indexing="ij")
+    states, actions = np.meshgrid(
+        np.arange(task_model.NUM_STATES), np.arange(task_model.NUM_ACTIONS), indexing="ij"
+    )
     states, actions = states.ravel(), actions.ravel()
     return states, actions, task_model.TRANSITIONS[states, actions].astype(np.int64)
 
@@ -53,8 +54,10 @@ def stratified_folds(targets: np.ndarray, folds: int, seed: int) -> list[np.ndar
     rng = np.random.default_rng(seed)
     buckets: list[list[int]] = [[] for _ in range(folds)]
     offset = 0
-    for group in (np.flatnonzero(targets != task_model.NOT_AFFORDED),
-                  np.flatnonzero(targets == task_model.NOT_AFFORDED)):
+    for group in (
+        np.flatnonzero(targets != task_model.NOT_AFFORDED),
+        np.flatnonzero(targets == task_model.NOT_AFFORDED),
+    ):
         for position, index in enumerate(rng.permutation(group)):
             buckets[(position + offset) % folds].append(int(index))
         offset += len(group)
@@ -116,8 +119,9 @@ class AffordanceModel(abc.ABC):
         return self.network.state_dict()
 
     @classmethod
-    def from_state_dict(cls, state_dict: dict[str, torch.Tensor],
-                        metadata: dict) -> AffordanceModel:
+    def from_state_dict(
+        cls, state_dict: dict[str, torch.Tensor], metadata: dict
+    ) -> AffordanceModel:
         """A predictor rebuilt from saved parameters and metadata."""
         network = cls.build_network(metadata)
         network.load_state_dict(state_dict)
@@ -126,16 +130,19 @@ class AffordanceModel(abc.ABC):
     def predict_table(self) -> np.ndarray:
         """The prediction for every pair as a (46, 8) int64 table, indexed [state, action]."""
         states, actions, _ = all_pairs()
-        table = self.predict(states, actions).reshape(task_model.NUM_STATES,
-                                                      task_model.NUM_ACTIONS)
+        table = self.predict(states, actions).reshape(task_model.NUM_STATES, task_model.NUM_ACTIONS)
         return table.astype(np.int64)
 
     def save(self, path: str | pathlib.Path) -> None:
         """Write the weights file (see the module docstring), creating its folder."""
         import torch
 
-        payload = {"format": WEIGHTS_FORMAT, "model": self.NAME,
-                   "state_dict": self.state_dict(), "metadata": self.metadata}
+        payload = {
+            "format": WEIGHTS_FORMAT,
+            "model": self.NAME,
+            "state_dict": self.state_dict(),
+            "metadata": self.metadata,
+        }
         buffer = io.BytesIO()
         torch.save(payload, buffer)
         write_atomically(pathlib.Path(path), buffer.getvalue())
@@ -154,19 +161,22 @@ class AffordanceModel(abc.ABC):
             payload = torch.load(path, map_location="cpu", weights_only=True)
         except Exception as error:  # torch raises many kinds for a damaged file
             raise AffordanceWeightsError(
-                f"affordance weights file {path} cannot be read ({type(error).__name__}); "
-                f"{remedy}") from None
+                f"affordance weights file {path} cannot be read ({type(error).__name__}); {remedy}"
+            ) from None
         if not isinstance(payload, dict) or payload.get("format") != WEIGHTS_FORMAT:
             raise AffordanceWeightsError(
                 f"affordance weights file {path} is not in weights format {WEIGHTS_FORMAT}; "
-                f"{remedy}")
+                f"{remedy}"
+            )
         if payload.get("model") != cls.NAME:
             raise AffordanceWeightsError(
                 f"affordance weights file {path} holds model {payload.get('model')!r}, "
-                f"not {cls.NAME!r}; {remedy}")
+                f"not {cls.NAME!r}; {remedy}"
+            )
         try:
             return cls.from_state_dict(payload["state_dict"], payload.get("metadata", {}))
         except (KeyError, RuntimeError, ValueError) as error:
             raise AffordanceWeightsError(
                 f"affordance weights file {path} does not fit the {cls.NAME} network "
-                f"({error}); {remedy}") from None
+                f"({error}); {remedy}"
+            ) from None

@@ -55,8 +55,13 @@ def encode_inputs(states: np.ndarray, actions: np.ndarray) -> torch.Tensor:
     """The network's (N, 2) float64 input: state and action codes mapped onto [-1, 1]."""
     states = np.asarray(states, dtype=np.float64)
     actions = np.asarray(actions, dtype=np.float64)
-    x = np.stack([2.0 * states / (task_model.NUM_STATES - 1) - 1.0,
-                  2.0 * actions / (task_model.NUM_ACTIONS - 1) - 1.0], axis=1)
+    x = np.stack(
+        [
+            2.0 * states / (task_model.NUM_STATES - 1) - 1.0,
+            2.0 * actions / (task_model.NUM_ACTIONS - 1) - 1.0,
+        ],
+        axis=1,
+    )
     return torch.from_numpy(x)
 
 
@@ -70,13 +75,18 @@ def decode_outputs(y: torch.Tensor | np.ndarray) -> np.ndarray:
     """Regression outputs (in code units) to codes: the nearest integer, clipped to -1..45
     (-1 = not afforded)."""
     y = np.asarray(y.detach() if isinstance(y, torch.Tensor) else y, dtype=np.float64)
-    return np.clip(np.floor(y + 0.5), task_model.NOT_AFFORDED,
-                   task_model.NUM_STATES - 1).astype(np.int64)
+    return np.clip(np.floor(y + 0.5), task_model.NOT_AFFORDED, task_model.NUM_STATES - 1).astype(
+        np.int64
+    )
 
 
-def nguyen_widrow(fan_in: int, units: int, rng: np.random.Generator,
-                  input_low: float = -1.0,
-                  input_high: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+def nguyen_widrow(
+    fan_in: int,
+    units: int,
+    rng: np.random.Generator,
+    input_low: float = -1.0,
+    input_high: float = 1.0,
+) -> tuple[np.ndarray, np.ndarray]:
     """Nguyen-Widrow weights (units, fan_in) and biases (units,) for a logistic-sigmoid layer.
 
     The published rule, for tanh-like units on inputs in [-1, 1]: draw weights uniformly in
@@ -115,13 +125,17 @@ class DmlpNetwork(nn.Module):
     def initialise(self, rng: np.random.Generator) -> None:
         """Nguyen-Widrow for both hidden layers; the output layer uniform in [-0.5, 0.5]."""
         w1, b1 = nguyen_widrow(2, self.hidden1.out_features, rng)
-        w2, b2 = nguyen_widrow(self.hidden1.out_features, self.hidden2.out_features, rng,
-                               input_low=0.0, input_high=1.0)
+        w2, b2 = nguyen_widrow(
+            self.hidden1.out_features, self.hidden2.out_features, rng, input_low=0.0, input_high=1.0
+        )
         w3 = rng.uniform(-0.5, 0.5, size=(1, self.hidden2.out_features))
         b3 = rng.uniform(-0.5, 0.5, size=1)
         with torch.no_grad():
-            for layer, (w, b) in ((self.hidden1, (w1, b1)), (self.hidden2, (w2, b2)),
-                                  (self.output, (w3, b3))):
+            for layer, (w, b) in (
+                (self.hidden1, (w1, b1)),
+                (self.hidden2, (w2, b2)),
+                (self.output, (w3, b3)),
+            ):
                 layer.weight.copy_(torch.from_numpy(w))
                 layer.bias.copy_(torch.from_numpy(b))
 
@@ -141,15 +155,15 @@ def dmlp_jacobian(net: DmlpNetwork, x: torch.Tensor) -> tuple[torch.Tensor, torc
         h2 = torch.sigmoid(net.hidden2(h1))
         y = net.output(h2).squeeze(-1)
         n = x.shape[0]
-        d2 = net.output.weight[0] * h2 * (1.0 - h2)            # dy/dz2, (N, 8)
-        d1 = (d2 @ net.hidden2.weight) * h1 * (1.0 - h1)        # dy/dz1, (N, 46)
+        d2 = net.output.weight[0] * h2 * (1.0 - h2)  # dy/dz2, (N, 8)
+        d1 = (d2 @ net.hidden2.weight) * h1 * (1.0 - h1)  # dy/dz1, (N, 46)
         columns = [
-            (d1[:, :, None] * x[:, None, :]).reshape(n, -1),    # hidden1.weight
-            d1,                                                 # hidden1.bias
-            (d2[:, :, None] * h1[:, None, :]).reshape(n, -1),   # hidden2.weight
-            d2,                                                 # hidden2.bias
-            h2,                                                 # output.weight
-            torch.ones(n, 1, dtype=x.dtype),                    # output.bias
+            (d1[:, :, None] * x[:, None, :]).reshape(n, -1),  # hidden1.weight
+            d1,  # hidden1.bias
+            (d2[:, :, None] * h1[:, None, :]).reshape(n, -1),  # hidden2.weight
+            d2,  # hidden2.bias
+            h2,  # output.weight
+            torch.ones(n, 1, dtype=x.dtype),  # output.bias
         ]
     return y, torch.cat(columns, dim=1)
 
@@ -168,12 +182,19 @@ class LmResult:
 ResidualsAndJacobian = Callable[[torch.Tensor], tuple[torch.Tensor, torch.Tensor]]
 
 
-def levenberg_marquardt(residuals_and_jacobian: ResidualsAndJacobian,
-                        residuals: Callable[[torch.Tensor], torch.Tensor],
-                        theta0: torch.Tensor, *, max_epochs: int = 1000, mu: float = 1e-3,
-                        mu_decrease: float = 0.1, mu_increase: float = 10.0,
-                        mu_max: float = 1e10, min_gradient: float = 1e-10,
-                        done: Callable[[torch.Tensor], bool] | None = None) -> LmResult:
+def levenberg_marquardt(
+    residuals_and_jacobian: ResidualsAndJacobian,
+    residuals: Callable[[torch.Tensor], torch.Tensor],
+    theta0: torch.Tensor,
+    *,
+    max_epochs: int = 1000,
+    mu: float = 1e-3,
+    mu_decrease: float = 0.1,
+    mu_increase: float = 10.0,
+    mu_max: float = 1e10,
+    min_gradient: float = 1e-10,
+    done: Callable[[torch.Tensor], bool] | None = None,
+) -> LmResult:
     """Minimise the sum of squared residuals r(theta) by Levenberg-Marquardt.
 
     Each epoch solves ``(J^T J + mu I) dtheta = -J^T r``; a step that lowers the sum of squares
@@ -237,8 +258,13 @@ class DmlpPredictor(AffordanceModel):
         return DmlpNetwork(tuple(int(h) for h in metadata.get("hidden_units", HIDDEN_UNITS)))
 
 
-def fit_dmlp(states: np.ndarray, actions: np.ndarray, targets: np.ndarray,
-             rng: np.random.Generator, max_epochs: int = 1000) -> tuple[DmlpNetwork, LmResult]:
+def fit_dmlp(
+    states: np.ndarray,
+    actions: np.ndarray,
+    targets: np.ndarray,
+    rng: np.random.Generator,
+    max_epochs: int = 1000,
+) -> tuple[DmlpNetwork, LmResult]:
     """One Levenberg-Marquardt fit from one Nguyen-Widrow draw."""
     network = DmlpNetwork()
     network.initialise(rng)
@@ -256,38 +282,57 @@ def fit_dmlp(states: np.ndarray, actions: np.ndarray, targets: np.ndarray,
             return network(x) - y
 
     margin = FIT_MARGIN / TARGET_HALF_RANGE
-    result = levenberg_marquardt(residuals_and_jacobian, residuals, network.parameter_vector(),
-                                 max_epochs=max_epochs,
-                                 done=lambda r: float(r.abs().max()) < margin)
+    result = levenberg_marquardt(
+        residuals_and_jacobian,
+        residuals,
+        network.parameter_vector(),
+        max_epochs=max_epochs,
+        done=lambda r: float(r.abs().max()) < margin,
+    )
     network.set_parameter_vector(result.theta)
     return network, result
 
 
-def train_dmlp(states: np.ndarray, actions: np.ndarray, targets: np.ndarray, seed: int,
-               restarts: int = 10, max_epochs: int = 1000,
-               progress: Callable[[str], None] | None = None) -> DmlpPredictor:
+def train_dmlp(
+    states: np.ndarray,
+    actions: np.ndarray,
+    targets: np.ndarray,
+    seed: int,
+    restarts: int = 10,
+    max_epochs: int = 1000,
+    progress: Callable[[str], None] | None = None,
+) -> DmlpPredictor:
     """Train on the given pairs, restarting from fresh Nguyen-Widrow draws (seeded by
     ``(seed, restart)``) until a fit has every residual below ``FIT_MARGIN``; otherwise keep the
     restart with the most training pairs decoded right (then the lowest error)."""
     best = None
     for restart in range(restarts):
-        network, result = fit_dmlp(states, actions, targets,
-                                   np.random.default_rng([seed, restart]), max_epochs)
+        network, result = fit_dmlp(
+            states, actions, targets, np.random.default_rng([seed, restart]), max_epochs
+        )
         decoded = DmlpPredictor(network).predict(states, actions)
         correct = int((decoded == np.asarray(targets)).sum())
         if progress is not None:
-            progress(f"dmlp restart {restart}: {correct}/{len(targets)} right, "
-                     f"sse {result.sse * TARGET_HALF_RANGE ** 2:.3g}, "
-                     f"{result.epochs} epochs ({result.stop_reason})")
+            progress(
+                f"dmlp restart {restart}: {correct}/{len(targets)} right, "
+                f"sse {result.sse * TARGET_HALF_RANGE**2:.3g}, "
+                f"{result.epochs} epochs ({result.stop_reason})"
+            )
         score = (correct, -result.sse)
         if best is None or score > best[0]:
             best = (score, network, restart, result)
         if result.stop_reason == "fitted":
             break
     (correct, _), network, restart, result = best
-    metadata = {"seed": int(seed), "restart": int(restart), "epochs": int(result.epochs),
-                "sse": float(result.sse * TARGET_HALF_RANGE ** 2), "train_pairs": int(len(targets)),
-                "train_correct": int(correct), "hidden_units": list(HIDDEN_UNITS),
-                "scaling": "inputs and target codes mapped linearly onto [-1, 1]",
-                "decode": "floor(y + 0.5) clipped to -1..45"}
+    metadata = {
+        "seed": int(seed),
+        "restart": int(restart),
+        "epochs": int(result.epochs),
+        "sse": float(result.sse * TARGET_HALF_RANGE**2),
+        "train_pairs": int(len(targets)),
+        "train_correct": int(correct),
+        "hidden_units": list(HIDDEN_UNITS),
+        "scaling": "inputs and target codes mapped linearly onto [-1, 1]",
+        "decode": "floor(y + 0.5) clipped to -1..45",
+    }
     return DmlpPredictor(network, metadata)

@@ -37,8 +37,9 @@ ANSWERS_FORMAT = 1
 
 def check_model_name(name: str) -> None:
     if name not in MODEL_NAMES:
-        raise UsageError(f"unknown affordance model {name!r}; choose one of "
-                         f"{', '.join(MODEL_NAMES)}")
+        raise UsageError(
+            f"unknown affordance model {name!r}; choose one of {', '.join(MODEL_NAMES)}"
+        )
 
 
 def model_class(name: str) -> type[AffordanceModel]:
@@ -46,8 +47,10 @@ def model_class(name: str) -> type[AffordanceModel]:
     check_model_name(name)
     if name == "dmlp":
         from apprentice.systems.affordance.dmlp import DmlpPredictor
+
         return DmlpPredictor
     from apprentice.systems.affordance.onehot import OneHotPredictor
+
     return OneHotPredictor
 
 
@@ -103,8 +106,10 @@ def load_affordance_answers(name: str, weights: str = "") -> AffordanceAnswers:
     weights file raises ``AffordanceWeightsError`` as ``load_affordance_model`` does."""
     path = weights_path(name, weights)
     if not path.is_file():
-        raise AffordanceWeightsError(f"affordance weights file {path} does not exist; run "
-                                     f"`apprentice train-affordances` to write it again")
+        raise AffordanceWeightsError(
+            f"affordance weights file {path} does not exist; run "
+            f"`apprentice train-affordances` to write it again"
+        )
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     table = _read_answers(answers_path(path), name, digest)
     if table is None:
@@ -119,21 +124,37 @@ def _read_answers(path: pathlib.Path, name: str, digest: str) -> np.ndarray | No
     damaged: the caller computes it again)."""
     try:
         entry = json.loads(path.read_text())
-        if (entry.get("format") != ANSWERS_FORMAT or entry.get("model") != name
-                or entry.get("weights_sha256") != digest):
+        if (
+            entry.get("format") != ANSWERS_FORMAT
+            or entry.get("model") != name
+            or entry.get("weights_sha256") != digest
+        ):
             return None
         table = np.asarray(entry["table"], dtype=np.int64)
     except (OSError, ValueError, TypeError, KeyError, AttributeError):
         return None
-    if table.shape != (NUM_STATES, NUM_ACTIONS) or table.min() < NOT_AFFORDED \
-            or table.max() >= NUM_STATES:
+    if (
+        table.shape != (NUM_STATES, NUM_ACTIONS)
+        or table.min() < NOT_AFFORDED
+        or table.max() >= NUM_STATES
+    ):
         return None
     return table
 
 
 def _write_answers(path: pathlib.Path, name: str, digest: str, table: np.ndarray) -> None:
-    text = json.dumps({"format": ANSWERS_FORMAT, "model": name, "weights_sha256": digest,
-                       "table": table.tolist()}, separators=(",", ":")) + "\n"
+    text = (
+        json.dumps(
+            {
+                "format": ANSWERS_FORMAT,
+                "model": name,
+                "weights_sha256": digest,
+                "table": table.tolist(),
+            },
+            separators=(",", ":"),
+        )
+        + "\n"
+    )
     try:
         write_atomically(path, text)
     except OSError:

@@ -40,8 +40,12 @@ HIDDEN_UNITS = 64
 FIT_PROBABILITY = 0.9
 """Training stops once every training pair's true outcome has at least this probability."""
 
-HEAD_SIZES = (len(task_model.HAND_POSITIONS), len(task_model.HELD_OBJECTS),
-              len(task_model.CUP_POSITIONS), len(task_model.TABLE_CONDITIONS) + 1)
+HEAD_SIZES = (
+    len(task_model.HAND_POSITIONS),
+    len(task_model.HELD_OBJECTS),
+    len(task_model.CUP_POSITIONS),
+    len(task_model.TABLE_CONDITIONS) + 1,
+)
 """Softmax sizes for the next hand, held object, cup and table (the last: both clean = FINAL)."""
 BOTH_CLEAN = len(task_model.TABLE_CONDITIONS)
 
@@ -81,10 +85,12 @@ def _state_variables() -> np.ndarray:
         if state.is_final:
             variables[code, 3] = BOTH_CLEAN
         else:
-            variables[code] = (task_model.HAND_POSITIONS.index(state.hand),
-                               task_model.HELD_OBJECTS.index(state.held),
-                               task_model.CUP_POSITIONS.index(state.cup),
-                               task_model.TABLE_CONDITIONS.index(state.table))
+            variables[code] = (
+                task_model.HAND_POSITIONS.index(state.hand),
+                task_model.HELD_OBJECTS.index(state.held),
+                task_model.CUP_POSITIONS.index(state.cup),
+                task_model.TABLE_CONDITIONS.index(state.table),
+            )
     return variables
 
 
@@ -126,8 +132,9 @@ def outcome_log_probabilities(logits: torch.Tensor) -> torch.Tensor:
     state_scores[:, ordinary] = sum(log_p[i][:, states[ordinary, i]] for i in range(4))
     state_scores[:, ~ordinary] = log_p[3][:, states[~ordinary, 3]]
     not_afforded = nn.functional.logsigmoid(-afforded)[:, None]
-    return torch.cat([not_afforded, nn.functional.logsigmoid(afforded)[:, None] + state_scores],
-                     dim=1)
+    return torch.cat(
+        [not_afforded, nn.functional.logsigmoid(afforded)[:, None] + state_scores], dim=1
+    )
 
 
 def training_loss(logits: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
@@ -140,8 +147,9 @@ def training_loss(logits: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
     for i, head in enumerate(heads):
         known = variables[:, i] >= 0
         if known.any():
-            loss = loss + nn.functional.cross_entropy(head[known], variables[known, i],
-                                                      reduction="sum") / len(targets)
+            loss = loss + nn.functional.cross_entropy(
+                head[known], variables[known, i], reduction="sum"
+            ) / len(targets)
     return loss
 
 
@@ -160,9 +168,15 @@ class OneHotPredictor(AffordanceModel):
         return OneHotNetwork(int(metadata.get("hidden_units", HIDDEN_UNITS)))
 
 
-def train_onehot(states: np.ndarray, actions: np.ndarray, targets: np.ndarray, seed: int,
-                 max_epochs: int = 3000, learning_rate: float = 0.01,
-                 progress: Callable[[str], None] | None = None) -> OneHotPredictor:
+def train_onehot(
+    states: np.ndarray,
+    actions: np.ndarray,
+    targets: np.ndarray,
+    seed: int,
+    max_epochs: int = 3000,
+    learning_rate: float = 0.01,
+    progress: Callable[[str], None] | None = None,
+) -> OneHotPredictor:
     """Train on the given pairs by full-batch Adam (see the module docstring); deterministic
     given ``seed``."""
     network = OneHotNetwork()
@@ -187,7 +201,13 @@ def train_onehot(states: np.ndarray, actions: np.ndarray, targets: np.ndarray, s
     correct = int((predictor.predict(states, actions) == np.asarray(targets)).sum())
     if progress is not None:
         progress(f"onehot: {correct}/{len(targets)} right, loss {loss:.3g}, {epochs} epochs")
-    predictor.metadata = {"seed": int(seed), "epochs": epochs, "loss": loss,
-                          "train_pairs": int(len(targets)), "train_correct": correct,
-                          "hidden_units": HIDDEN_UNITS, "learning_rate": learning_rate}
+    predictor.metadata = {
+        "seed": int(seed),
+        "epochs": epochs,
+        "loss": loss,
+        "train_pairs": int(len(targets)),
+        "train_correct": correct,
+        "hidden_units": HIDDEN_UNITS,
+        "learning_rate": learning_rate,
+    }
     return predictor

@@ -36,21 +36,28 @@ class AffordancePredictor(LeafSystem):
         super().__init__()
         table = np.asarray(model.predict_table(), dtype=np.int64)
         if table.shape != (NUM_STATES, NUM_ACTIONS):
-            raise ValueError(f"the affordance model's table has shape {table.shape}, "
-                             f"expected {(NUM_STATES, NUM_ACTIONS)}")
+            raise ValueError(
+                f"the affordance model's table has shape {table.shape}, "
+                f"expected {(NUM_STATES, NUM_ACTIONS)}"
+            )
         table.setflags(write=False)
         self._predicted_next = table
         self._afforded = table != NOT_AFFORDED
         self._afforded.setflags(write=False)
         self._observation = self.DeclareAbstractInputPort(
-            "observation", AbstractValue.Make(Observation.initial(runs, START)))
+            "observation", AbstractValue.Make(Observation.initial(runs, START))
+        )
         self.DeclareAbstractOutputPort(
             "affordances",
-            lambda: AbstractValue.Make(AffordanceMask(
-                afforded=np.zeros((runs, NUM_ACTIONS), dtype=bool),
-                predicted_next=np.full((runs, NUM_ACTIONS), NOT_AFFORDED, dtype=np.int64))),
+            lambda: AbstractValue.Make(
+                AffordanceMask(
+                    afforded=np.zeros((runs, NUM_ACTIONS), dtype=bool),
+                    predicted_next=np.full((runs, NUM_ACTIONS), NOT_AFFORDED, dtype=np.int64),
+                )
+            ),
             self._calc_affordances,
-            prerequisites_of_calc={self.input_port_ticket(self._observation.get_index())})
+            prerequisites_of_calc={self.input_port_ticket(self._observation.get_index())},
+        )
 
     @property
     def predicted_next(self) -> np.ndarray:
@@ -59,5 +66,8 @@ class AffordancePredictor(LeafSystem):
 
     def _calc_affordances(self, context, output) -> None:
         states = self._observation.Eval(context).state
-        output.set_value(AffordanceMask(afforded=self._afforded[states],
-                                        predicted_next=self._predicted_next[states]))
+        output.set_value(
+            AffordanceMask(
+                afforded=self._afforded[states], predicted_next=self._predicted_next[states]
+            )
+        )

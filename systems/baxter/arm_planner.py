@@ -60,8 +60,9 @@ def object_shape(name: str):
     """Collision shape of a held object and its pose in the tip frame (tip z points down)."""
     if name == "sponge":
         height = SPONGE_SIZE[2]
-        return Box(*SPONGE_SIZE), RigidTransform(RotationMatrix(RollPitchYaw(np.pi, 0, 0)),
-                                                 [0, 0, height / 2])
+        return Box(*SPONGE_SIZE), RigidTransform(
+            RotationMatrix(RollPitchYaw(np.pi, 0, 0)), [0, 0, height / 2]
+        )
     if name == "cup":
         return Cylinder(CUP_RADIUS, CUP_HEIGHT), RigidTransform([0, 0, CUP_HEIGHT / 2])
     raise ValueError(f"unknown object {name!r}; the objects are sponge and cup")
@@ -82,8 +83,12 @@ class ArmPlanner:
         add_table(plant, parser, config)
         plant.Finalize()
         self.checker = SceneGraphCollisionChecker(
-            model=builder.Build(), robot_model_instances=[baxter], edge_step_size=EDGE_STEP,
-            env_collision_padding=0.01, self_collision_padding=0.005)
+            model=builder.Build(),
+            robot_model_instances=[baxter],
+            edge_step_size=EDGE_STEP,
+            env_collision_padding=0.01,
+            self_collision_padding=0.005,
+        )
         self.plant = self.checker.plant()
         self.diagram_context = self.checker.model().CreateDefaultContext()
         self.context = self.plant.GetMyMutableContextFromRoot(self.diagram_context)
@@ -120,10 +125,10 @@ class ArmPlanner:
         q = ik.q()
         ik.AddMinimumDistanceLowerBoundConstraint(0.015)
         p = X_WT.translation()
-        ik.AddPositionConstraint(self.tip, [0, 0, 0], self.plant.world_frame(), p - 1e-3,
-                                 p + 1e-3)
-        ik.AddOrientationConstraint(self.tip, RotationMatrix(), self.plant.world_frame(),
-                                    X_WT.rotation(), 0.01)
+        ik.AddPositionConstraint(self.tip, [0, 0, 0], self.plant.world_frame(), p - 1e-3, p + 1e-3)
+        ik.AddOrientationConstraint(
+            self.tip, RotationMatrix(), self.plant.world_frame(), X_WT.rotation(), 0.01
+        )
         prog = ik.get_mutable_prog()
         prog.AddBoundingBoxConstraint(LEFT_ARM_PARK, LEFT_ARM_PARK, q[ARM_DOF:])
         full_seed = self.full_q(seed)
@@ -139,8 +144,10 @@ class ArmPlanner:
         if name not in self._hover_cache:
             q = self.solve_ik(self.spot_pose(xy, self.config.hover_height))
             if not self.is_free(q):
-                raise PlanningError(f"the hover pose over {name} is in collision; move "
-                                    f"baxter.{name} or raise baxter.hover_height")
+                raise PlanningError(
+                    f"the hover pose over {name} is in collision; move "
+                    f"baxter.{name} or raise baxter.hover_height"
+                )
             self._hover_cache[name] = q
         return self._hover_cache[name]
 
@@ -159,8 +166,7 @@ class ArmPlanner:
             shape, _ = object_shape(name)
             # On the table the object stands upright: its centre is half its height up.
             X_WC = X_WO @ RigidTransform([0, 0, GRASP_HEIGHTS[name] / 2])
-            self.checker.AddCollisionShapeToFrame("objects", self.plant.world_frame(), shape,
-                                                  X_WC)
+            self.checker.AddCollisionShapeToFrame("objects", self.plant.world_frame(), shape, X_WC)
 
     # --- go: OMPL in joint space ----------------------------------------------------------
     def plan(self, q_start: np.ndarray, q_goal: np.ndarray, seed: int = 1) -> np.ndarray:
@@ -168,10 +174,10 @@ class ArmPlanner:
 
         OMPL's generator is seeded with ``seed`` (1 .. 2**31 - 1) first, so the same seed gives
         the same path (the executor derives it from the run's key and the action's step)."""
-        if not 1 <= seed < 2 ** 31:
+        if not 1 <= seed < 2**31:
             raise ValueError(f"OMPL seed {seed} is out of range: 1 .. 2**31 - 1 (OMPL rejects 0)")
         ou.setLogLevel(ou.LOG_NONE)  # reseeding once sampling began is logged as an error,
-        ou.RNG.setSeed(int(seed))   # yet each new planner's generator follows the new seed
+        ou.RNG.setSeed(int(seed))  # yet each new planner's generator follows the new seed
         ou.setLogLevel(ou.LOG_WARN)
         for label, q in (("start", q_start), ("goal", q_goal)):
             if not self.is_free(q):
@@ -185,7 +191,8 @@ class ArmPlanner:
         space.setLongestValidSegmentFraction(OMPL_STEP / space.getMaximumExtent())
         setup = og.SimpleSetup(space)
         setup.setStateValidityChecker(
-            lambda state: self.is_free(np.array([state[i] for i in range(ARM_DOF)])))
+            lambda state: self.is_free(np.array([state[i] for i in range(ARM_DOF)]))
+        )
         start, goal = space.allocState(), space.allocState()
         for i in range(ARM_DOF):
             start[i], goal[i] = float(q_start[i]), float(q_goal[i])
@@ -195,13 +202,16 @@ class ArmPlanner:
         solved = setup.solve(self.config.planning_timeout)
         if not (solved and setup.haveExactSolutionPath()):
             self.last_planning_time = time.perf_counter() - began
-            raise PlanningError(f"{self.config.planner} found no path within "
-                                f"{self.config.planning_timeout} s")
+            raise PlanningError(
+                f"{self.config.planner} found no path within {self.config.planning_timeout} s"
+            )
         setup.simplifySolution(self.config.planning_timeout)
         states = setup.getSolutionPath().getStates()
         path = np.array([[s[i] for i in range(ARM_DOF)] for s in states])
-        dense_ok = all(self.checker.CheckEdgeCollisionFree(self.full_q(a), self.full_q(b))
-                       for a, b in zip(path[:-1], path[1:]))
+        dense_ok = all(
+            self.checker.CheckEdgeCollisionFree(self.full_q(a), self.full_q(b))
+            for a, b in zip(path[:-1], path[1:])
+        )
         self.last_planning_time = time.perf_counter() - began
         if not dense_ok:
             raise PlanningError("the simplified path failed the dense collision re-check")
@@ -217,5 +227,4 @@ class ArmPlanner:
         times = [0.0]
         for a, b in zip(path[:-1], path[1:]):
             times.append(times[-1] + max(0.05, 1.5 * float(np.max(np.abs(b - a) / limits))))
-        return PiecewisePolynomial.CubicHermite(np.array(times), path.T,
-                                                np.zeros_like(path.T))
+        return PiecewisePolynomial.CubicHermite(np.array(times), path.T, np.zeros_like(path.T))

@@ -33,16 +33,22 @@ PERIOD = 0.02
 def _pose_error(X_desired: RigidTransform, X_now: RigidTransform) -> np.ndarray:
     """[rotation vector; translation] taking ``X_now`` to ``X_desired``, in the world frame."""
     angle_axis = (X_desired.rotation() @ X_now.rotation().inverse()).ToAngleAxis()
-    return np.concatenate([angle_axis.axis() * angle_axis.angle(),
-                           X_desired.translation() - X_now.translation()])
+    return np.concatenate(
+        [angle_axis.axis() * angle_axis.angle(), X_desired.translation() - X_now.translation()]
+    )
 
 
 class DifferentialIK(LeafSystem):
     """Inputs ``robot_state`` (the Baxter's [q; v]), ``tip_command`` (TipCommand) and
     ``arm_mode`` (the switch's selected InputPortIndex); output ``desired_state``."""
 
-    def __init__(self, control_plant, pose_port: InputPortIndex, velocity_limits: np.ndarray,
-                 start_arm: np.ndarray):
+    def __init__(
+        self,
+        control_plant,
+        pose_port: InputPortIndex,
+        velocity_limits: np.ndarray,
+        start_arm: np.ndarray,
+    ):
         """``control_plant``: the Baxter alone (the gravity compensation's plant);
         ``pose_port``: the switch input this system feeds (pose mode when selected);
         ``start_arm``: the arm's joints at an episode's start (the default command)."""
@@ -60,27 +66,33 @@ class DifferentialIK(LeafSystem):
         params.set_nominal_joint_position(IK_SEED)
         params.set_joint_centering_gain(0.05 * np.eye(ARM_DOF))
         self._params = params
-        self._robot_state = self.DeclareVectorInputPort("robot_state",
-                                                        control_plant.num_multibody_states())
+        self._robot_state = self.DeclareVectorInputPort(
+            "robot_state", control_plant.num_multibody_states()
+        )
         self._command = self.DeclareAbstractInputPort("tip_command", Value(TipCommand()))
         self._mode = self.DeclareAbstractInputPort("arm_mode", Value(InputPortIndex(0)))
         # [q at the last update (7), joint velocity since (7), time of the last update]
         self._state = self.DeclareDiscreteState(
-            np.concatenate([start_arm, np.zeros(ARM_DOF), [0.0]]))
+            np.concatenate([start_arm, np.zeros(ARM_DOF), [0.0]])
+        )
         self.DeclarePeriodicDiscreteUpdateEvent(PERIOD, 0.0, self._update)
-        self.DeclareVectorOutputPort("desired_state", 4 * ARM_DOF, self._calc_desired,
-                                     prerequisites_of_calc={self.time_ticket(),
-                                                            self.xd_ticket()})
+        self.DeclareVectorOutputPort(
+            "desired_state",
+            4 * ARM_DOF,
+            self._calc_desired,
+            prerequisites_of_calc={self.time_ticket(), self.xd_ticket()},
+        )
 
     def set_arm(self, context, q_arm: np.ndarray) -> None:
         """Command the arm to hold ``q_arm`` from now on (a new episode)."""
         context.get_mutable_discrete_state(self._state).SetFromVector(
-            np.concatenate([q_arm, np.zeros(ARM_DOF), [context.get_time()]]))
+            np.concatenate([q_arm, np.zeros(ARM_DOF), [context.get_time()]])
+        )
 
     def commanded(self, context) -> np.ndarray:
         """The commanded right-arm joints now."""
         x = context.get_discrete_state(self._state).value()
-        return x[:ARM_DOF] + x[ARM_DOF:2 * ARM_DOF] * (context.get_time() - x[-1])
+        return x[:ARM_DOF] + x[ARM_DOF : 2 * ARM_DOF] * (context.get_time() - x[-1])
 
     def _update(self, context, discrete_state) -> None:
         time = context.get_time()
@@ -92,12 +104,18 @@ class DifferentialIK(LeafSystem):
         command = self._command.Eval(context)
         full_q = np.concatenate([q, LEFT_ARM_PARK])
         self._plant.SetPositions(self._scratch, full_q)
-        X_now = self._plant.CalcRelativeTransform(self._scratch, self._plant.world_frame(),
-                                                  self._tip)
+        X_now = self._plant.CalcRelativeTransform(
+            self._scratch, self._plant.world_frame(), self._tip
+        )
         V = command.V_WT + _pose_error(command.X_WT, X_now) / PERIOD
         J = self._plant.CalcJacobianSpatialVelocity(
-            self._scratch, JacobianWrtVariable.kV, self._tip, [0, 0, 0],
-            self._plant.world_frame(), self._plant.world_frame())[:, :ARM_DOF]
+            self._scratch,
+            JacobianWrtVariable.kV,
+            self._tip,
+            [0, 0, 0],
+            self._plant.world_frame(),
+            self._plant.world_frame(),
+        )[:, :ARM_DOF]
         result = DoDifferentialInverseKinematics(q, np.zeros(ARM_DOF), V, J, self._params)
         v = np.zeros(ARM_DOF)  # no solution (e.g. at a joint limit): hold where it is
         if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
@@ -106,5 +124,13 @@ class DifferentialIK(LeafSystem):
 
     def _calc_desired(self, context, output: BasicVector) -> None:
         x = context.get_discrete_state(self._state).value()
-        output.SetFromVector(np.concatenate([self.commanded(context), LEFT_ARM_PARK,
-                                             x[ARM_DOF:2 * ARM_DOF], np.zeros(ARM_DOF)]))
+        output.SetFromVector(
+            np.concatenate(
+                [
+                    self.commanded(context),
+                    LEFT_ARM_PARK,
+                    x[ARM_DOF : 2 * ARM_DOF],
+                    np.zeros(ARM_DOF),
+                ]
+            )
+        )

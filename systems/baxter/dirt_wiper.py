@@ -38,8 +38,7 @@ class DirtField:
         self.cell = config.zone_size / config.dirt_cells
         offsets = (np.arange(config.dirt_cells) + 0.5) * self.cell - config.zone_size / 2
         grid = np.array([(dx, dy) for dx in offsets for dy in offsets])
-        self.centers = {zone: grid + np.asarray(getattr(config, f"{zone}_zone"))
-                        for zone in ZONES}
+        self.centers = {zone: grid + np.asarray(getattr(config, f"{zone}_zone")) for zone in ZONES}
         self.half = np.asarray(sponge_half_extent)
         self.wipe_force = config.wipe_force
         self.wipe_speed = config.wipe_speed
@@ -56,11 +55,19 @@ class DirtField:
         if R[2, 2] < 0.98:
             return {zone: np.zeros(len(c), dtype=bool) for zone, c in self.centers.items()}
         p = X_WS.translation()
-        return {zone: np.all(np.abs((centers - p[:2]) @ R[:2, :2]) <= self.half, axis=1)
-                for zone, centers in self.centers.items()}
+        return {
+            zone: np.all(np.abs((centers - p[:2]) @ R[:2, :2]) <= self.half, axis=1)
+            for zone, centers in self.centers.items()
+        }
 
-    def rub(self, rubbed: dict, X_WS: RigidTransform, normal_force: float,
-            sliding_speed: float, duration: float) -> dict:
+    def rub(
+        self,
+        rubbed: dict,
+        X_WS: RigidTransform,
+        normal_force: float,
+        sliding_speed: float,
+        duration: float,
+    ) -> dict:
         """The dirt after ``duration`` s of the sponge at ``X_WS`` pressing on the table with
         ``normal_force`` (N) and sliding at ``sliding_speed`` (m/s)."""
         if normal_force < self.wipe_force or sliding_speed < self.wipe_speed:
@@ -91,14 +98,18 @@ class DirtWiper(LeafSystem):
         self._meshcat = meshcat
         self._shown = None
         self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
-        self._contacts = self.DeclareAbstractInputPort("contact_results",
-                                                       Value(ContactResults()))
+        self._contacts = self.DeclareAbstractInputPort("contact_results", Value(ContactResults()))
         self._state = self.DeclareAbstractState(Value(self.field.fresh()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
-        self.DeclareVectorOutputPort("wiped_fraction", 2, self._calc_fraction,
-                                     prerequisites_of_calc={self.xa_ticket()})
-        self.DeclareVectorOutputPort("press_force", 1, self._calc_press_force,
-                                     prerequisites_of_calc={self._contacts.ticket()})
+        self.DeclareVectorOutputPort(
+            "wiped_fraction", 2, self._calc_fraction, prerequisites_of_calc={self.xa_ticket()}
+        )
+        self.DeclareVectorOutputPort(
+            "press_force",
+            1,
+            self._calc_press_force,
+            prerequisites_of_calc={self._contacts.ticket()},
+        )
         if meshcat is not None:
             self.DeclarePeriodicPublishEvent(PERIOD, 0.0, self._draw)
             self.DeclareForcedPublishEvent(self._draw)
@@ -111,7 +122,8 @@ class DirtWiper(LeafSystem):
                 path = f"dirt/{zone}/{i}"
                 self._meshcat.SetObject(path, Box(size, size, 0.002), DIRT_COLOR)
                 self._meshcat.SetTransform(
-                    path, RigidTransform([x, y, self.field.table_top_z + 0.0012]))
+                    path, RigidTransform([x, y, self.field.table_top_z + 0.0012])
+                )
 
     def rubbed(self, context) -> dict:
         return context.get_abstract_state(self._state).get_value()
@@ -140,8 +152,13 @@ class DirtWiper(LeafSystem):
         if X_WS.translation()[2] > self.field.table_top_z + NEAR_TABLE:
             return
         v = self._plant.EvalBodySpatialVelocityInWorld(self._scratch, self._sponge)
-        rubbed = self.field.rub(self.rubbed(context), X_WS, self.normal_force(context),
-                                float(np.linalg.norm(v.translational()[:2])), PERIOD)
+        rubbed = self.field.rub(
+            self.rubbed(context),
+            X_WS,
+            self.normal_force(context),
+            float(np.linalg.norm(v.translational()[:2])),
+            PERIOD,
+        )
         state.get_mutable_abstract_state(self._state).set_value(rubbed)
 
     def _calc_fraction(self, context, output) -> None:
@@ -164,6 +181,7 @@ class DirtWiper(LeafSystem):
                 key = (zone, i)
                 if self._shown is not None and self._shown.get(key) == bool(gone):
                     continue
-                self._meshcat.SetProperty(f"dirt/{zone}/{i}", "visible", not bool(gone),
-                                          time_in_recording=time)
+                self._meshcat.SetProperty(
+                    f"dirt/{zone}/{i}", "visible", not bool(gone), time_in_recording=time
+                )
         self._shown = {(zone, i): bool(g) for zone in ZONES for i, g in enumerate(wiped[zone])}

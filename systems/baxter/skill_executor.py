@@ -54,7 +54,7 @@ PLAN_STREAM = 200
 def plan_seed(key: int, step: int) -> int:
     """OMPL's seed for the plan made at observation ``step`` of the run with ``key``."""
     u = counter_rng.uniform(np.array([key], dtype=np.uint64), np.array([step]), PLAN_STREAM)[0]
-    return 1 + int(u * (2 ** 31 - 2))
+    return 1 + int(u * (2**31 - 2))
 
 
 @dataclasses.dataclass
@@ -68,7 +68,7 @@ class Tracking:
     samples: int = 0
 
     def add(self, error: float) -> Tracking:
-        return Tracking(max(self.largest, error), self.sum_squares + error ** 2, self.samples + 1)
+        return Tracking(max(self.largest, error), self.sum_squares + error**2, self.samples + 1)
 
     @property
     def rms(self) -> float:
@@ -113,8 +113,18 @@ class SkillExecutor(LeafSystem):
     ``desired_state``, ``tip_command``, ``arm_mode``, ``suction_on``, ``busy``,
     ``observation``."""
 
-    def __init__(self, skills, plant, tip_body, bodies: dict, baxter, start_arm: np.ndarray,
-                 key: int, joint_port: InputPortIndex, pose_port: InputPortIndex):
+    def __init__(
+        self,
+        skills,
+        plant,
+        tip_body,
+        bodies: dict,
+        baxter,
+        start_arm: np.ndarray,
+        key: int,
+        joint_port: InputPortIndex,
+        pose_port: InputPortIndex,
+    ):
         """``skills``: a SkillPlanner; ``plant``: the station's plant (for kinematics on a
         scratch context); ``bodies``: the objects' bodies by name, in the suction cup's order;
         ``start_arm``: the right arm's joints at an episode's start; ``key``: the run's
@@ -132,29 +142,38 @@ class SkillExecutor(LeafSystem):
         self._ports = (joint_port, pose_port)
         self.latest_time = 0.0
         """Simulated time of the executor's latest event (for the CLI's summary line)."""
-        initial = ExecutorState(observation=Observation.initial(1, START),
-                                hold_q=self._start_arm)
+        initial = ExecutorState(observation=Observation.initial(1, START), hold_q=self._start_arm)
         self._state = self.DeclareAbstractState(Value(initial))
         self._command = self.DeclareAbstractInputPort("command", Value(ActionCommand.initial(1)))
-        self._plant_state = self.DeclareVectorInputPort("plant_state",
-                                                        plant.num_multibody_states())
+        self._plant_state = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._task_state = self.DeclareAbstractInputPort("task_state", Value(TaskState()))
         self._held = self.DeclareVectorInputPort("held", 1)
         self._press_force = self.DeclareVectorInputPort("press_force", 1)
         self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
         xa = {self.xa_ticket()}
-        self.DeclareVectorOutputPort("desired_state", 4 * ARM_DOF, self._calc_desired_state,
-                                     prerequisites_of_calc={self.time_ticket(), *xa})
-        self.DeclareAbstractOutputPort("tip_command", lambda: Value(TipCommand()),
-                                       self._calc_tip_command,
-                                       prerequisites_of_calc={self.time_ticket(), *xa})
-        self.DeclareAbstractOutputPort("arm_mode", lambda: Value(joint_port),
-                                       self._calc_arm_mode, prerequisites_of_calc=xa)
-        self.DeclareVectorOutputPort("suction_on", 1, self._calc_suction,
-                                     prerequisites_of_calc=xa)
+        self.DeclareVectorOutputPort(
+            "desired_state",
+            4 * ARM_DOF,
+            self._calc_desired_state,
+            prerequisites_of_calc={self.time_ticket(), *xa},
+        )
+        self.DeclareAbstractOutputPort(
+            "tip_command",
+            lambda: Value(TipCommand()),
+            self._calc_tip_command,
+            prerequisites_of_calc={self.time_ticket(), *xa},
+        )
+        self.DeclareAbstractOutputPort(
+            "arm_mode", lambda: Value(joint_port), self._calc_arm_mode, prerequisites_of_calc=xa
+        )
+        self.DeclareVectorOutputPort("suction_on", 1, self._calc_suction, prerequisites_of_calc=xa)
         self.DeclareVectorOutputPort("busy", 1, self._calc_busy, prerequisites_of_calc=xa)
-        self.DeclareAbstractOutputPort("observation", lambda: Value(initial.observation),
-                                       self._calc_observation, prerequisites_of_calc=xa)
+        self.DeclareAbstractOutputPort(
+            "observation",
+            lambda: Value(initial.observation),
+            self._calc_observation,
+            prerequisites_of_calc=xa,
+        )
 
     # --- reading ---------------------------------------------------------------------------
     def state(self, context) -> ExecutorState:
@@ -176,8 +195,11 @@ class SkillExecutor(LeafSystem):
 
     def _standing(self, context, scratch) -> dict:
         held = int(self._held.Eval(context)[0])
-        return {name: self._plant.EvalBodyPoseInWorld(scratch, body)
-                for i, (name, body) in enumerate(self._bodies.items()) if i != held}
+        return {
+            name: self._plant.EvalBodyPoseInWorld(scratch, body)
+            for i, (name, body) in enumerate(self._bodies.items())
+            if i != held
+        }
 
     @staticmethod
     def _line_pose(s: ExecutorState, time: float) -> tuple:
@@ -202,12 +224,21 @@ class SkillExecutor(LeafSystem):
     def finish_reset(self, context) -> None:
         """After the driver put the scene back: hold the start pose, report START."""
         s = self.state(context)
-        observation = Observation(state=np.array([START]), reward=np.array([0.0]),
-                                  terminated=np.array([False]), succeeded=np.array([True]),
-                                  step=s.observation.step + 1)
-        context.get_mutable_abstract_state(self._state).set_value(ExecutorState(
-            observation=observation, sequence=s.sequence, hold_q=self._start_arm,
-            trajectory_start=context.get_time()))
+        observation = Observation(
+            state=np.array([START]),
+            reward=np.array([0.0]),
+            terminated=np.array([False]),
+            succeeded=np.array([True]),
+            step=s.observation.step + 1,
+        )
+        context.get_mutable_abstract_state(self._state).set_value(
+            ExecutorState(
+                observation=observation,
+                sequence=s.sequence,
+                hold_q=self._start_arm,
+                trajectory_start=context.get_time(),
+            )
+        )
 
     # --- the state machine ----------------------------------------------------------------
     def _update(self, context, state):
@@ -227,8 +258,9 @@ class SkillExecutor(LeafSystem):
                 if action == RESET:
                     s.reset_pending = True
                     state.get_mutable_abstract_state(self._state).set_value(s)
-                    return EventStatus.ReachedTermination(self, "RESET: the driver puts the "
-                                                          "scene back")
+                    return EventStatus.ReachedTermination(
+                        self, "RESET: the driver puts the scene back"
+                    )
                 self._start_action(context, s, action, time)
         state.get_mutable_abstract_state(self._state).set_value(s)
         return EventStatus.Succeeded()
@@ -241,8 +273,12 @@ class SkillExecutor(LeafSystem):
             return
         scratch = self._kinematics(context)
         steps, reason = self.skills.plan_action(
-            action, s.before, self._arm_q(scratch), self._standing(context, scratch),
-            plan_seed(self._key, int(s.observation.step[0])))
+            action,
+            s.before,
+            self._arm_q(scratch),
+            self._standing(context, scratch),
+            plan_seed(self._key, int(s.observation.step[0])),
+        )
         if reason:
             s.failure = reason
             self._finish(context, s, ran=False, time=time)
@@ -302,8 +338,10 @@ class SkillExecutor(LeafSystem):
             if force >= step.force:
                 s.line_from = s.line_to = self._line_pose(s, time)[0]
             elif s.pressed_height < step.target.translation()[2]:
-                s.failure = (f"the sponge pressed with less than {step.force:g} N within "
-                             f"baxter.press_depth of its resting height")
+                s.failure = (
+                    f"the sponge pressed with less than {step.force:g} N within "
+                    f"baxter.press_depth of its resting height"
+                )
             else:
                 return
         elif step.kind == "joints":
@@ -326,18 +364,21 @@ class SkillExecutor(LeafSystem):
         step = np.clip(ADMITTANCE * (force - target), -PRESS_SPEED, PRESS_SPEED) * PERIOD
         s.pressed_height += float(step)
 
-    def _finish(self, context, s: ExecutorState, ran: bool, time: float,
-                expect_change: bool = True) -> None:
+    def _finish(
+        self, context, s: ExecutorState, ran: bool, time: float, expect_change: bool = True
+    ) -> None:
         after = self._task_state.Eval(context)
         if ran and expect_change and after == s.before and not s.failure:
             s.failure = "the action left the state unchanged"
         code = STATE_CODE[after]
         final = code == FINAL
-        s.observation = Observation(state=np.array([code]),
-                                    reward=np.array([1.0 if final else 0.0]),
-                                    terminated=np.array([final]),
-                                    succeeded=np.array([ran and not s.failure]),
-                                    step=s.observation.step + 1)
+        s.observation = Observation(
+            state=np.array([code]),
+            reward=np.array([1.0 if final else 0.0]),
+            terminated=np.array([final]),
+            succeeded=np.array([ran and not s.failure]),
+            step=s.observation.step + 1,
+        )
         s.steps, s.index = (), 0
         if s.pose_mode:  # hold the tip where it is now
             s.line_from = s.line_to = self._line_pose(s, time)[0]

@@ -105,14 +105,20 @@ class SkillPlanner:
         return RigidTransform(R_TIP_DOWN, [xy[0], xy[1], self.config.table_top_z + height])
 
     def _line(self, xy, height: float, settle: float = 0.15, cleanup: bool = False) -> Step:
-        return Step("line", target=self._pose(xy, height), speed=self.config.cartesian_speed,
-                    settle=settle, cleanup=cleanup)
+        return Step(
+            "line",
+            target=self._pose(xy, height),
+            speed=self.config.cartesian_speed,
+            settle=settle,
+            cleanup=cleanup,
+        )
 
     def _back_up(self, spot: str) -> Step:
         return self._line(self._xy(spot), self.config.hover_height, cleanup=True)
 
-    def plan_action(self, action: int, state, arm_q: np.ndarray, standing: dict,
-                    seed: int) -> tuple:
+    def plan_action(
+        self, action: int, state, arm_q: np.ndarray, standing: dict, seed: int
+    ) -> tuple:
         """``(steps, "")`` for ``action`` from the estimated ``state`` with the arm at
         ``arm_q`` and the objects not held at ``standing`` (``{name: X_WO}``), or ``((),
         reason)`` when it cannot be done. ``seed`` seeds OMPL (a ``go``)."""
@@ -139,29 +145,35 @@ class SkillPlanner:
         self.planner.set_obstacles(standing)
         goal = self.planner.hover_q(SPOTS[target], self._xy(target))
         path = self.planner.plan(arm_q, goal, seed)
-        return (Step("joints", trajectory=self.planner.time_parameterize(path),
-                     settle=0.25),), ""
+        return (Step("joints", trajectory=self.planner.time_parameterize(path), settle=0.25),), ""
 
     def get(self, name: str, state, standing: dict) -> tuple:
         if state.held != "free":
             return (), f"the suction cup already holds the {state.held}"
         xy = self._xy(state.hand)
-        tops = [self.grasp_heights[n] for n, X in standing.items()
-                if np.linalg.norm(X.translation()[:2] - xy) < STANDING_RADIUS]
+        tops = [
+            self.grasp_heights[n]
+            for n, X in standing.items()
+            if np.linalg.norm(X.translation()[:2] - xy) < STANDING_RADIUS
+        ]
         height = max(tops) if tops else self.grasp_heights[name]
-        return (self._line(xy, height + APPROACH_GAP),
-                Step("suction", on=True, settle=0.15),
-                Step("check_held", name=name),
-                self._back_up(state.hand)), ""
+        return (
+            self._line(xy, height + APPROACH_GAP),
+            Step("suction", on=True, settle=0.15),
+            Step("check_held", name=name),
+            self._back_up(state.hand),
+        ), ""
 
     def drop(self, name: str, state) -> tuple:
         if state.held != name:
             return (), f"not holding the {name}"
         if state.hand not in OBJECT_PLACES[name]:
             return (), f"the {name} is not put down at {state.hand}"
-        return (self._line(self._xy(state.hand), self.grasp_heights[name] + RELEASE_GAP),
-                Step("suction", on=False, settle=0.2),
-                self._back_up(state.hand)), ""
+        return (
+            self._line(self._xy(state.hand), self.grasp_heights[name] + RELEASE_GAP),
+            Step("suction", on=False, settle=0.2),
+            self._back_up(state.hand),
+        ), ""
 
     def clean(self, state) -> tuple:
         if state.held != "sponge" or state.hand not in ("left", "right"):
@@ -170,12 +182,27 @@ class SkillPlanner:
             return (), f"the cup stands on the {state.hand} zone"
         strokes = wiping_strokes(self._xy(state.hand), self.config.zone_size)
         resting = self.grasp_heights["sponge"]
-        steps = [self._line(strokes[0], STROKE_LIFT, settle=0.0),
-                 self._line(strokes[0], resting + PRESS_START, settle=0.05),
-                 Step("press", target=self._pose(strokes[0], resting - self.config.press_depth),
-                      speed=PRESS_SPEED, force=self.config.press_force)]
-        steps += [Step("stroke", xy=tuple(p), speed=self.config.cartesian_speed,
-                       force=self.config.press_force) for p in strokes[1:]]
-        steps += [self._line(strokes[-1], STROKE_LIFT, settle=0.0, cleanup=True),
-                  self._back_up(state.hand)]
+        steps = [
+            self._line(strokes[0], STROKE_LIFT, settle=0.0),
+            self._line(strokes[0], resting + PRESS_START, settle=0.05),
+            Step(
+                "press",
+                target=self._pose(strokes[0], resting - self.config.press_depth),
+                speed=PRESS_SPEED,
+                force=self.config.press_force,
+            ),
+        ]
+        steps += [
+            Step(
+                "stroke",
+                xy=tuple(p),
+                speed=self.config.cartesian_speed,
+                force=self.config.press_force,
+            )
+            for p in strokes[1:]
+        ]
+        steps += [
+            self._line(strokes[-1], STROKE_LIFT, settle=0.0, cleanup=True),
+            self._back_up(state.hand),
+        ]
         return tuple(steps), ""

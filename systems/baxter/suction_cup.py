@@ -50,8 +50,9 @@ PERIOD = 0.012
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
-def seal_failure(X_WT: RigidTransform, X_WG: RigidTransform, suction_range: float,
-                 tolerance: float) -> str:
+def seal_failure(
+    X_WT: RigidTransform, X_WG: RigidTransform, suction_range: float, tolerance: float
+) -> str:
     """Why a cup at ``X_WT`` (z along its axis, out of the lip) cannot seal on the face whose
     frame is ``X_WG`` (origin at the face's centre, z into the object); "" when it can."""
     axis = X_WT.rotation().matrix()[:, 2]
@@ -71,8 +72,9 @@ def seal_failure(X_WT: RigidTransform, X_WG: RigidTransform, suction_range: floa
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a x b for 3-vectors (numpy's ``cross`` costs tens of microseconds a call)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def _log_rotation(R: np.ndarray) -> np.ndarray:
@@ -91,16 +93,25 @@ def _spatial_inertia_matrix(M_BG_B: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
     return R @ M_BG_B @ R.T
 
 
-def hold_wrench(M: np.ndarray, error: np.ndarray, error_rate: np.ndarray,
-                weight: np.ndarray, omega: float, force_limit: float) -> np.ndarray:
+def hold_wrench(
+    M: np.ndarray,
+    error: np.ndarray,
+    error_rate: np.ndarray,
+    weight: np.ndarray,
+    omega: float,
+    force_limit: float,
+) -> np.ndarray:
     """The cup's wrench [torque; force] on a held object about its grasp point (world frame):
     a spring-damper of natural frequency ``omega`` weighted by the object's spatial inertia
     ``M`` about that point, plus what holds up its ``weight`` wrench, scaled down as a whole
     so that the force is at most ``force_limit`` and the moment at most that times the lip's
     radius."""
-    F = M @ (omega ** 2 * error + 2 * DAMPING_RATIO * omega * error_rate) - weight
-    scale = min(1.0, force_limit / max(np.linalg.norm(F[3:]), 1e-12),
-                force_limit * SUCTION_CUP_RADIUS / max(np.linalg.norm(F[:3]), 1e-12))
+    F = M @ (omega**2 * error + 2 * DAMPING_RATIO * omega * error_rate) - weight
+    scale = min(
+        1.0,
+        force_limit / max(np.linalg.norm(F[3:]), 1e-12),
+        force_limit * SUCTION_CUP_RADIUS / max(np.linalg.norm(F[:3]), 1e-12),
+    )
     return F * scale
 
 
@@ -120,8 +131,9 @@ class SuctionCup(LeafSystem):
     """Inputs ``plant_state`` (the plant's full state) and ``suction_on`` (1 = on); outputs
     ``applied_forces`` (to the plant's applied spatial force input) and ``held``."""
 
-    def __init__(self, plant, tip_body, bodies: dict, X_OG: dict, suction_range: float,
-                 tolerance: float):
+    def __init__(
+        self, plant, tip_body, bodies: dict, X_OG: dict, suction_range: float, tolerance: float
+    ):
         """``bodies``: the objects' bodies by name; ``X_OG``: each one's grasp frame in its
         body frame; ``suction_range``, ``tolerance``: see ``seal_failure``."""
         super().__init__()
@@ -147,10 +159,14 @@ class SuctionCup(LeafSystem):
         self._grip = self.DeclareAbstractState(Value(Grip()))
         self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
         self.DeclareAbstractOutputPort(
-            "applied_forces", lambda: Value([ExternallyAppliedSpatialForce()]),
-            self._calc_forces, prerequisites_of_calc={self._state_in.ticket(), self.xa_ticket()})
-        self.DeclareVectorOutputPort("held", 1, self._calc_held,
-                                     prerequisites_of_calc={self.xa_ticket()})
+            "applied_forces",
+            lambda: Value([ExternallyAppliedSpatialForce()]),
+            self._calc_forces,
+            prerequisites_of_calc={self._state_in.ticket(), self.xa_ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "held", 1, self._calc_held, prerequisites_of_calc={self.xa_ticket()}
+        )
 
     def grip(self, context) -> Grip:
         return context.get_abstract_state(self._grip).get_value()
@@ -213,9 +229,14 @@ class SuctionCup(LeafSystem):
         v_T = V_WT[3:] + _cross(V_WT[:3], p_WG - p_WT)
         error_rate = np.concatenate([V_WT[:3] - V_WO[:3], v_T - v_G])
         weight = self._mass[i] * GRAVITY
-        F = hold_wrench(_spatial_inertia_matrix(self._M_G[i], R_WO), error, error_rate,
-                        np.concatenate([_cross(R_WO @ self._p_GCm[i], weight), weight]),
-                        self._omega, self._force_limit)
+        F = hold_wrench(
+            _spatial_inertia_matrix(self._M_G[i], R_WO),
+            error,
+            error_rate,
+            np.concatenate([_cross(R_WO @ self._p_GCm[i], weight), weight]),
+            self._omega,
+            self._force_limit,
+        )
         on_object = ExternallyAppliedSpatialForce()
         on_object.body_index = self._bodies[i].index()
         on_object.p_BoBq_B = p_OG

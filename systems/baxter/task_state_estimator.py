@@ -22,17 +22,24 @@ HELD_DISTANCE = 0.015
 LIFTED = 0.005
 
 
-def _is_held(X_WT: RigidTransform, X_WO: RigidTransform, grasp_height: float,
-             table_top_z: float) -> bool:
+def _is_held(
+    X_WT: RigidTransform, X_WO: RigidTransform, grasp_height: float, table_top_z: float
+) -> bool:
     grasp = X_WO.multiply([0.0, 0.0, grasp_height])
     near_tip = np.linalg.norm(grasp - X_WT.translation()) <= HELD_DISTANCE
     return bool(near_tip and X_WO.translation()[2] > table_top_z + LIFTED)
 
 
-def estimate_state(config, X_WT: RigidTransform, X_WSponge: RigidTransform,
-                   X_WCup: RigidTransform, wiped_fraction, grasp_heights: dict) -> TaskState:
+def estimate_state(
+    config,
+    X_WT: RigidTransform,
+    X_WSponge: RigidTransform,
+    X_WCup: RigidTransform,
+    wiped_fraction,
+    grasp_heights: dict,
+) -> TaskState:
     """The task state of the scene: tip, sponge and cup poses and the zones' wiped shares."""
-    left_clean, right_clean = (np.asarray(wiped_fraction) >= config.clean_fraction)
+    left_clean, right_clean = np.asarray(wiped_fraction) >= config.clean_fraction
     if left_clean and right_clean:
         return FINAL_STATE
     spots = {"home": config.home, "left": config.left_zone, "right": config.right_zone}
@@ -47,8 +54,9 @@ def estimate_state(config, X_WT: RigidTransform, X_WSponge: RigidTransform,
         cup = "hand"
     else:
         cup_xy = X_WCup.translation()[:2]
-        cup = min(("left", "right"),
-                  key=lambda name: np.linalg.norm(cup_xy - np.asarray(spots[name])))
+        cup = min(
+            ("left", "right"), key=lambda name: np.linalg.norm(cup_xy - np.asarray(spots[name]))
+        )
     table = "left clean" if left_clean else "right clean" if right_clean else "both dirty"
     return TaskState(hand=hand, held=held, cup=cup, table=table)
 
@@ -67,12 +75,24 @@ class TaskStateEstimator(LeafSystem):
         self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._wiped = self.DeclareVectorInputPort("wiped_fraction", 2)
         self.DeclareAbstractOutputPort(
-            "task_state", lambda: Value(TaskState()), self._calc,
-            prerequisites_of_calc={self._state_in.ticket(), self._wiped.ticket()})
+            "task_state",
+            lambda: Value(TaskState()),
+            self._calc,
+            prerequisites_of_calc={self._state_in.ticket(), self._wiped.ticket()},
+        )
 
     def _calc(self, context, output) -> None:
         self._plant.SetPositionsAndVelocities(self._scratch, self._state_in.Eval(context))
-        X_WT, X_WSponge, X_WCup = (self._plant.EvalBodyPoseInWorld(self._scratch, body)
-                                   for body in self._bodies)
-        output.set_value(estimate_state(self._config, X_WT, X_WSponge, X_WCup,
-                                        self._wiped.Eval(context), self._grasp_heights))
+        X_WT, X_WSponge, X_WCup = (
+            self._plant.EvalBodyPoseInWorld(self._scratch, body) for body in self._bodies
+        )
+        output.set_value(
+            estimate_state(
+                self._config,
+                X_WT,
+                X_WSponge,
+                X_WCup,
+                self._wiped.Eval(context),
+                self._grasp_heights,
+            )
+        )

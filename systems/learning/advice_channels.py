@@ -35,8 +35,14 @@ from apprentice.systems.task.messages import NO_ACTION
 from apprentice.systems.task.task_model import ACTIONS, OPTIMAL_ACTIONS
 
 ACTION_KEYS = {
-    "get sponge": "KeyS", "get cup": "KeyC", "drop sponge": "KeyD", "drop cup": "KeyF",
-    "go home": "ArrowDown", "go left": "ArrowLeft", "go right": "ArrowRight", "clean": "KeyW",
+    "get sponge": "KeyS",
+    "get cup": "KeyC",
+    "drop sponge": "KeyD",
+    "drop cup": "KeyF",
+    "go home": "ArrowDown",
+    "go left": "ArrowLeft",
+    "go right": "ArrowRight",
+    "clean": "KeyW",
 }
 """Keyboard shortcuts of the action buttons in the Meshcat page (JavaScript key codes; "H"
 is taken by the page itself, which hides its controls with it)."""
@@ -75,11 +81,18 @@ class ButtonChannel:
             clicks = self._meshcat.GetButtonClicks(label)
             for _ in range(clicks - self._clicks[name]):
                 if name in CONTROLS:
-                    said.append(HumanAdvice(channel=self.name, said=f"clicked {name}",
-                                            control=name))
+                    said.append(
+                        HumanAdvice(channel=self.name, said=f"clicked {name}", control=name)
+                    )
                 else:
-                    said.append(HumanAdvice(channel=self.name, said=f"clicked {name}",
-                                            action=ACTIONS.index(name), confidence=1.0))
+                    said.append(
+                        HumanAdvice(
+                            channel=self.name,
+                            said=f"clicked {name}",
+                            action=ACTIONS.index(name),
+                            confidence=1.0,
+                        )
+                    )
             self._clicks[name] = clicks
         return said
 
@@ -90,10 +103,13 @@ class ButtonChannel:
 
 def _advice_from(channel: str, said: str, understanding) -> HumanAdvice:
     action = understanding.action
-    return HumanAdvice(channel=channel, said=said,
-                       action=NO_ACTION if action is None else int(action),
-                       confidence=float(understanding.confidence),
-                       reason=str(understanding.reason))
+    return HumanAdvice(
+        channel=channel,
+        said=said,
+        action=NO_ACTION if action is None else int(action),
+        confidence=float(understanding.confidence),
+        reason=str(understanding.reason),
+    )
 
 
 class _ThreadedChannel:
@@ -104,15 +120,19 @@ class _ThreadedChannel:
     def __init__(self):
         self._queue: queue.Queue[HumanAdvice] = queue.Queue()
         self._closing = threading.Event()
-        self._thread = threading.Thread(target=self._read_guarded, daemon=True,
-                                        name=f"advice-{self.name}")
+        self._thread = threading.Thread(
+            target=self._read_guarded, daemon=True, name=f"advice-{self.name}"
+        )
 
     def _read_guarded(self) -> None:
         try:
             self._read()
         except Exception as error:  # a reader must never die silently
-            self._queue.put(HumanAdvice(channel=self.name, said="",
-                                        reason=f"the {self.name} channel failed: {error}"))
+            self._queue.put(
+                HumanAdvice(
+                    channel=self.name, said="", reason=f"the {self.name} channel failed: {error}"
+                )
+            )
 
     def _read(self) -> None:
         raise NotImplementedError
@@ -148,8 +168,7 @@ class KeyboardChannel(_ThreadedChannel):
             if not text:
                 continue
             if text.lower() in CONTROLS:
-                self._queue.put(HumanAdvice(channel=self.name, said=text,
-                                            control=text.lower()))
+                self._queue.put(HumanAdvice(channel=self.name, said=text, control=text.lower()))
                 continue
             understood = self._understanding.understand_text(text)
             self._queue.put(_advice_from(self.name, text, understood))
@@ -166,8 +185,10 @@ class WavFolderChannel(_ThreadedChannel):
         super().__init__()
         self._folder = Path(folder)
         if not self._folder.is_dir():
-            raise ChannelError(f"--listen {str(folder)!r} is not a folder: create it, then "
-                               "put one WAV file per utterance in it")
+            raise ChannelError(
+                f"--listen {str(folder)!r} is not a folder: create it, then "
+                "put one WAV file per utterance in it"
+            )
         self._understanding = understanding
         self._poll_seconds = poll_seconds
         self._seen = {path.name for path in self._folder.glob("*.wav")}
@@ -183,14 +204,19 @@ class WavFolderChannel(_ThreadedChannel):
                     continue
                 size = path.stat().st_size
                 if sizes.get(path.name) != size:
-                    sizes[path.name] = size   # still being written, or just appeared
+                    sizes[path.name] = size  # still being written, or just appeared
                     continue
                 self._seen.add(path.name)
                 try:
                     samples, rate = soundfile.read(str(path), dtype="float32", always_2d=True)
                 except (RuntimeError, soundfile.LibsndfileError) as error:
-                    self._queue.put(HumanAdvice(channel=self.name, said=path.name,
-                                                reason=f"not a readable WAV file: {error}"))
+                    self._queue.put(
+                        HumanAdvice(
+                            channel=self.name,
+                            said=path.name,
+                            reason=f"not a readable WAV file: {error}",
+                        )
+                    )
                     continue
                 understood = self._understanding.understand_audio(samples.mean(axis=1), rate)
                 heard = getattr(understood, "text", "")
@@ -198,15 +224,20 @@ class WavFolderChannel(_ThreadedChannel):
             time.sleep(self._poll_seconds)
 
 
-def split_utterances(samples: np.ndarray, sample_rate: int, threshold: float = 0.02,
-                     silence: float = 0.5, shortest: float = 0.3) -> list[tuple[int, int]]:
+def split_utterances(
+    samples: np.ndarray,
+    sample_rate: int,
+    threshold: float = 0.02,
+    silence: float = 0.5,
+    shortest: float = 0.3,
+) -> list[tuple[int, int]]:
     """(start, end) sample indices of the utterances in ``samples``: runs of 20 ms frames whose
     RMS exceeds ``threshold``, ended by ``silence`` seconds below it, at least ``shortest`` s."""
     frame = max(int(0.02 * sample_rate), 1)
     count = len(samples) // frame
     if count == 0:
         return []
-    rms = np.sqrt(np.mean(samples[:count * frame].reshape(count, frame) ** 2, axis=1))
+    rms = np.sqrt(np.mean(samples[: count * frame].reshape(count, frame) ** 2, axis=1))
     loud = rms > threshold
     gap = int(round(silence / 0.02))
     spans, start, quiet = [], None, 0
@@ -229,22 +260,25 @@ class MicrophoneChannel(_ThreadedChannel):
 
     name = "microphone"
 
-    def __init__(self, understanding, device: str | int | None = None,
-                 sample_rate: int = 16000):
+    def __init__(self, understanding, device: str | int | None = None, sample_rate: int = 16000):
         super().__init__()
         try:
             import sounddevice
         except (ImportError, OSError) as error:
-            raise ChannelError(f"the microphone channel needs the optional sounddevice package "
-                               f"and PortAudio (pip install sounddevice; apt install "
-                               f"libportaudio2): {error}") from None
+            raise ChannelError(
+                f"the microphone channel needs the optional sounddevice package "
+                f"and PortAudio (pip install sounddevice; apt install "
+                f"libportaudio2): {error}"
+            ) from None
         try:
             sounddevice.check_input_settings(device=device, channels=1, samplerate=sample_rate)
         except Exception as error:
-            raise ChannelError(f"no usable microphone {device if device is not None else ''}"
-                               f"(sounddevice: {error}); list the devices with "
-                               "`python -m sounddevice`, or use the buttons, keyboard or "
-                               "--listen DIR instead") from None
+            raise ChannelError(
+                f"no usable microphone {device if device is not None else ''}"
+                f"(sounddevice: {error}); list the devices with "
+                "`python -m sounddevice`, or use the buttons, keyboard or "
+                "--listen DIR instead"
+            ) from None
         self._sounddevice = sounddevice
         self._understanding = understanding
         self._device = device
@@ -254,9 +288,13 @@ class MicrophoneChannel(_ThreadedChannel):
     def _read(self) -> None:
         blocks: queue.Queue[np.ndarray] = queue.Queue()
         buffer = np.zeros(0, dtype=np.float32)
-        with self._sounddevice.InputStream(device=self._device, channels=1,
-                                           samplerate=self._rate, dtype="float32",
-                                           callback=lambda data, *_: blocks.put(data[:, 0].copy())):
+        with self._sounddevice.InputStream(
+            device=self._device,
+            channels=1,
+            samplerate=self._rate,
+            dtype="float32",
+            callback=lambda data, *_: blocks.put(data[:, 0].copy()),
+        ):
             while not self._closing.is_set():
                 try:
                     buffer = np.concatenate([buffer, blocks.get(timeout=0.2)])
@@ -264,13 +302,12 @@ class MicrophoneChannel(_ThreadedChannel):
                     continue
                 spans = split_utterances(buffer, self._rate)
                 for start, end in spans:
-                    understood = self._understanding.understand_audio(buffer[start:end],
-                                                                      self._rate)
+                    understood = self._understanding.understand_audio(buffer[start:end], self._rate)
                     heard = getattr(understood, "text", "")
                     self._queue.put(_advice_from(self.name, heard, understood))
                 if spans:
-                    buffer = buffer[spans[-1][1]:]
-                buffer = buffer[-30 * self._rate:]
+                    buffer = buffer[spans[-1][1] :]
+                buffer = buffer[-30 * self._rate :]
 
 
 class ScriptedPerson:
@@ -284,8 +321,7 @@ class ScriptedPerson:
         if state is None or not OPTIMAL_ACTIONS[state].any():
             return []
         action = int(np.flatnonzero(OPTIMAL_ACTIONS[state])[0])
-        return [HumanAdvice(channel=self.name, said=ACTIONS[action], action=action,
-                            confidence=1.0)]
+        return [HumanAdvice(channel=self.name, said=ACTIONS[action], action=action, confidence=1.0)]
 
     def close(self) -> None:
         pass

@@ -54,8 +54,11 @@ def advise(params: AdviseParameters, keys: np.ndarray, observation: Observation)
         return Advice(action=silent, correct=np.zeros(runs, bool), step=step.copy())
     wrong_advice = params.inconsistency == "wrong_advice"
     u = counter_rng.uniform_streams(
-        keys, step, (STREAM_FEEDBACK, STREAM_CONSISTENCY, STREAM_OPTIMAL_TIE)
-        + ((STREAM_WRONG_ACTION,) if wrong_advice else ()))
+        keys,
+        step,
+        (STREAM_FEEDBACK, STREAM_CONSISTENCY, STREAM_OPTIMAL_TIE)
+        + ((STREAM_WRONG_ACTION,) if wrong_advice else ()),
+    )
     speaks = (u[0] < params.feedback_probability) & (state != FINAL)
     consistent = u[1] < params.consistency
     optimal = OPTIMAL_ACTIONS[state]
@@ -66,5 +69,6 @@ def advise(params: AdviseParameters, keys: np.ndarray, observation: Observation)
     else:
         speaks &= consistent
         action, correct = best, np.ones(runs, bool)
-    return Advice(action=np.where(speaks, action, NO_ACTION), correct=speaks & correct,
-                  step=step.copy())
+    return Advice(
+        action=np.where(speaks, action, NO_ACTION), correct=speaks & correct, step=step.copy()
+    )

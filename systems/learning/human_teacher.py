@@ -86,33 +86,48 @@ class AdviceChannel(typing.Protocol):
 class AdviceRecord:
     """One row of ``advice.csv``: what was said, about which decision, and what came of it."""
 
-    time: float           # seconds since the session began
-    episode: int          # 1-based
-    step: int             # the action of the episode the advice was for (1-based)
-    state: str            # the state the robot was in, described
+    time: float  # seconds since the session began
+    episode: int  # 1-based
+    step: int  # the action of the episode the advice was for (1-based)
+    state: str  # the state the robot was in, described
     channel: str
     said: str
-    understood: str       # the action class, or "" when not understood
+    understood: str  # the action class, or "" when not understood
     confidence: float
     followed: bool
     note: str = ""
 
     FIELDS: typing.ClassVar[tuple[str, ...]] = (
-        "time", "episode", "step", "state", "channel", "said", "understood", "confidence",
-        "followed", "note")
+        "time",
+        "episode",
+        "step",
+        "state",
+        "channel",
+        "said",
+        "understood",
+        "confidence",
+        "followed",
+        "note",
+    )
 
 
 class TeachingDesk:
     """The plain core of the human teacher: collects advice from the channels, applies the
     busy rule, waits for the person, and keeps the records. One robot, one run."""
 
-    def __init__(self, channels: typing.Sequence[AdviceChannel], pace: float,
-                 announce: typing.Callable[[str], None] | None = None,
-                 clock: typing.Callable[[], float] = time.monotonic,
-                 sleep: typing.Callable[[float], None] = time.sleep):
+    def __init__(
+        self,
+        channels: typing.Sequence[AdviceChannel],
+        pace: float,
+        announce: typing.Callable[[str], None] | None = None,
+        clock: typing.Callable[[], float] = time.monotonic,
+        sleep: typing.Callable[[float], None] = time.sleep,
+    ):
         if pace < 0:
-            raise UsageError(f"pace = {pace!r} is invalid: the robot waits at least 0 seconds "
-                             "for advice (0 = no waiting)")
+            raise UsageError(
+                f"pace = {pace!r} is invalid: the robot waits at least 0 seconds "
+                "for advice (0 = no waiting)"
+            )
         self.channels = list(channels)
         self.pace = float(pace)
         self.records: list[AdviceRecord] = []
@@ -154,11 +169,17 @@ class TeachingDesk:
     def _record(self, advice: HumanAdvice, decision: tuple, note: str = "") -> AdviceRecord:
         episode, step, state = decision
         record = AdviceRecord(
-            time=round(advice.time - self._started, 3), episode=episode, step=step,
-            state=STATES[state].describe(), channel=advice.channel, said=advice.said,
+            time=round(advice.time - self._started, 3),
+            episode=episode,
+            step=step,
+            state=STATES[state].describe(),
+            channel=advice.channel,
+            said=advice.said,
             understood=ACTIONS[advice.action] if advice.action >= 0 else "",
-            confidence=round(float(advice.confidence), 4), followed=False,
-            note=note or ("" if advice.action >= 0 else f"not understood: {advice.reason}"))
+            confidence=round(float(advice.confidence), 4),
+            followed=False,
+            note=note or ("" if advice.action >= 0 else f"not understood: {advice.reason}"),
+        )
         self.records.append(record)
         return record
 
@@ -183,8 +204,10 @@ class TeachingDesk:
             if self._clock() >= deadline:
                 break
             if not waiting_said:
-                self._announce(f"episode {episode}, action {step}: {STATES[state].describe()}"
-                               f" | waiting {self.pace:g} s for advice")
+                self._announce(
+                    f"episode {episode}, action {step}: {STATES[state].describe()}"
+                    f" | waiting {self.pace:g} s for advice"
+                )
                 waiting_said = True
             self._sleep(min(POLL_SECONDS, max(deadline - self._clock(), 0.0)))
             self._collect(state)
@@ -204,10 +227,14 @@ class TeachingDesk:
         if chosen is not None:
             self._awaiting = self._record(chosen, decision)
             self._awaiting_action = chosen.action
-            self.last_advice = (f"{chosen.said} ({chosen.channel}) -> {ACTIONS[chosen.action]}"
-                                f" {chosen.confidence:.2f}")
-            self._announce(f"advice: {chosen.said!r} ({chosen.channel}) -> "
-                           f"{ACTIONS[chosen.action]}, confidence {chosen.confidence:.2f}")
+            self.last_advice = (
+                f"{chosen.said} ({chosen.channel}) -> {ACTIONS[chosen.action]}"
+                f" {chosen.confidence:.2f}"
+            )
+            self._announce(
+                f"advice: {chosen.said!r} ({chosen.channel}) -> "
+                f"{ACTIONS[chosen.action]}, confidence {chosen.confidence:.2f}"
+            )
         return chosen
 
     def skip(self, state: int, episode: int, step: int, why: str) -> None:
@@ -260,26 +287,41 @@ class HumanTeacher(LeafSystem):
     panel's ``SetText``) whenever something changes.
     """
 
-    def __init__(self, desk: TeachingDesk, period: float,
-                 status: typing.Callable[[list[str]], None] | None = None):
+    def __init__(
+        self,
+        desk: TeachingDesk,
+        period: float,
+        status: typing.Callable[[list[str]], None] | None = None,
+    ):
         super().__init__()
         self.set_name("human_teacher")
         self.desk = desk
         self._status = status
-        self._state = self.DeclareAbstractState(AbstractValue.Make(
-            _Progress(heard=HeardInstruction.silent(1),
-                      observation=Observation.initial(1, START))))
+        self._state = self.DeclareAbstractState(
+            AbstractValue.Make(
+                _Progress(
+                    heard=HeardInstruction.silent(1), observation=Observation.initial(1, START)
+                )
+            )
+        )
         self._observation = self.DeclareAbstractInputPort(
-            "observation", AbstractValue.Make(Observation.initial(1, START)))
+            "observation", AbstractValue.Make(Observation.initial(1, START))
+        )
         self._command = self.DeclareAbstractInputPort(
-            "command", AbstractValue.Make(ActionCommand.initial(1)))
+            "command", AbstractValue.Make(ActionCommand.initial(1))
+        )
         self.DeclareAbstractOutputPort(
-            "heard", lambda: AbstractValue.Make(HeardInstruction.silent(1)), self._calc_heard,
-            prerequisites_of_calc={self.abstract_state_ticket(self._state)})
+            "heard",
+            lambda: AbstractValue.Make(HeardInstruction.silent(1)),
+            self._calc_heard,
+            prerequisites_of_calc={self.abstract_state_ticket(self._state)},
+        )
         self.DeclareAbstractOutputPort(
-            "observation", lambda: AbstractValue.Make(Observation.initial(1, START)),
+            "observation",
+            lambda: AbstractValue.Make(Observation.initial(1, START)),
             self._calc_observation,
-            prerequisites_of_calc={self.abstract_state_ticket(self._state)})
+            prerequisites_of_calc={self.abstract_state_ticket(self._state)},
+        )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, period / 4, self._listen)
         self.DeclarePeriodicPublishEvent(period, 3 * period / 4, self._after_decision)
 
@@ -300,8 +342,9 @@ class HumanTeacher(LeafSystem):
         if int(command.sequence[0]) > progress.command_sequence:
             progress.command_sequence = int(command.sequence[0])
             self.desk.learner_acted(int(command.action[0]))
-            progress.last_action = _describe_command(int(command.action[0]),
-                                                     bool(observation.succeeded[0]))
+            progress.last_action = _describe_command(
+                int(command.action[0]), bool(observation.succeeded[0])
+            )
         reset = int(command.action[0]) == RESET or step == 0
         if reset and step > 0:
             progress.episode += 1
@@ -309,8 +352,9 @@ class HumanTeacher(LeafSystem):
             progress.step = 1
         heard = HeardInstruction.silent(1)
         if bool(observation.terminated[0]) or robot_state == FINAL:
-            self.desk.skip(robot_state, progress.episode, progress.step,
-                           "dropped: the episode ended")
+            self.desk.skip(
+                robot_state, progress.episode, progress.step, "dropped: the episode ended"
+            )
         elif reset:
             self.desk.skip(robot_state, progress.episode, progress.step, "episode start")
             progress.step = 2
@@ -325,7 +369,8 @@ class HumanTeacher(LeafSystem):
                     confidence=np.array([float(advice.confidence)]),
                     failure=np.zeros(1, dtype=np.int64),
                     correct=np.array([bool(OPTIMAL_ACTIONS[robot_state, advice.action])]),
-                    step=np.array([step]))
+                    step=np.array([step]),
+                )
             self.desk.on_control = lambda: None
             progress.step += 1
         progress.heard = heard
@@ -351,12 +396,14 @@ class HumanTeacher(LeafSystem):
             doing = f"waiting {self.desk.pace:g} s for advice"
         else:
             doing = "acting"
-        self._status([
-            f"episode {progress.episode}, action {progress.step}: {doing}",
-            f"state: {STATES[robot_state].describe()}",
-            f"last action: {progress.last_action or '-'}",
-            f"last advice: {self.desk.last_advice or '-'}",
-        ])
+        self._status(
+            [
+                f"episode {progress.episode}, action {progress.step}: {doing}",
+                f"state: {STATES[robot_state].describe()}",
+                f"last action: {progress.last_action or '-'}",
+                f"last advice: {self.desk.last_advice or '-'}",
+            ]
+        )
 
     def _calc_observation(self, context, output) -> None:
         output.set_value(context.get_abstract_state(self._state).get_value().observation)

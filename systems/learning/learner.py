@@ -28,26 +28,37 @@ from apprentice.systems.task.task_model import NUM_ACTIONS, START
 class Learner(LeafSystem):
     """Inputs "observation", "affordances", "heard"; output "command"."""
 
-    def __init__(self, params: SarsaParameters, keys: np.ndarray, period: float = 1.0,
-                 offset: float = 0.5):
+    def __init__(
+        self, params: SarsaParameters, keys: np.ndarray, period: float = 1.0, offset: float = 0.5
+    ):
         super().__init__()
         self._params = params
         keys = np.asarray(keys, dtype=np.uint64)
         runs = len(keys)
         self._state_index = self.DeclareAbstractState(
-            AbstractValue.Make(SarsaState.initial(keys, params.episodes)))
+            AbstractValue.Make(SarsaState.initial(keys, params.episodes))
+        )
         self._observation = self.DeclareAbstractInputPort(
-            "observation", AbstractValue.Make(Observation.initial(runs, START)))
+            "observation", AbstractValue.Make(Observation.initial(runs, START))
+        )
         self._affordances = self.DeclareAbstractInputPort(
-            "affordances", AbstractValue.Make(AffordanceMask(
-                afforded=np.zeros((runs, NUM_ACTIONS), bool),
-                predicted_next=np.full((runs, NUM_ACTIONS), -1))))
+            "affordances",
+            AbstractValue.Make(
+                AffordanceMask(
+                    afforded=np.zeros((runs, NUM_ACTIONS), bool),
+                    predicted_next=np.full((runs, NUM_ACTIONS), -1),
+                )
+            ),
+        )
         self._heard = self.DeclareAbstractInputPort(
-            "heard", AbstractValue.Make(HeardInstruction.silent(runs)))
+            "heard", AbstractValue.Make(HeardInstruction.silent(runs))
+        )
         self.DeclareAbstractOutputPort(
-            "command", lambda: AbstractValue.Make(ActionCommand.initial(runs)),
+            "command",
+            lambda: AbstractValue.Make(ActionCommand.initial(runs)),
             self._calc_command,
-            prerequisites_of_calc={self.abstract_state_ticket(self._state_index)})
+            prerequisites_of_calc={self.abstract_state_ticket(self._state_index)},
+        )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, offset, self._decide)
 
     def _decide(self, context, state) -> None:
@@ -55,13 +66,22 @@ class Learner(LeafSystem):
         observation = self._observation.Eval(context)
         runs = fresh_runs(learner, observation)
         if runs.size:
-            decide_fresh(learner, self._params, runs, observation,
-                         self._affordances.Eval(context), self._heard.Eval(context))
+            decide_fresh(
+                learner,
+                self._params,
+                runs,
+                observation,
+                self._affordances.Eval(context),
+                self._heard.Eval(context),
+            )
 
     def _calc_command(self, context, output) -> None:
         learner = context.get_abstract_state(self._state_index).get_value()
-        output.set_value(ActionCommand(action=learner.command_action.copy(),
-                                       sequence=learner.command_sequence.copy()))
+        output.set_value(
+            ActionCommand(
+                action=learner.command_action.copy(), sequence=learner.command_sequence.copy()
+            )
+        )
 
     def learner_state(self, context) -> SarsaState:
         """The SarsaState held in this system's (sub)context."""

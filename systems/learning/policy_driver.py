@@ -68,21 +68,33 @@ class PolicyEpisodes:
 class PolicyDriver(LeafSystem):
     """Inputs ``observation`` and ``affordances``; output ``command`` (one run)."""
 
-    def __init__(self, values: np.ndarray, episodes: int, max_actions: int, period: float,
-                 offset: float):
+    def __init__(
+        self, values: np.ndarray, episodes: int, max_actions: int, period: float, offset: float
+    ):
         super().__init__()
-        initial = PolicyEpisodes(values=np.asarray(values, dtype=float), episodes=episodes,
-                                 max_actions=max_actions)
+        initial = PolicyEpisodes(
+            values=np.asarray(values, dtype=float), episodes=episodes, max_actions=max_actions
+        )
         self._state = self.DeclareAbstractState(Value(initial))
         self._observation = self.DeclareAbstractInputPort(
-            "observation", Value(Observation.initial(1, START)))
-        self._affordances = self.DeclareAbstractInputPort("affordances", Value(AffordanceMask(
-            afforded=np.ones((1, NUM_ACTIONS), bool),
-            predicted_next=np.full((1, NUM_ACTIONS), -1))))
+            "observation", Value(Observation.initial(1, START))
+        )
+        self._affordances = self.DeclareAbstractInputPort(
+            "affordances",
+            Value(
+                AffordanceMask(
+                    afforded=np.ones((1, NUM_ACTIONS), bool),
+                    predicted_next=np.full((1, NUM_ACTIONS), -1),
+                )
+            ),
+        )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, offset, self._decide)
-        self.DeclareAbstractOutputPort("command", lambda: Value(ActionCommand.initial(1)),
-                                       self._calc_command,
-                                       prerequisites_of_calc={self.xa_ticket()})
+        self.DeclareAbstractOutputPort(
+            "command",
+            lambda: Value(ActionCommand.initial(1)),
+            self._calc_command,
+            prerequisites_of_calc={self.xa_ticket()},
+        )
 
     def episodes(self, context) -> PolicyEpisodes:
         return context.get_abstract_state(self._state).get_value()
@@ -91,11 +103,15 @@ class PolicyDriver(LeafSystem):
         episodes = dataclasses.replace(self.episodes(context))
         episodes.episode_actions = list(episodes.episode_actions)
         episodes.episode_rewards = list(episodes.episode_rewards)
-        episodes.decide(self._observation.Eval(context),
-                        self._affordances.Eval(context).afforded[0])
+        episodes.decide(
+            self._observation.Eval(context), self._affordances.Eval(context).afforded[0]
+        )
         state.get_mutable_abstract_state(self._state).set_value(episodes)
 
     def _calc_command(self, context, output) -> None:
         episodes = self.episodes(context)
-        output.set_value(ActionCommand(action=np.array([episodes.command]),
-                                       sequence=np.array([episodes.sequence])))
+        output.set_value(
+            ActionCommand(
+                action=np.array([episodes.command]), sequence=np.array([episodes.sequence])
+            )
+        )

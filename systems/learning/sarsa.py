@@ -52,23 +52,23 @@ class SarsaParameters:
 class SarsaState:
     """Everything the learner remembers, one row per run (arrays are updated in place)."""
 
-    keys: np.ndarray                # (R,) uint64 counter_rng keys of the runs
-    q: np.ndarray                   # (R, 46, 8) action values
-    state: np.ndarray               # (R,) s_t
-    action: np.ndarray              # (R,) a_t
-    in_episode: np.ndarray          # (R,) bool: a_t has been chosen in this episode
-    last_step: np.ndarray           # (R,) the newest observation step acted upon
-    episode: np.ndarray             # (R,) episodes finished
+    keys: np.ndarray  # (R,) uint64 counter_rng keys of the runs
+    q: np.ndarray  # (R, 46, 8) action values
+    state: np.ndarray  # (R,) s_t
+    action: np.ndarray  # (R,) a_t
+    in_episode: np.ndarray  # (R,) bool: a_t has been chosen in this episode
+    last_step: np.ndarray  # (R,) the newest observation step acted upon
+    episode: np.ndarray  # (R,) episodes finished
     actions_in_episode: np.ndarray  # (R,) actions commanded in the current episode
-    episode_actions: np.ndarray     # (R, E) actions per finished episode
-    episode_rewards: np.ndarray     # (R, E) reward collected per finished episode
-    advice_heard: np.ndarray        # (R,) decisions at which an instruction was heard
-    advice_followed: np.ndarray     # (R,) ... and it was afforded, so it replaced a'
-    advice_correct: np.ndarray      # (R,) ... and it was the teacher's correct advice
-    hearing_failures: np.ndarray    # (R,) decisions where something was said, nothing heard
-    decisions: np.ndarray           # (R,) decisions a_{t+1} taken inside episodes
-    command_action: np.ndarray      # (R,) the last command sent to the robot
-    command_sequence: np.ndarray    # (R,) how many commands were sent
+    episode_actions: np.ndarray  # (R, E) actions per finished episode
+    episode_rewards: np.ndarray  # (R, E) reward collected per finished episode
+    advice_heard: np.ndarray  # (R,) decisions at which an instruction was heard
+    advice_followed: np.ndarray  # (R,) ... and it was afforded, so it replaced a'
+    advice_correct: np.ndarray  # (R,) ... and it was the teacher's correct advice
+    hearing_failures: np.ndarray  # (R,) decisions where something was said, nothing heard
+    decisions: np.ndarray  # (R,) decisions a_{t+1} taken inside episodes
+    command_action: np.ndarray  # (R,) the last command sent to the robot
+    command_sequence: np.ndarray  # (R,) how many commands were sent
 
     @staticmethod
     def initial(keys: np.ndarray, episodes: int) -> SarsaState:
@@ -84,7 +84,9 @@ class SarsaState:
             q=np.zeros((runs, NUM_STATES, NUM_ACTIONS)),
             in_episode=np.zeros(runs, dtype=bool),
             episode_actions=np.zeros((runs, episodes), dtype=np.int64),
-            episode_rewards=np.zeros((runs, episodes)), **rows)
+            episode_rewards=np.zeros((runs, episodes)),
+            **rows,
+        )
         learner._counters = counters
         return learner
 
@@ -113,8 +115,7 @@ class SarsaState:
         if not self._shared:
             return
         block = self._counters
-        if block is not None and all(getattr(self, name).base is block
-                                     for name in _COUNTER_FIELDS):
+        if block is not None and all(getattr(self, name).base is block for name in _COUNTER_FIELDS):
             block = block.copy()
             for name, row in zip(_COUNTER_FIELDS, block):
                 setattr(self, name, row)
@@ -129,22 +130,35 @@ class SarsaState:
 
 
 _SARSA_FIELDS = tuple(field.name for field in dataclasses.fields(SarsaState))
-_COUNTER_FIELDS = ("state", "action", "last_step", "episode", "actions_in_episode",
-                   "advice_heard", "advice_followed", "advice_correct", "hearing_failures",
-                   "decisions", "command_action", "command_sequence")
+_COUNTER_FIELDS = (
+    "state",
+    "action",
+    "last_step",
+    "episode",
+    "actions_in_episode",
+    "advice_heard",
+    "advice_followed",
+    "advice_correct",
+    "hearing_failures",
+    "decisions",
+    "command_action",
+    "command_sequence",
+)
 _BLOCK_FIELDS = ("q", "in_episode", "episode_actions", "episode_rewards")
 """The fields that are not rows of the counter block, and not the keys."""
 
 
-def epsilon_greedy(q_rows: np.ndarray, afforded: np.ndarray, keys: np.ndarray,
-                   steps: np.ndarray, epsilon: float) -> np.ndarray:
+def epsilon_greedy(
+    q_rows: np.ndarray, afforded: np.ndarray, keys: np.ndarray, steps: np.ndarray, epsilon: float
+) -> np.ndarray:
     """One epsilon-greedy choice per run among its afforded actions.
 
     ``q_rows`` (n, 8) are the Q-values of each run's current state, ``afforded`` (n, 8) the
     predicted affordances. A run with no afforded action gets -1.
     """
     u_explore, u_random, u_tie = counter_rng.uniform_streams(
-        keys, steps, (STREAM_EXPLORE, STREAM_RANDOM_ACTION, STREAM_TIE_BREAK))
+        keys, steps, (STREAM_EXPLORE, STREAM_RANDOM_ACTION, STREAM_TIE_BREAK)
+    )
     explore = u_explore < epsilon
     random_pick = counter_rng.choose_among(afforded, u_random)
     masked = np.where(afforded, q_rows, -np.inf)
@@ -158,8 +172,13 @@ def fresh_runs(learner: SarsaState, observation: Observation) -> np.ndarray:
     return np.flatnonzero((observation.step > learner.last_step) & ~learner.done)
 
 
-def sarsa_decide(learner: SarsaState, params: SarsaParameters, observation: Observation,
-                 affordances: AffordanceMask, heard: HeardInstruction) -> np.ndarray:
+def sarsa_decide(
+    learner: SarsaState,
+    params: SarsaParameters,
+    observation: Observation,
+    affordances: AffordanceMask,
+    heard: HeardInstruction,
+) -> np.ndarray:
     """Act on every fresh observation (see the module docstring); updates ``learner`` in place.
 
     Returns the indices of the runs that were sent a new command.
@@ -170,9 +189,14 @@ def sarsa_decide(learner: SarsaState, params: SarsaParameters, observation: Obse
     return decide_fresh(learner, params, runs, observation, affordances, heard)
 
 
-def decide_fresh(learner: SarsaState, params: SarsaParameters, runs: np.ndarray,
-                 observation: Observation, affordances: AffordanceMask,
-                 heard: HeardInstruction) -> np.ndarray:
+def decide_fresh(
+    learner: SarsaState,
+    params: SarsaParameters,
+    runs: np.ndarray,
+    observation: Observation,
+    affordances: AffordanceMask,
+    heard: HeardInstruction,
+) -> np.ndarray:
     """``sarsa_decide`` for the given fresh runs (``fresh_runs``, not empty); returns them."""
     learner.make_writable()
     # Per-run fields are read and written through ``pick``: the fresh runs' indices, or, when
@@ -186,13 +210,11 @@ def decide_fresh(learner: SarsaState, params: SarsaParameters, runs: np.ndarray,
     keys = learner.keys[pick]
     starting = ~learner.in_episode[pick]
     terminal = ~starting & observation.terminated[pick]
-    truncated = (~starting & ~terminal
-                 & (learner.actions_in_episode[pick] >= params.max_actions))
+    truncated = ~starting & ~terminal & (learner.actions_in_episode[pick] >= params.max_actions)
     continuing = ~starting & ~terminal & ~truncated
 
     choice = epsilon_greedy(learner.q[runs, new_state], afforded, keys, steps, params.epsilon)
-    choice = _follow_heard_advice(learner, pick, continuing, choice, afforded, heard,
-                                  observation)
+    choice = _follow_heard_advice(learner, pick, continuing, choice, afforded, heard, observation)
 
     old_state, old_action = learner.state[pick], learner.action[pick]
     reward = observation.reward[pick]
@@ -216,9 +238,15 @@ def decide_fresh(learner: SarsaState, params: SarsaParameters, runs: np.ndarray,
     return runs
 
 
-def _follow_heard_advice(learner: SarsaState, pick: np.ndarray | slice, continuing: np.ndarray,
-                         choice: np.ndarray, afforded: np.ndarray, heard: HeardInstruction,
-                         observation: Observation) -> np.ndarray:
+def _follow_heard_advice(
+    learner: SarsaState,
+    pick: np.ndarray | slice,
+    continuing: np.ndarray,
+    choice: np.ndarray,
+    afforded: np.ndarray,
+    heard: HeardInstruction,
+    observation: Observation,
+) -> np.ndarray:
     """Algorithm 1 lines 19-24: an instruction heard about this observation, if afforded,
     replaces the learner's own choice. Counts what was heard, followed and correct (the
     ``correct`` flag is ground truth for measuring the feedback rate I, never decided on)."""

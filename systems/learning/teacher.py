@@ -24,10 +24,14 @@ class Teacher(LeafSystem):
         self._keys = np.asarray(keys, dtype=np.uint64)
         runs = len(self._keys)
         self._observation = self.DeclareAbstractInputPort(
-            "observation", AbstractValue.Make(Observation.initial(runs, START)))
+            "observation", AbstractValue.Make(Observation.initial(runs, START))
+        )
         self.DeclareAbstractOutputPort(
-            "advice", lambda: AbstractValue.Make(Advice.silent(runs)), self._calc_advice,
-            prerequisites_of_calc={self._observation.ticket()})
+            "advice",
+            lambda: AbstractValue.Make(Advice.silent(runs)),
+            self._calc_advice,
+            prerequisites_of_calc={self._observation.ticket()},
+        )
 
     def _calc_advice(self, context, output) -> None:
         output.set_value(advise(self._params, self._keys, self._observation.Eval(context)))

@@ -64,8 +64,10 @@ FAILURE_NAMES = {
     FAILURE_NOISE: "broadband noise, no speech",
     FAILURE_NOTHING_RECOGNISED: "the recogniser heard no words",
     FAILURE_REJECTED: "confidence under the rejection threshold",
-    FAILURE_OVER_LIMITS: (f"over the limits (at most {MAX_INPUT_RATE} Hz, {MAX_DURATION_S:g} s, "
-                          f"{MAX_CHANNELS} channels)"),
+    FAILURE_OVER_LIMITS: (
+        f"over the limits (at most {MAX_INPUT_RATE} Hz, {MAX_DURATION_S:g} s, "
+        f"{MAX_CHANNELS} channels)"
+    ),
 }
 
 
@@ -113,7 +115,7 @@ def spectral_flatness(samples: np.ndarray) -> float:
     usable = samples[: len(samples) // frame * frame].reshape(-1, frame).astype(np.float64)
     if usable.size == 0:
         return 0.0
-    energy = np.mean(usable ** 2, axis=1)
+    energy = np.mean(usable**2, axis=1)
     loudest = usable[energy >= np.quantile(energy, 2 / 3)]
     power = np.abs(np.fft.rfft(loudest * np.hanning(frame), axis=1)[:, 1:]) ** 2 + 1e-20
     flatness = np.exp(np.mean(np.log(power), axis=1)) / np.mean(power, axis=1)
@@ -158,8 +160,10 @@ def _check_wav_length(path: Path) -> None:
             if chunk[:4] == b"data":
                 held = Path(path).stat().st_size - stream.tell()
                 if size != 0xFFFFFFFF and held < size:
-                    raise AudioError(f"{path}: truncated: the header announces {size} bytes of "
-                                     f"samples, the file holds {held}; record or copy it again")
+                    raise AudioError(
+                        f"{path}: truncated: the header announces {size} bytes of "
+                        f"samples, the file holds {held}; record or copy it again"
+                    )
                 return
             stream.seek(size + (size & 1), 1)
 
@@ -168,15 +172,21 @@ def _check_limits(path: str | Path, rate: int, frames: int, channels: int) -> No
     """AudioLimitError naming the file and the limit if the header announces a rate, length or
     channel count over ``MAX_INPUT_RATE``, ``MAX_DURATION_S``, ``MAX_CHANNELS``."""
     if rate > MAX_INPUT_RATE:
-        raise AudioLimitError(f"{path}: refused: sample rate {rate} Hz is over the limit of "
-                              f"{MAX_INPUT_RATE} Hz; resample it (16 kHz is what the "
-                              "recogniser uses)")
+        raise AudioLimitError(
+            f"{path}: refused: sample rate {rate} Hz is over the limit of "
+            f"{MAX_INPUT_RATE} Hz; resample it (16 kHz is what the "
+            "recogniser uses)"
+        )
     if rate > 0 and frames / rate > MAX_DURATION_S:
-        raise AudioLimitError(f"{path}: refused: {frames / rate:.1f} s long, over the limit of "
-                              f"{MAX_DURATION_S:g} s; cut it to the instruction")
+        raise AudioLimitError(
+            f"{path}: refused: {frames / rate:.1f} s long, over the limit of "
+            f"{MAX_DURATION_S:g} s; cut it to the instruction"
+        )
     if channels > MAX_CHANNELS:
-        raise AudioLimitError(f"{path}: refused: {channels} channels, over the limit of "
-                              f"{MAX_CHANNELS}; mix it down to mono")
+        raise AudioLimitError(
+            f"{path}: refused: {channels} channels, over the limit of "
+            f"{MAX_CHANNELS}; mix it down to mono"
+        )
 
 
 def read_wav(path: str | Path) -> tuple[np.ndarray, int]:
@@ -216,8 +226,9 @@ def load_recording(path: str | Path) -> np.ndarray:
 
 def pcm16(samples: np.ndarray) -> np.ndarray:
     """Float samples as 16-bit PCM (clipped at full scale), what a sound card delivers."""
-    return np.clip(np.round(np.asarray(samples, dtype=np.float64) * 32768.0), -32768,
-                   32767).astype(np.int16)
+    return np.clip(np.round(np.asarray(samples, dtype=np.float64) * 32768.0), -32768, 32767).astype(
+        np.int16
+    )
 
 
 def audio_hash(samples: np.ndarray) -> str:

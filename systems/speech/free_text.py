@@ -40,9 +40,22 @@ MIN_CONFIDENCE = 0.5
 
 _CONTRACTIONS = lx.compiled(lx.CONTRACTIONS)
 _PHRASES = lx.compiled(lx.PHRASES)
-_IRREGULAR = {"got": "get", "gotten": "get", "took": "take", "taken": "take", "brought": "bring",
-              "held": "hold", "laid": "lay", "went": "go", "gone": "go", "came": "come",
-              "swept": "sweep", "moving": "move", "placing": "place", "leaving": "leave"}
+_IRREGULAR = {
+    "got": "get",
+    "gotten": "get",
+    "took": "take",
+    "taken": "take",
+    "brought": "bring",
+    "held": "hold",
+    "laid": "lay",
+    "went": "go",
+    "gone": "go",
+    "came": "come",
+    "swept": "sweep",
+    "moving": "move",
+    "placing": "place",
+    "leaving": "leave",
+}
 _CODE = {name: code for code, name in enumerate(ACTIONS)}
 
 
@@ -103,8 +116,11 @@ class FreeText:
     """Free understanding of texts (plain Python). ``correct`` maps a word the lexicon lacks
     to a known content word, or None (no correction)."""
 
-    def __init__(self, correct: Callable[[str], str | None] | None = None,
-                 min_confidence: float = MIN_CONFIDENCE):
+    def __init__(
+        self,
+        correct: Callable[[str], str | None] | None = None,
+        min_confidence: float = MIN_CONFIDENCE,
+    ):
         self.correct = correct or (lambda word: None)
         self.min_confidence = min_confidence
 
@@ -134,7 +150,7 @@ class FreeText:
             return Reading(None, 0.0, "no words but fillers" if text.strip() else "no words")
         objects = [(i, lx.OBJECTS[w.text]) for i, w in enumerate(words) if w.text in lx.OBJECTS]
         corrections = [k for k, c in enumerate(clauses) if c.after_correction]
-        counted = clauses[corrections[-1]:] if corrections else clauses
+        counted = clauses[corrections[-1] :] if corrections else clauses
         readings = [_read_clause(c, objects) for c in counted]
         acted = [(r, c) for r, c in zip(readings, counted) if r.action is not None]
         if not acted:
@@ -160,8 +176,11 @@ class FreeText:
         confidence = max(0.0, min(1.0, confidence))
         reason = reading.reason + (f" ({'; '.join(notes)})" if notes else "")
         if confidence < self.min_confidence:
-            return Reading(None, round(confidence, 3),
-                           f"unsure: {reason}, confidence under {self.min_confidence}")
+            return Reading(
+                None,
+                round(confidence, 3),
+                f"unsure: {reason}, confidence under {self.min_confidence}",
+            )
         return Reading(reading.action, round(confidence, 3), reason)
 
 
@@ -191,8 +210,12 @@ def _slot_unknown(words: list[_Word], i: int) -> bool:
     if words[i].known or i == 0:
         return False
     before = words[i - 1].text
-    return (before in lx.VERBS or before in lx.DETERMINERS or before in lx.ADJECTIVES
-            or before in lx.PREPOSITIONS)
+    return (
+        before in lx.VERBS
+        or before in lx.DETERMINERS
+        or before in lx.ADJECTIVES
+        or before in lx.PREPOSITIONS
+    )
 
 
 def _read_clause(clause: _Clause, objects: list[tuple[int, str]]) -> Reading:
@@ -217,9 +240,13 @@ def _read_clause(clause: _Clause, objects: list[tuple[int, str]]) -> Reading:
         before = texts[i - 1] if i else ""
         if t == "place" and (before in lx.DETERMINERS or before in lx.ADJECTIVES):
             continue  # "the place": a noun
-        if t in ("this", "that") and i + 1 < len(texts) and (
-                texts[i + 1] in lx.OBJECTS or texts[i + 1] in lx.SURFACES
-                or not words[i + 1].known):
+        if (
+            t in ("this", "that")
+            and i + 1 < len(texts)
+            and (
+                texts[i + 1] in lx.OBJECTS or texts[i + 1] in lx.SURFACES or not words[i + 1].known
+            )
+        ):
             continue  # a determiner
         if t in lx.VERBS:
             verbs.append((lx.VERBS[t], word.said))
@@ -244,13 +271,20 @@ def _read_clause(clause: _Clause, objects: list[tuple[int, str]]) -> Reading:
         kind = "drop" if thing else "go"
     if kind in ("get", "drop"):
         if thing is not None:
-            return Reading(_CODE[f"{kind} {thing}"], IMPLIED if pronoun and not things
-                           else EXPLICIT, f"{kind} {thing}: verb {verb!r}, object {named}")
+            return Reading(
+                _CODE[f"{kind} {thing}"],
+                IMPLIED if pronoun and not things else EXPLICIT,
+                f"{kind} {thing}: verb {verb!r}, object {named}",
+            )
         if unknown_slot:
-            return Reading(None, 0.0, f"{unknown_slot[0]!r} is not an object of this task "
-                           "(the sponge or the cup)")
-        return Reading(None, 0.0, f"{kind} what? {verb!r} names no object: say the sponge or "
-                       "the cup")
+            return Reading(
+                None,
+                0.0,
+                f"{unknown_slot[0]!r} is not an object of this task (the sponge or the cup)",
+            )
+        return Reading(
+            None, 0.0, f"{kind} what? {verb!r} names no object: say the sponge or the cup"
+        )
     if kind == "clean":
         if unknown_slot and not (surface or things or places or pronoun):
             return Reading(None, 0.0, f"{unknown_slot[0]!r} is not part of this table")
@@ -263,27 +297,35 @@ def _read_clause(clause: _Clause, objects: list[tuple[int, str]]) -> Reading:
         return _go(places, texts, unknown_slot, IMPLIED, "no verb")
     control = [t for t in texts if t in lx.CONTROL]
     if control:
-        return Reading(None, 0.0, f"{control[0]!r} steers the session; it is not one of the "
-                       "8 actions")
+        return Reading(
+            None, 0.0, f"{control[0]!r} steers the session; it is not one of the 8 actions"
+        )
     if things:
         return Reading(None, 0.0, f"names the {things[0][0]} but no action")
     return Reading(None, 0.0, "no action named")
 
 
-def _go(places: list[tuple[str, str]], texts: list[str], unknown_slot: list[str],
-        confidence: float, how: str) -> Reading:
+def _go(
+    places: list[tuple[str, str]],
+    texts: list[str],
+    unknown_slot: list[str],
+    confidence: float,
+    how: str,
+) -> Reading:
     distinct = sorted({place for place, _ in places})
     if len(distinct) > 1:
         return Reading(None, 0.0, f"two places named ({' and '.join(distinct)}); name one")
     if distinct:
         said = next(word for place, word in places if place == distinct[0])
-        return Reading(_CODE[f"go {distinct[0]}"], confidence,
-                       f"go {distinct[0]}: {how}, place {said!r}")
+        return Reading(
+            _CODE[f"go {distinct[0]}"], confidence, f"go {distinct[0]}: {how}, place {said!r}"
+        )
     if "back" in texts:
         return Reading(_CODE["go home"], IMPLIED, f"go home: {how}, 'back'")
     if unknown_slot:
-        return Reading(None, 0.0, f"{unknown_slot[0]!r} is not a place of this task "
-                       "(home, left or right)")
+        return Reading(
+            None, 0.0, f"{unknown_slot[0]!r} is not a place of this task (home, left or right)"
+        )
     return Reading(None, 0.0, "go where? say home, left or right")
 
 

@@ -39,8 +39,9 @@ class Instructions:
 
     @functools.cached_property
     def by_class(self) -> tuple[tuple[int, ...], ...]:
-        return tuple(tuple(i for i, c in enumerate(self.classes) if c == a)
-                     for a in range(len(ACTIONS)))
+        return tuple(
+            tuple(i for i, c in enumerate(self.classes) if c == a) for a in range(len(ACTIONS))
+        )
 
     @property
     def word_count(self) -> int:
@@ -65,16 +66,19 @@ def _load_cached(path: str) -> Instructions:
         raise InstructionsError(f"{path}: expected a mapping of action class -> sentences")
     unknown = [name for name in data if name not in ACTIONS]
     if unknown:
-        raise InstructionsError(f"{path}: unknown action class {unknown[0]!r}; the classes are: "
-                                f"{', '.join(ACTIONS)}")
+        raise InstructionsError(
+            f"{path}: unknown action class {unknown[0]!r}; the classes are: {', '.join(ACTIONS)}"
+        )
     sentences: list[str] = []
     classes: list[int] = []
     seen: dict[str, str] = {}
     for code, action in enumerate(ACTIONS):
         listed = data.get(action)
         if not listed:
-            raise InstructionsError(f"{path}: action class {action!r} is missing or has no "
-                                    "sentences; give it at least one")
+            raise InstructionsError(
+                f"{path}: action class {action!r} is missing or has no "
+                "sentences; give it at least one"
+            )
         if not isinstance(listed, list) or not all(isinstance(s, str) for s in listed):
             raise InstructionsError(f"{path}: class {action!r} must be a list of sentences")
         for raw in listed:
@@ -82,15 +86,18 @@ def _load_cached(path: str) -> Instructions:
             if not sentence:
                 raise InstructionsError(f"{path}: class {action!r} has an empty sentence")
             if sentence in seen:
-                raise InstructionsError(f"{path}: sentence {sentence!r} appears twice (in "
-                                        f"{seen[sentence]!r} and {action!r}); keep one")
+                raise InstructionsError(
+                    f"{path}: sentence {sentence!r} appears twice (in "
+                    f"{seen[sentence]!r} and {action!r}); keep one"
+                )
             for word in sentence.split():
                 try:
                     pronounce(word)
                 except ValueError:
                     raise InstructionsError(
                         f"{path}: no pronunciation for the word {word!r} in {sentence!r}; "
-                        "spell numbers and symbols out as words") from None
+                        "spell numbers and symbols out as words"
+                    ) from None
             seen[sentence] = action
             sentences.append(sentence)
             classes.append(code)

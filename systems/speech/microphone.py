@@ -26,12 +26,17 @@ class Microphone(LeafSystem):
         self._model = shared_model(microphone, placement) if live else None
         runs = len(self._keys)
         self._utterance = self.DeclareAbstractInputPort(
-            "utterance", AbstractValue.Make(Utterance.silent(runs)))
+            "utterance", AbstractValue.Make(Utterance.silent(runs))
+        )
         self.DeclareAbstractOutputPort(
-            "captured", lambda: AbstractValue.Make(Utterance.silent(runs)), self._calc,
-            prerequisites_of_calc={self._utterance.ticket()})
+            "captured",
+            lambda: AbstractValue.Make(Utterance.silent(runs)),
+            self._calc,
+            prerequisites_of_calc={self._utterance.ticket()},
+        )
 
     def _calc(self, context, output) -> None:
         utterance = self._utterance.Eval(context)
-        output.set_value(utterance if self._model is None
-                         else capture(self._model, self._keys, utterance))
+        output.set_value(
+            utterance if self._model is None else capture(self._model, self._keys, utterance)
+        )

@@ -47,8 +47,13 @@ from apprentice.systems.yaml_file import read_yaml_file
 
 DEFAULT_PROFILES = MODELS_DIR / "microphones.yaml"
 
-PATTERNS = {"omni": 1.0, "subcardioid": 0.7, "cardioid": 0.5, "supercardioid": 0.37,
-            "hypercardioid": 0.25}
+PATTERNS = {
+    "omni": 1.0,
+    "subcardioid": 0.7,
+    "cardioid": 0.5,
+    "supercardioid": 0.37,
+    "hypercardioid": 0.25,
+}
 """First-order polar patterns as p in g(theta) = p + (1 - p) cos(theta)."""
 NOISE_COLOURS = ("pink", "white")
 MOUNTINGS = ("free_field", "boundary")
@@ -130,8 +135,9 @@ def _fields(cls, data: dict, where: str) -> dict:
             if not isinstance(value, str):
                 raise MicrophoneError(f"{where}.{field.name} = {value!r} must be text")
         elif "tuple" in str(field.type):
-            if not (isinstance(value, list) and len(value) == 3
-                    and all(_is_number(v) for v in value)):
+            if not (
+                isinstance(value, list) and len(value) == 3 and all(_is_number(v) for v in value)
+            ):
                 raise MicrophoneError(f"{where}.{field.name} = {value!r} must be [x, y, z]")
             value = tuple(float(v) for v in value)
         values[field.name] = value
@@ -153,34 +159,42 @@ def _load_profiles(path: str) -> Profiles:
     if not isinstance(data, dict) or set(data) != {"room", "microphones"}:
         raise MicrophoneError(f"{path}: expected the two sections room and microphones")
     if not isinstance(data["microphones"], dict):
-        raise MicrophoneError(f"{path}: microphones must map each microphone's name to its "
-                              "profile")
+        raise MicrophoneError(f"{path}: microphones must map each microphone's name to its profile")
     room = RoomProfile(**_fields(RoomProfile, data["room"], f"{path}: room"))
     if room.noise_colour not in NOISE_COLOURS:
-        raise MicrophoneError(f"{path}: room.noise_colour = {room.noise_colour!r} must be one "
-                              f"of {', '.join(NOISE_COLOURS)}")
+        raise MicrophoneError(
+            f"{path}: room.noise_colour = {room.noise_colour!r} must be one "
+            f"of {', '.join(NOISE_COLOURS)}"
+        )
     microphones = {}
     for name in MICROPHONES:
         if name not in data["microphones"]:
             raise MicrophoneError(f"{path}: microphone {name!r} is missing")
-        profile = MicrophoneProfile(name=name, **_fields(
-            MicrophoneProfile, data["microphones"][name], f"{path}: microphones.{name}"))
+        profile = MicrophoneProfile(
+            name=name,
+            **_fields(MicrophoneProfile, data["microphones"][name], f"{path}: microphones.{name}"),
+        )
         if profile.pattern not in PATTERNS:
-            raise MicrophoneError(f"{path}: microphones.{name}.pattern = {profile.pattern!r} "
-                                  f"must be one of {', '.join(PATTERNS)}")
+            raise MicrophoneError(
+                f"{path}: microphones.{name}.pattern = {profile.pattern!r} "
+                f"must be one of {', '.join(PATTERNS)}"
+            )
         if profile.mounting not in MOUNTINGS:
-            raise MicrophoneError(f"{path}: microphones.{name}.mounting = "
-                                  f"{profile.mounting!r} must be one of {', '.join(MOUNTINGS)}")
+            raise MicrophoneError(
+                f"{path}: microphones.{name}.mounting = "
+                f"{profile.mounting!r} must be one of {', '.join(MOUNTINGS)}"
+            )
         if not 0 < profile.low_cut_hz < profile.high_cut_hz:
-            raise MicrophoneError(f"{path}: microphones.{name}: need 0 < low_cut_hz < "
-                                  "high_cut_hz")
+            raise MicrophoneError(f"{path}: microphones.{name}: need 0 < low_cut_hz < high_cut_hz")
         if not 0.01 <= profile.normal_distance_m <= 1.0:
-            raise MicrophoneError(f"{path}: microphones.{name}.normal_distance_m must be "
-                                  "between 0.01 and 1 m")
+            raise MicrophoneError(
+                f"{path}: microphones.{name}.normal_distance_m must be between 0.01 and 1 m"
+            )
         microphones[name] = profile
     key = hashlib.sha256(json.dumps([data, RENDERER_VERSION], sort_keys=True).encode())
-    return Profiles(room=room, microphones=microphones, source=path,
-                    content_key=key.hexdigest()[:16])
+    return Profiles(
+        room=room, microphones=microphones, source=path, content_key=key.hexdigest()[:16]
+    )
 
 
 def microphone_key(microphone: str, placement: str, profiles: Profiles | None = None) -> str:
@@ -209,7 +223,7 @@ def _coloured_noise(rng: np.random.Generator, n: int, colour: str) -> np.ndarray
         frequencies = np.fft.rfftfreq(n, 1.0 / SAMPLE_RATE)
         spectrum /= np.sqrt(np.maximum(frequencies, 20.0))
         white = np.fft.irfft(spectrum, n)
-    return white / (np.sqrt(np.mean(white ** 2)) + 1e-20)
+    return white / (np.sqrt(np.mean(white**2)) + 1e-20)
 
 
 def _active_rms(samples: np.ndarray) -> float:
@@ -220,7 +234,7 @@ def _active_rms(samples: np.ndarray) -> float:
         return 1.0
     usable = samples[: max(len(samples) // frame, 1) * frame]
     if len(usable) < frame:
-        return float(np.sqrt(np.mean(samples ** 2)) + 1e-20)
+        return float(np.sqrt(np.mean(samples**2)) + 1e-20)
     energy = np.mean(usable.reshape(-1, frame) ** 2, axis=1)
     active = energy[energy > energy.max() * 1e-4]
     return float(np.sqrt(np.mean(active)) + 1e-20)
@@ -232,11 +246,13 @@ class MicrophoneModel:
     def __init__(self, microphone: str, placement: str, profiles: Profiles | None = None):
         profiles = profiles or load_profiles()
         if microphone not in profiles.microphones:
-            raise MicrophoneError(f"unknown microphone {microphone!r}; choose one of "
-                                  f"{', '.join(MICROPHONES)}")
+            raise MicrophoneError(
+                f"unknown microphone {microphone!r}; choose one of {', '.join(MICROPHONES)}"
+            )
         if placement not in PLACEMENTS:
-            raise MicrophoneError(f"unknown placement {placement!r}; choose one of "
-                                  f"{', '.join(PLACEMENTS)}")
+            raise MicrophoneError(
+                f"unknown placement {placement!r}; choose one of {', '.join(PLACEMENTS)}"
+            )
         self.profile: MicrophoneProfile = profiles.microphones[microphone]
         self.placement = placement
         self.room = profiles.room
@@ -263,27 +279,39 @@ class MicrophoneModel:
 
         room = self.room
         absorption, order = pra.inverse_sabine(room.rt60_s, list(room.dimensions_m))
-        shoebox = pra.ShoeBox(list(room.dimensions_m), fs=SAMPLE_RATE,
-                              materials=pra.Material(absorption),
-                              max_order=min(order, max_order), air_absorption=False)
+        shoebox = pra.ShoeBox(
+            list(room.dimensions_m),
+            fs=SAMPLE_RATE,
+            materials=pra.Material(absorption),
+            max_order=min(order, max_order),
+            air_absorption=False,
+        )
         shoebox.add_source(list(room.talker_m))
         shoebox.add_source(list(room.noise_source_m))
-        position = np.asarray(room.talker_m) + np.array([self.profile.distance(self.placement),
-                                                          0.0, 0.0])
+        position = np.asarray(room.talker_m) + np.array(
+            [self.profile.distance(self.placement), 0.0, 0.0]
+        )
         aimed_at_talker = DirectionVector(azimuth=180.0, colatitude=90.0, degrees=True)
-        shoebox.add_microphone(list(position), directivity=CardioidFamily(
-            orientation=aimed_at_talker, p=PATTERNS[self.profile.pattern]))
+        shoebox.add_microphone(
+            list(position),
+            directivity=CardioidFamily(
+                orientation=aimed_at_talker, p=PATTERNS[self.profile.pattern]
+            ),
+        )
         shoebox.compute_rir()
-        return (np.asarray(shoebox.rir[0][0], dtype=np.float64),
-                np.asarray(shoebox.rir[0][1], dtype=np.float64))
+        return (
+            np.asarray(shoebox.rir[0][0], dtype=np.float64),
+            np.asarray(shoebox.rir[0][1], dtype=np.float64),
+        )
 
     def _response_filter(self):
         from scipy.signal import butter
 
         nyquist = SAMPLE_RATE / 2
         high = min(self.profile.high_cut_hz, 0.95 * nyquist)
-        return butter(2, [self.profile.low_cut_hz, high], btype="bandpass", fs=SAMPLE_RATE,
-                      output="sos")
+        return butter(
+            2, [self.profile.low_cut_hz, high], btype="bandpass", fs=SAMPLE_RATE, output="sos"
+        )
 
     def _input_gain(self) -> float:
         """Digital full scale per pascal, set so that speech at the normal placement records
@@ -309,12 +337,12 @@ class MicrophoneModel:
         pressure = fftconvolve(voice, self._speech_rir)[:n]
         noise = _coloured_noise(rng, n + len(self._noise_rir), room.noise_colour)
         noise *= _spl_to_pa(room.noise_level_db_spl_at_1m)
-        pressure += fftconvolve(noise, self._noise_rir)[len(self._noise_rir):][:n]
+        pressure += fftconvolve(noise, self._noise_rir)[len(self._noise_rir) :][:n]
         pressure += _spl_to_pa(self.profile.self_noise_dba) * rng.standard_normal(n)
         pressure = sosfilt(self._filter, pressure)
         digital = pressure * self._gain
         digital += 10 ** (self.profile.converter_noise_dbfs / 20) * rng.standard_normal(n)
-        return (pcm16(digital).astype(np.float32) / 32768.0)
+        return pcm16(digital).astype(np.float32) / 32768.0
 
 
 @functools.lru_cache(maxsize=16)

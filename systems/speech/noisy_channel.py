@@ -18,19 +18,25 @@ STREAM_RECOGNISED = 7
 STREAM_CONFUSION = 8
 
 
-def hear_through_channel(sentence_accuracy: float, keys: np.ndarray,
-                         advice: Advice) -> HeardInstruction:
+def hear_through_channel(
+    sentence_accuracy: float, keys: np.ndarray, advice: Advice
+) -> HeardInstruction:
     """What the robot hears of ``advice`` through a channel of accuracy ``sentence_accuracy``."""
     if not 0.0 <= sentence_accuracy <= 1.0:
         raise ValueError(f"sentence accuracy {sentence_accuracy!r} must be between 0 and 1")
     said = advice.action >= 0
     runs = len(said)
     if not said.any():
-        return HeardInstruction(action=advice.action.copy(), confidence=np.zeros(runs),
-                                failure=np.zeros(runs, dtype=np.int64),
-                                correct=np.zeros(runs, bool), step=advice.step.copy())
+        return HeardInstruction(
+            action=advice.action.copy(),
+            confidence=np.zeros(runs),
+            failure=np.zeros(runs, dtype=np.int64),
+            correct=np.zeros(runs, bool),
+            step=advice.step.copy(),
+        )
     u_recognised, u_confusion = counter_rng.uniform_streams(
-        keys, advice.step, (STREAM_RECOGNISED, STREAM_CONFUSION))
+        keys, advice.step, (STREAM_RECOGNISED, STREAM_CONFUSION)
+    )
     recognised = u_recognised < sentence_accuracy
     offset = 1 + np.minimum((u_confusion * (NUM_ACTIONS - 1)).astype(np.int64), NUM_ACTIONS - 2)
     misheard = (advice.action + offset) % NUM_ACTIONS

@@ -58,21 +58,28 @@ NO_MATCH = Match(sentence=-1, action=-1, hypothesis=-1, distance=1.0, confidence
 class PhoneticMatcher:
     """Nearest-sentence matching on phonemes for one instruction set (plain Python, no Drake)."""
 
-    def __init__(self, instructions: Instructions, distance: str = "normalized",
-                 rejection_threshold: float = 0.0):
+    def __init__(
+        self,
+        instructions: Instructions,
+        distance: str = "normalized",
+        rejection_threshold: float = 0.0,
+    ):
         if distance not in DISTANCES:
-            raise ValueError(f"distance {distance!r} is unknown; choose one of "
-                             f"{', '.join(DISTANCES)}")
+            raise ValueError(
+                f"distance {distance!r} is unknown; choose one of {', '.join(DISTANCES)}"
+            )
         if not 0.0 <= rejection_threshold <= 1.0:
             raise ValueError(f"rejection threshold {rejection_threshold!r} must be in [0, 1]")
         self.instructions = instructions
         self.distance = distance
         self.rejection_threshold = rejection_threshold
         self._sentences = [phoneme_string(sentence_phonemes(s)) for s in instructions.sentences]
-        self._scorer = (Levenshtein.normalized_distance if distance == "normalized"
-                        else Levenshtein.distance)
+        self._scorer = (
+            Levenshtein.normalized_distance if distance == "normalized" else Levenshtein.distance
+        )
 
-    @functools.lru_cache(maxsize=4096)
+    # A matcher lives as long as its Diagram and there are a handful: the cache is bounded.
+    @functools.lru_cache(maxsize=4096)  # noqa: B019
     def hypothesis_string(self, hypothesis: str) -> str:
         """The phoneme string of one hypothesis (recogniser fillers such as ``<sil>`` and
         ``[NOISE]``, alternative-pronunciation marks such as ``(2)`` and unpronounceable
@@ -108,15 +115,29 @@ class PhoneticMatcher:
         if self.distance == "normalized":
             normalised = float(table[rank, sentence])
         else:
-            normalised = float(Levenshtein.normalized_distance(
-                self.hypothesis_string(hypotheses[rank]), self._sentences[sentence]))
+            normalised = float(
+                Levenshtein.normalized_distance(
+                    self.hypothesis_string(hypotheses[rank]), self._sentences[sentence]
+                )
+            )
         confidence = 1.0 - normalised
         action = self.instructions.classes[sentence]
         if confidence < self.rejection_threshold:
-            return Match(sentence=-1, action=-1, hypothesis=rank, distance=normalised,
-                         confidence=confidence, rejected=True)
-        return Match(sentence=sentence, action=action, hypothesis=rank, distance=normalised,
-                     confidence=confidence)
+            return Match(
+                sentence=-1,
+                action=-1,
+                hypothesis=rank,
+                distance=normalised,
+                confidence=confidence,
+                rejected=True,
+            )
+        return Match(
+            sentence=sentence,
+            action=action,
+            hypothesis=rank,
+            distance=normalised,
+            confidence=confidence,
+        )
 
     def alignment(self, hypothesis: str, sentence: int) -> list[tuple[str, str, str]]:
         """The phoneme alignment of a hypothesis with a sentence, as (operation, heard, said)

@@ -19,8 +19,14 @@ from apprentice.systems.task.task_model import ACTIONS
 
 GET = ("get", "grab", "take", "fetch", "lift", "grasp", "hold", "collect", "bring")
 DROP = ("drop", "place", "release", "leave", "let go of", "put down", "set down", "lay down")
-DROP_SPLIT = ("put {} down", "set {} down", "lay {} down", "put {} away", "put {} back",
-              "let {} go")
+DROP_SPLIT = (
+    "put {} down",
+    "set {} down",
+    "lay {} down",
+    "put {} away",
+    "put {} back",
+    "let {} go",
+)
 GO = ("go", "move", "head", "come", "shift", "get")
 CLEAN = ("clean", "wipe", "scrub", "wash", "rub")
 OBJECT_WORDS = {"sponge": ("sponge",), "cup": ("cup", "mug")}
@@ -33,26 +39,48 @@ def _phrasings() -> list[tuple[str, str]]:
         for name in names:
             the = f"the {name}"
             rows += [(f"{verb} {the}", f"get {thing}") for verb in GET]
-            rows += [(f"pick up {the}", f"get {thing}"), (f"pick {the} up", f"get {thing}"),
-                     (f"take hold of {the}", f"get {thing}")]
+            rows += [
+                (f"pick up {the}", f"get {thing}"),
+                (f"pick {the} up", f"get {thing}"),
+                (f"take hold of {the}", f"get {thing}"),
+            ]
             rows += [(f"{verb} {the}", f"drop {thing}") for verb in DROP]
             rows += [(form.format(the), f"drop {thing}") for form in DROP_SPLIT]
     for place in ("left", "right"):
-        rows += [(place, f"go {place}"), (f"the {place} side", f"go {place}"),
-                 (f"to the {place}", f"go {place}"), (f"over on the {place}", f"go {place}")]
+        rows += [
+            (place, f"go {place}"),
+            (f"the {place} side", f"go {place}"),
+            (f"to the {place}", f"go {place}"),
+            (f"over on the {place}", f"go {place}"),
+        ]
         for verb in GO:
-            rows += [(f"{verb} {place}", f"go {place}"), (f"{verb} to the {place}", f"go {place}"),
-                     (f"{verb} over to the {place}", f"go {place}"),
-                     (f"{verb} to the {place} side", f"go {place}")]
-    rows += [("home", "go home"), ("back home", "go home"), ("return home", "go home"),
-             ("return to the start", "go home")]
+            rows += [
+                (f"{verb} {place}", f"go {place}"),
+                (f"{verb} to the {place}", f"go {place}"),
+                (f"{verb} over to the {place}", f"go {place}"),
+                (f"{verb} to the {place} side", f"go {place}"),
+            ]
+    rows += [
+        ("home", "go home"),
+        ("back home", "go home"),
+        ("return home", "go home"),
+        ("return to the start", "go home"),
+    ]
     for verb in GO:
-        rows += [(f"{verb} home", "go home"), (f"{verb} back home", "go home"),
-                 (f"{verb} back to the start", "go home"),
-                 (f"{verb} to the home position", "go home")]
+        rows += [
+            (f"{verb} home", "go home"),
+            (f"{verb} back home", "go home"),
+            (f"{verb} back to the start", "go home"),
+            (f"{verb} to the home position", "go home"),
+        ]
     for verb in CLEAN:
-        rows += [(verb, "clean"), (f"{verb} the table", "clean"), (f"{verb} it", "clean"),
-                 (f"{verb} this side", "clean"), (f"{verb} the dirt", "clean")]
+        rows += [
+            (verb, "clean"),
+            (f"{verb} the table", "clean"),
+            (f"{verb} it", "clean"),
+            (f"{verb} this side", "clean"),
+            (f"{verb} the dirt", "clean"),
+        ]
     return list(dict(rows).items())
 
 
@@ -60,9 +88,11 @@ def _phrasings() -> list[tuple[str, str]]:
 def phrasings() -> Instructions:
     """The phrasings as an instruction set (what ``PhoneticMatcher`` takes)."""
     rows = _phrasings()
-    return Instructions(sentences=tuple(p for p, _ in rows),
-                        classes=tuple(ACTIONS.index(c) for _, c in rows),
-                        source="apprentice.systems.speech.phrasings")
+    return Instructions(
+        sentences=tuple(p for p, _ in rows),
+        classes=tuple(ACTIONS.index(c) for _, c in rows),
+        source="apprentice.systems.speech.phrasings",
+    )
 
 
 def core(hypothesis: str) -> str:

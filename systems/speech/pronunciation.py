@@ -15,9 +15,45 @@ import functools
 import re
 
 PHONEMES = (
-    "AA", "AE", "AH", "AO", "AW", "AY", "B", "CH", "D", "DH", "EH", "ER", "EY", "F", "G", "HH",
-    "IH", "IY", "JH", "K", "L", "M", "N", "NG", "OW", "OY", "P", "R", "S", "SH", "T", "TH", "UH",
-    "UW", "V", "W", "Y", "Z", "ZH",
+    "AA",
+    "AE",
+    "AH",
+    "AO",
+    "AW",
+    "AY",
+    "B",
+    "CH",
+    "D",
+    "DH",
+    "EH",
+    "ER",
+    "EY",
+    "F",
+    "G",
+    "HH",
+    "IH",
+    "IY",
+    "JH",
+    "K",
+    "L",
+    "M",
+    "N",
+    "NG",
+    "OW",
+    "OY",
+    "P",
+    "R",
+    "S",
+    "SH",
+    "T",
+    "TH",
+    "UH",
+    "UW",
+    "V",
+    "W",
+    "Y",
+    "Z",
+    "ZH",
 )
 """The 39 ARPAbet phonemes of CMUdict, without stress."""
 
@@ -27,21 +63,66 @@ _SHORT_VOWEL = {"a": ("AE",), "e": ("EH",), "i": ("IH",), "o": ("AA",), "u": ("A
 
 # Graphemes of more than one letter, tried longest first at each position.
 _CLUSTERS = {
-    "tion": ("SH", "AH", "N"), "sion": ("ZH", "AH", "N"), "ough": ("AO",), "augh": ("AO",),
-    "eigh": ("EY",), "igh": ("AY",), "tch": ("CH",), "dge": ("JH",), "dg": ("JH",),
+    "tion": ("SH", "AH", "N"),
+    "sion": ("ZH", "AH", "N"),
+    "ough": ("AO",),
+    "augh": ("AO",),
+    "eigh": ("EY",),
+    "igh": ("AY",),
+    "tch": ("CH",),
+    "dge": ("JH",),
+    "dg": ("JH",),
     "sch": ("S", "K"),
-    "ch": ("CH",), "sh": ("SH",), "th": ("TH",), "ph": ("F",), "wh": ("W",), "ck": ("K",),
-    "ng": ("NG",), "qu": ("K", "W"), "ee": ("IY",), "ea": ("IY",), "oo": ("UW",),
-    "ou": ("AW",), "ow": ("OW",), "oi": ("OY",), "oy": ("OY",), "ai": ("EY",), "ay": ("EY",),
-    "au": ("AO",), "aw": ("AO",), "ei": ("EY",), "ey": ("EY",), "ie": ("IY",), "ue": ("UW",),
-    "ew": ("UW",), "oa": ("OW",), "ar": ("AA", "R"), "er": ("ER",), "ir": ("ER",),
-    "ur": ("ER",), "or": ("AO", "R"),
+    "ch": ("CH",),
+    "sh": ("SH",),
+    "th": ("TH",),
+    "ph": ("F",),
+    "wh": ("W",),
+    "ck": ("K",),
+    "ng": ("NG",),
+    "qu": ("K", "W"),
+    "ee": ("IY",),
+    "ea": ("IY",),
+    "oo": ("UW",),
+    "ou": ("AW",),
+    "ow": ("OW",),
+    "oi": ("OY",),
+    "oy": ("OY",),
+    "ai": ("EY",),
+    "ay": ("EY",),
+    "au": ("AO",),
+    "aw": ("AO",),
+    "ei": ("EY",),
+    "ey": ("EY",),
+    "ie": ("IY",),
+    "ue": ("UW",),
+    "ew": ("UW",),
+    "oa": ("OW",),
+    "ar": ("AA", "R"),
+    "er": ("ER",),
+    "ir": ("ER",),
+    "ur": ("ER",),
+    "or": ("AO", "R"),
 }
 _INITIAL_CLUSTERS = {"kn": ("N",), "wr": ("R",), "gn": ("N",), "ps": ("S",)}
 _CONSONANTS = {
-    "b": ("B",), "d": ("D",), "f": ("F",), "h": ("HH",), "j": ("JH",), "k": ("K",), "l": ("L",),
-    "m": ("M",), "n": ("N",), "p": ("P",), "r": ("R",), "s": ("S",), "t": ("T",), "v": ("V",),
-    "w": ("W",), "x": ("K", "S"), "z": ("Z",),
+    "b": ("B",),
+    "d": ("D",),
+    "f": ("F",),
+    "h": ("HH",),
+    "j": ("JH",),
+    "k": ("K",),
+    "l": ("L",),
+    "m": ("M",),
+    "n": ("N",),
+    "p": ("P",),
+    "r": ("R",),
+    "s": ("S",),
+    "t": ("T",),
+    "v": ("V",),
+    "w": ("W",),
+    "x": ("K", "S"),
+    "z": ("Z",),
 }
 _LONGEST_CLUSTER = max(len(g) for g in _CLUSTERS)
 
@@ -55,16 +136,18 @@ def letter_to_sound(word: str) -> tuple[str, ...]:
     if not letters or not letters.isalpha() or not letters.isascii():
         raise ValueError(f"no pronunciation rule for {word!r}: only letters can be spoken")
     final_le = len(letters) > 2 and letters.endswith("le") and letters[-3] not in _VOWELS
-    silent_e = (len(letters) > 2 and letters.endswith("e") and letters[-2] not in _VOWELS
-                and not final_le)
+    silent_e = (
+        len(letters) > 2 and letters.endswith("e") and letters[-2] not in _VOWELS and not final_le
+    )
     body = letters[:-2] if final_le else letters[:-1] if silent_e else letters
     magic_e = silent_e and letters[-3] in _VOWELS
     long_vowel_at = len(body) - 2 if magic_e else -1
     phonemes: list[str] = []
     i = 0
     while i < len(body):
-        if body[i:i + 2] == "ng" and (i + 2 < len(body) and body[i + 2] in "eiy"
-                                       or i + 2 == len(body) and silent_e):
+        if body[i : i + 2] == "ng" and (
+            i + 2 < len(body) and body[i + 2] in "eiy" or i + 2 == len(body) and silent_e
+        ):
             phonemes += ("N", "JH")
             i += 2
             continue
@@ -73,7 +156,7 @@ def letter_to_sound(word: str) -> tuple[str, ...]:
             i += 2
             continue
         for size in range(min(_LONGEST_CLUSTER, len(body) - i), 1, -1):
-            grapheme = body[i:i + size]
+            grapheme = body[i : i + size]
             if grapheme in _CLUSTERS:
                 phonemes += _CLUSTERS[grapheme]
                 i += size

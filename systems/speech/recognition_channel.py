@@ -23,11 +23,16 @@ class RecognitionChannel(LeafSystem):
         self._keys = np.asarray(keys, dtype=np.uint64)
         runs = len(self._keys)
         self._advice = self.DeclareAbstractInputPort(
-            "advice", AbstractValue.Make(Advice.silent(runs)))
+            "advice", AbstractValue.Make(Advice.silent(runs))
+        )
         self.DeclareAbstractOutputPort(
-            "heard", lambda: AbstractValue.Make(HeardInstruction.silent(runs)), self._calc_heard,
-            prerequisites_of_calc={self._advice.ticket()})
+            "heard",
+            lambda: AbstractValue.Make(HeardInstruction.silent(runs)),
+            self._calc_heard,
+            prerequisites_of_calc={self._advice.ticket()},
+        )
 
     def _calc_heard(self, context, output) -> None:
-        output.set_value(hear_through_channel(self._accuracy, self._keys,
-                                              self._advice.Eval(context)))
+        output.set_value(
+            hear_through_channel(self._accuracy, self._keys, self._advice.Eval(context))
+        )

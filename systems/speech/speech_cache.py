@@ -67,13 +67,15 @@ def render_key(sentence: str, voice: str, identity: str, microphone_key: str, dr
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
-def render_entry(synthesizer: Synthesizer, microphone: MicrophoneModel, sentence: str,
-                 voice: str, draw: int) -> np.ndarray:
+def render_entry(
+    synthesizer: Synthesizer, microphone: MicrophoneModel, sentence: str, voice: str, draw: int
+) -> np.ndarray:
     """The audio of one pool entry: the voice's rendering through the microphone, with the
     noise realisation of the draw."""
     clean = synthesizer.render(sentence, voice)
-    return microphone.capture(clean, noise_generator("pool", sentence, voice, microphone.key,
-                                                     int(draw)))
+    return microphone.capture(
+        clean, noise_generator("pool", sentence, voice, microphone.key, int(draw))
+    )
 
 
 @dataclasses.dataclass
@@ -103,22 +105,27 @@ class SpeechCache:
             with gzip.open(path, "rt", encoding="utf-8") as stream:
                 data = json.load(stream)
         except (OSError, EOFError, ValueError) as error:  # gzip EOF, bad gzip, bad JSON
-            raise SpeechCacheError(f"speech cache {path} is unreadable ({error}); "
-                                   f"{what_to_do}") from None
+            raise SpeechCacheError(
+                f"speech cache {path} is unreadable ({error}); {what_to_do}"
+            ) from None
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             found = data.get("format") if isinstance(data, dict) else None
-            raise SpeechCacheError(f"speech cache {path} has format {found!r}, "
-                                   f"not {FORMAT}; {what_to_do}")
+            raise SpeechCacheError(
+                f"speech cache {path} has format {found!r}, not {FORMAT}; {what_to_do}"
+            )
         sections = ("renders", "recognitions", "identities")
         lacking = [name for name in sections if not isinstance(data.get(name), dict)]
         if lacking:
-            raise SpeechCacheError(f"speech cache {path} has no {lacking[0]!r} map; "
-                                   f"{what_to_do}")
+            raise SpeechCacheError(f"speech cache {path} has no {lacking[0]!r} map; {what_to_do}")
         wrong = _first_mistyped(data)
         if wrong:
             raise SpeechCacheError(f"speech cache {path}: {wrong}; {what_to_do}")
-        return SpeechCache(renders=data["renders"], recognitions=data["recognitions"],
-                           identities=data["identities"], path=path)
+        return SpeechCache(
+            renders=data["renders"],
+            recognitions=data["recognitions"],
+            identities=data["identities"],
+            path=path,
+        )
 
     def save(self) -> None:
         """Merge with what is on disk now (another process may have added entries; render
@@ -130,9 +137,11 @@ class SpeechCache:
             fcntl.flock(folder, fcntl.LOCK_EX)
             on_disk = SpeechCache.load(self.path)
             forgotten = {key for key in self.dropped if key not in self.renders}
-            for mine, theirs in ((self.renders, on_disk.renders),
-                                 (self.recognitions, on_disk.recognitions),
-                                 (self.identities, on_disk.identities)):
+            for mine, theirs in (
+                (self.renders, on_disk.renders),
+                (self.recognitions, on_disk.recognitions),
+                (self.identities, on_disk.identities),
+            ):
                 for key, value in theirs.items():
                     mine.setdefault(key, value)
             for key in forgotten:
@@ -149,9 +158,12 @@ class SpeechCache:
         self.dropped.add(key)
 
     def _write(self) -> None:
-        data = {"format": FORMAT, "identities": dict(sorted(self.identities.items())),
-                "renders": dict(sorted(self.renders.items())),
-                "recognitions": dict(sorted(self.recognitions.items()))}
+        data = {
+            "format": FORMAT,
+            "identities": dict(sorted(self.identities.items())),
+            "renders": dict(sorted(self.renders.items())),
+            "recognitions": dict(sorted(self.recognitions.items())),
+        }
         raw = io.BytesIO()
         with gzip.GzipFile(filename="", fileobj=raw, mode="wb", mtime=0) as stream:
             stream.write(json.dumps(data, separators=(",", ":")).encode())
@@ -164,8 +176,10 @@ class SpeechCache:
             return synthesizer.identity(voice)
         current = voice_identity(voice) or self.identities.get(voice)
         if current is None:
-            raise SpeechCacheError(f"voice {voice}: its engine is not installed here and the "
-                                   f"speech cache {self.path} has never seen it")
+            raise SpeechCacheError(
+                f"voice {voice}: its engine is not installed here and the "
+                f"speech cache {self.path} has never seen it"
+            )
         return current
 
     def lookup(self, key: str, decoder_key: str) -> Recognition | None:
@@ -179,8 +193,10 @@ class SpeechCache:
 
     def store(self, key: str, audio: str, decoder_key: str, recognition: Recognition) -> None:
         self.renders[key] = audio
-        self.recognitions[f"{decoder_key}/{audio}"] = {"h": list(recognition.hypotheses),
-                                                       "f": recognition.failure}
+        self.recognitions[f"{decoder_key}/{audio}"] = {
+            "h": list(recognition.hypotheses),
+            "f": recognition.failure,
+        }
 
 
 def _first_mistyped(data: dict) -> str | None:
@@ -192,11 +208,17 @@ def _first_mistyped(data: dict) -> str | None:
             if not isinstance(value, str):
                 return f"{section}[{key!r}] = {value!r} is not text"
     for key, entry in data["recognitions"].items():
-        if not (isinstance(entry, dict) and set(entry) == {"h", "f"}
-                and isinstance(entry["h"], list) and all(isinstance(h, str) for h in entry["h"])
-                and isinstance(entry["f"], int) and not isinstance(entry["f"], bool)):
-            return (f"recognitions[{key!r}] = {entry!r} is not {{\"h\": [hypotheses], "
-                    "\"f\": failure code}")
+        if not (
+            isinstance(entry, dict)
+            and set(entry) == {"h", "f"}
+            and isinstance(entry["h"], list)
+            and all(isinstance(h, str) for h in entry["h"])
+            and isinstance(entry["f"], int)
+            and not isinstance(entry["f"], bool)
+        ):
+            return (
+                f'recognitions[{key!r}] = {entry!r} is not {{"h": [hypotheses], "f": failure code}}'
+            )
     return None
 
 
@@ -216,9 +238,11 @@ def open_cache(path: str | Path | None = None) -> SpeechCache:
     if path is not None:
         return SpeechCache.load(path)
     shipped, user = SpeechCache.load(SHIPPED_CACHE), SpeechCache.load(user_cache_path())
-    for mine, theirs in ((user.renders, shipped.renders),
-                         (user.recognitions, shipped.recognitions),
-                         (user.identities, shipped.identities)):
+    for mine, theirs in (
+        (user.renders, shipped.renders),
+        (user.recognitions, shipped.recognitions),
+        (user.identities, shipped.identities),
+    ):
         for key, value in theirs.items():
             mine.setdefault(key, value)
     return user
@@ -231,16 +255,26 @@ class PoolEntry:
     draw: int
 
 
-def pool_entries(instructions: Instructions, voices: Sequence[str],
-                 draws: int) -> list[PoolEntry]:
-    return [PoolEntry(s, v, d) for s in range(len(instructions.sentences))
-            for v in range(len(voices)) for d in range(draws)]
+def pool_entries(instructions: Instructions, voices: Sequence[str], draws: int) -> list[PoolEntry]:
+    return [
+        PoolEntry(s, v, d)
+        for s in range(len(instructions.sentences))
+        for v in range(len(voices))
+        for d in range(draws)
+    ]
 
 
-def build_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence[str],
-               microphone: MicrophoneModel, draws: int, decoder: SpeechDecoder,
-               synthesizer: Synthesizer, progress: Callable[[Iterable], Iterable] = iter,
-               entries: Sequence[PoolEntry] | None = None) -> int:
+def build_pool(
+    cache: SpeechCache,
+    instructions: Instructions,
+    voices: Sequence[str],
+    microphone: MicrophoneModel,
+    draws: int,
+    decoder: SpeechDecoder,
+    synthesizer: Synthesizer,
+    progress: Callable[[Iterable], Iterable] = iter,
+    entries: Sequence[PoolEntry] | None = None,
+) -> int:
     """Render and decode every pool entry the cache lacks; return how many were decoded."""
     decoded = 0
     for voice in voices:
@@ -249,8 +283,9 @@ def build_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence[
         except SpeechCacheError:
             synthesizer.engine(voice)  # raises the VoiceError that says how to install it
             raise
-    for entry in progress(entries if entries is not None
-                          else pool_entries(instructions, voices, draws)):
+    for entry in progress(
+        entries if entries is not None else pool_entries(instructions, voices, draws)
+    ):
         sentence, voice = instructions.sentences[entry.sentence], voices[entry.voice]
         key = render_key(sentence, voice, cache.identities[voice], microphone.key, entry.draw)
         if cache.lookup(key, decoder.settings_key) is not None:
@@ -266,9 +301,14 @@ def build_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence[
     return decoded
 
 
-def verify_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence[str],
-                microphone: MicrophoneModel, entries: Sequence[PoolEntry],
-                synthesizer: Synthesizer) -> list[PoolEntry]:
+def verify_pool(
+    cache: SpeechCache,
+    instructions: Instructions,
+    voices: Sequence[str],
+    microphone: MicrophoneModel,
+    entries: Sequence[PoolEntry],
+    synthesizer: Synthesizer,
+) -> list[PoolEntry]:
     """Re-render ``entries`` and return those whose audio no longer hashes as recorded (their
     render key is then dropped, so the next build decodes them again). Entries of voices that
     do not render bit-exact (espeak-ng, see ``voices.renders_bit_exact``) are not checked:
@@ -278,8 +318,9 @@ def verify_pool(cache: SpeechCache, instructions: Instructions, voices: Sequence
         sentence, voice = instructions.sentences[entry.sentence], voices[entry.voice]
         if not renders_bit_exact(voice):
             continue
-        key = render_key(sentence, voice, cache.identity(voice, synthesizer), microphone.key,
-                         entry.draw)
+        key = render_key(
+            sentence, voice, cache.identity(voice, synthesizer), microphone.key, entry.draw
+        )
         recorded = cache.renders.get(key)
         audio = audio_hash(render_entry(synthesizer, microphone, sentence, voice, entry.draw))
         if recorded is not None and recorded != audio:
@@ -311,10 +352,16 @@ class ReplayTable:
         return float(np.mean(self.correct))
 
 
-def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequence[str],
-                 microphone_key: str, draws: int, decoder_key: str,
-                 matcher: PhoneticMatcher, synthesizer: Synthesizer | None = None
-                 ) -> ReplayTable:
+def replay_table(
+    cache: SpeechCache,
+    instructions: Instructions,
+    voices: Sequence[str],
+    microphone_key: str,
+    draws: int,
+    decoder_key: str,
+    matcher: PhoneticMatcher,
+    synthesizer: Synthesizer | None = None,
+) -> ReplayTable:
     """The recognitions of a whole pool, matched; SpeechCacheError naming what is missing."""
     shape = (len(instructions.sentences), len(voices), draws)
     action = np.full(shape, -1, dtype=np.int64)
@@ -327,8 +374,9 @@ def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequenc
     missing = 0
     for entry in pool_entries(instructions, voices, draws):
         sentence = instructions.sentences[entry.sentence]
-        key = render_key(sentence, voices[entry.voice], identities[entry.voice],
-                         microphone_key, entry.draw)
+        key = render_key(
+            sentence, voices[entry.voice], identities[entry.voice], microphone_key, entry.draw
+        )
         recognition = cache.lookup(key, decoder_key)
         if recognition is None:
             missing += 1
@@ -348,6 +396,13 @@ def replay_table(cache: SpeechCache, instructions: Instructions, voices: Sequenc
         raise SpeechCacheError(
             f"the speech cache {cache.path} lacks {missing} of {action.size} recognitions for "
             f"microphone {microphone_key.split('/', 1)[1]} with voices {', '.join(voices)} and "
-            f"{draws} noise draws; run `apprentice build-speech-cache` with the same settings")
-    return ReplayTable(sentence=matched, action=action, confidence=confidence, failure=failure,
-                       hypotheses=hypotheses, intended=np.asarray(instructions.classes))
+            f"{draws} noise draws; run `apprentice build-speech-cache` with the same settings"
+        )
+    return ReplayTable(
+        sentence=matched,
+        action=action,
+        confidence=confidence,
+        failure=failure,
+        hypotheses=hypotheses,
+        intended=np.asarray(instructions.classes),
+    )

@@ -94,8 +94,7 @@ def _arpa_bigram(sentences: tuple[str, ...]) -> str:
         discount[history] = DISCOUNT
         reserved = DISCOUNT * len(seen) / histories[history]
         backoff[history] = math.log10(reserved / unseen_mass)
-    lines = ["\\data\\", f"ngram 1={len(unigrams)}", f"ngram 2={len(bigrams)}", "",
-             "\\1-grams:"]
+    lines = ["\\data\\", f"ngram 1={len(unigrams)}", f"ngram 2={len(bigrams)}", "", "\\1-grams:"]
     for word in sorted(unigrams):
         probability = math.log10(unigram[word]) if unigram[word] > 0 else -99.0
         if word in backoff:
@@ -119,11 +118,14 @@ class SpeechDecoder:
     """pocketsphinx with a chosen language model (plain Python, no Drake); decodes 16 kHz mono
     float waveforms into ``Recognition``s. The decoder is built on first use."""
 
-    def __init__(self, instructions: Instructions, language_model: str = "generic",
-                 nbest: int = NBEST):
+    def __init__(
+        self, instructions: Instructions, language_model: str = "generic", nbest: int = NBEST
+    ):
         if language_model not in LANGUAGE_MODELS:
-            raise ValueError(f"language model {language_model!r} is unknown; choose one of "
-                             f"{', '.join(LANGUAGE_MODELS)}")
+            raise ValueError(
+                f"language model {language_model!r} is unknown; choose one of "
+                f"{', '.join(LANGUAGE_MODELS)}"
+            )
         if nbest < 1:
             raise ValueError(f"nbest = {nbest} must be at least 1")
         self.instructions = instructions
@@ -134,10 +136,14 @@ class SpeechDecoder:
     @property
     def settings(self) -> dict:
         """Everything that changes what this decoder returns for given audio."""
-        settings = {"recogniser": f"pocketsphinx {importlib.metadata.version('pocketsphinx')}",
-                    "language_model": self.language_model, "nbest": self.nbest,
-                    "sample_rate": SAMPLE_RATE, "search": SEARCH_OPTIONS,
-                    "state": STATE}
+        settings = {
+            "recogniser": f"pocketsphinx {importlib.metadata.version('pocketsphinx')}",
+            "language_model": self.language_model,
+            "nbest": self.nbest,
+            "sample_rate": SAMPLE_RATE,
+            "search": SEARCH_OPTIONS,
+            "state": STATE,
+        }
         if self.language_model != "generic":
             # The generated grammar or model itself, so that a change to its generator
             # misses the cache; the generic model's settings (and keys) stay as they were.

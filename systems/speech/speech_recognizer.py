@@ -26,10 +26,14 @@ class SpeechRecognizer(LeafSystem):
         super().__init__()
         self._hear = hear
         self._captured = self.DeclareAbstractInputPort(
-            "captured", AbstractValue.Make(Utterance.silent(runs)))
+            "captured", AbstractValue.Make(Utterance.silent(runs))
+        )
         self.DeclareAbstractOutputPort(
-            "heard", lambda: AbstractValue.Make(HeardInstruction.silent(runs)), self._calc,
-            prerequisites_of_calc={self._captured.ticket()})
+            "heard",
+            lambda: AbstractValue.Make(HeardInstruction.silent(runs)),
+            self._calc,
+            prerequisites_of_calc={self._captured.ticket()},
+        )
 
     @staticmethod
     def live(decoder: SpeechDecoder, matcher: PhoneticMatcher, runs: int) -> SpeechRecognizer:

@@ -53,8 +53,15 @@ class Utterance:
     @staticmethod
     def silent(runs: int) -> Utterance:
         none = np.full(runs, -1, dtype=np.int64)
-        return Utterance(sentence=none, voice=none, draw=none, intended=none,
-                         correct=np.zeros(runs, bool), step=none, audio=())
+        return Utterance(
+            sentence=none,
+            voice=none,
+            draw=none,
+            intended=none,
+            correct=np.zeros(runs, bool),
+            step=none,
+            audio=(),
+        )
 
 
 def sentence_table(instructions: Instructions) -> tuple[np.ndarray, np.ndarray]:
@@ -62,13 +69,19 @@ def sentence_table(instructions: Instructions) -> tuple[np.ndarray, np.ndarray]:
     counts = np.array([len(options) for options in instructions.by_class], dtype=np.int64)
     table = np.full((len(counts), counts.max()), -1, dtype=np.int64)
     for action, options in enumerate(instructions.by_class):
-        table[action, :len(options)] = options
+        table[action, : len(options)] = options
     return table, counts
 
 
-def speak(instructions: Instructions, voices: int, draws: int, keys: np.ndarray,
-          advice: Advice, synthesizer: Synthesizer | None = None,
-          voice_names: tuple[str, ...] = ()) -> Utterance:
+def speak(
+    instructions: Instructions,
+    voices: int,
+    draws: int,
+    keys: np.ndarray,
+    advice: Advice,
+    synthesizer: Synthesizer | None = None,
+    voice_names: tuple[str, ...] = (),
+) -> Utterance:
     """Pick a sentence of the advised class, a voice and a noise draw for every advised run;
     render the waveform too when a ``synthesizer`` is given (live mode, else ``audio`` is
     empty)."""
@@ -76,13 +89,18 @@ def speak(instructions: Instructions, voices: int, draws: int, keys: np.ndarray,
     runs = len(said)
     if not said.any():
         none = np.full(runs, -1, dtype=np.int64)
-        return Utterance(sentence=none, voice=none, draw=none, intended=none,
-                         correct=np.zeros(runs, bool), step=advice.step,
-                         audio=(None,) * runs if synthesizer is not None else ())
+        return Utterance(
+            sentence=none,
+            voice=none,
+            draw=none,
+            intended=none,
+            correct=np.zeros(runs, bool),
+            step=advice.step,
+            audio=(None,) * runs if synthesizer is not None else (),
+        )
     # Drawn for every run (each run's numbers depend only on its key and step) and kept where
     # something is said: fewer array operations than gathering the speaking runs first.
-    u = counter_rng.uniform_streams(keys, advice.step, (STREAM_SENTENCE, STREAM_VOICE,
-                                                        STREAM_DRAW))
+    u = counter_rng.uniform_streams(keys, advice.step, (STREAM_SENTENCE, STREAM_VOICE, STREAM_DRAW))
     table, counts = _sentence_table(instructions)
     action = np.maximum(advice.action, 0)
     count = counts[action]
@@ -94,11 +112,18 @@ def speak(instructions: Instructions, voices: int, draws: int, keys: np.ndarray,
     if synthesizer is not None:
         audio = [None] * runs
         for run in np.flatnonzero(said):
-            audio[run] = synthesizer.render(instructions.sentences[sentence[run]],
-                                            voice_names[voice[run]])
-    return Utterance(sentence=sentence, voice=voice, draw=draw,
-                     intended=np.where(said, advice.action, -1),
-                     correct=said & advice.correct, step=advice.step, audio=tuple(audio))
+            audio[run] = synthesizer.render(
+                instructions.sentences[sentence[run]], voice_names[voice[run]]
+            )
+    return Utterance(
+        sentence=sentence,
+        voice=voice,
+        draw=draw,
+        intended=np.where(said, advice.action, -1),
+        correct=said & advice.correct,
+        step=advice.step,
+        audio=tuple(audio),
+    )
 
 
 _sentence_table = functools.lru_cache(maxsize=8)(sentence_table)
@@ -110,17 +135,23 @@ def capture(model: MicrophoneModel, keys: np.ndarray, utterance: Utterance) -> U
     captured = list(utterance.audio)
     for run, samples in enumerate(utterance.audio):
         if samples is not None:
-            seed = counter_rng.uniform(keys[run:run + 1], utterance.step[run:run + 1],
-                                       STREAM_NOISE)[0]
+            seed = counter_rng.uniform(
+                keys[run : run + 1], utterance.step[run : run + 1], STREAM_NOISE
+            )[0]
             captured[run] = model.capture(samples, noise_generator("live", model.key, seed))
     return dataclasses.replace(utterance, audio=tuple(captured))
 
 
-def _heard(utterance: Utterance, action: np.ndarray, confidence: np.ndarray,
-           failure: np.ndarray) -> HeardInstruction:
-    return HeardInstruction(action=action, confidence=confidence, failure=failure,
-                            correct=utterance.correct & (action == utterance.intended),
-                            step=utterance.step.copy())
+def _heard(
+    utterance: Utterance, action: np.ndarray, confidence: np.ndarray, failure: np.ndarray
+) -> HeardInstruction:
+    return HeardInstruction(
+        action=action,
+        confidence=confidence,
+        failure=failure,
+        correct=utterance.correct & (action == utterance.intended),
+        step=utterance.step.copy(),
+    )
 
 
 def hear_cached(table: ReplayTable, utterance: Utterance) -> HeardInstruction:
@@ -128,18 +159,26 @@ def hear_cached(table: ReplayTable, utterance: Utterance) -> HeardInstruction:
     said = utterance.sentence >= 0
     if not said.any():
         runs = len(said)
-        return _heard(utterance, np.full(runs, NO_ACTION, dtype=np.int64), np.zeros(runs),
-                      np.zeros(runs, dtype=np.int64))
-    index = (np.where(said, utterance.sentence, 0), np.where(said, utterance.voice, 0),
-             np.where(said, utterance.draw, 0))
+        return _heard(
+            utterance,
+            np.full(runs, NO_ACTION, dtype=np.int64),
+            np.zeros(runs),
+            np.zeros(runs, dtype=np.int64),
+        )
+    index = (
+        np.where(said, utterance.sentence, 0),
+        np.where(said, utterance.voice, 0),
+        np.where(said, utterance.draw, 0),
+    )
     action = np.where(said, table.action[index], NO_ACTION).astype(np.int64)
     confidence = np.where(said, table.confidence[index], 0.0)
     failure = np.where(said, table.failure[index], FAILURE_NONE).astype(np.int64)
     return _heard(utterance, action, confidence, failure)
 
 
-def hear_live(decoder: SpeechDecoder, matcher: PhoneticMatcher,
-              utterance: Utterance) -> HeardInstruction:
+def hear_live(
+    decoder: SpeechDecoder, matcher: PhoneticMatcher, utterance: Utterance
+) -> HeardInstruction:
     """Live mode: decode every captured waveform and match its n-best list."""
     runs = len(utterance.sentence)
     action = np.full(runs, NO_ACTION, dtype=np.int64)

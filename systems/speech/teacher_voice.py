@@ -21,8 +21,14 @@ from apprentice.systems.task.messages import Advice
 class TeacherVoice(LeafSystem):
     """Input "advice" (Advice), output "utterance" (Utterance)."""
 
-    def __init__(self, instructions: Instructions, voices: tuple[str, ...], noise_draws: int,
-                 keys: np.ndarray, live: bool):
+    def __init__(
+        self,
+        instructions: Instructions,
+        voices: tuple[str, ...],
+        noise_draws: int,
+        keys: np.ndarray,
+        live: bool,
+    ):
         super().__init__()
         self._instructions = instructions
         self._voices = tuple(voices)
@@ -31,11 +37,24 @@ class TeacherVoice(LeafSystem):
         self._synthesizer = shared_synthesizer(instructions) if live else None
         runs = len(self._keys)
         self._advice = self.DeclareAbstractInputPort(
-            "advice", AbstractValue.Make(Advice.silent(runs)))
+            "advice", AbstractValue.Make(Advice.silent(runs))
+        )
         self.DeclareAbstractOutputPort(
-            "utterance", lambda: AbstractValue.Make(Utterance.silent(runs)), self._calc,
-            prerequisites_of_calc={self._advice.ticket()})
+            "utterance",
+            lambda: AbstractValue.Make(Utterance.silent(runs)),
+            self._calc,
+            prerequisites_of_calc={self._advice.ticket()},
+        )
 
     def _calc(self, context, output) -> None:
-        output.set_value(speak(self._instructions, len(self._voices), self._draws, self._keys,
-                               self._advice.Eval(context), self._synthesizer, self._voices))
+        output.set_value(
+            speak(
+                self._instructions,
+                len(self._voices),
+                self._draws,
+                self._keys,
+                self._advice.Eval(context),
+                self._synthesizer,
+                self._voices,
+            )
+        )

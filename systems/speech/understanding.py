@@ -156,8 +156,9 @@ class InstructionUnderstanding:
         """A typed text: an instruction sentence, or free understanding."""
         sentence = normalise(text)
         if sentence in self._exact:
-            return Understanding(text, self._exact[sentence], 1.0,
-                                 "one of the instruction sentences")
+            return Understanding(
+                text, self._exact[sentence], 1.0, "one of the instruction sentences"
+            )
         reading = self._typed.read(text)
         return Understanding(text, reading.action, reading.confidence, reading.reason)
 
@@ -169,36 +170,53 @@ class InstructionUnderstanding:
         match = self.matcher.match(hypotheses)
         sentence = self.instructions.sentences[match.sentence] if match.sentence >= 0 else None
         if sentence is not None and match.confidence >= PHONETIC_ACCEPT:
-            return Understanding(hypotheses[match.hypothesis], match.action,
-                                 round(match.confidence, 4),
-                                 f"sounds like the sentence {sentence!r}")
+            return Understanding(
+                hypotheses[match.hypothesis],
+                match.action,
+                round(match.confidence, 4),
+                f"sounds like the sentence {sentence!r}",
+            )
         readings = [self._spoken.read(h) for h in hypotheses]
         votes: dict[int, float] = {}
         for rank, reading in enumerate(readings):
             if reading.action is not None:
                 votes[reading.action] = votes.get(reading.action, 0.0) + reading.confidence / (
-                    1 + rank)
+                    1 + rank
+                )
         if votes and max(votes.values()) >= MIN_VOTE:
             action = max(votes, key=votes.get)
             rank = next(r for r, reading in enumerate(readings) if reading.action == action)
-            return Understanding(hypotheses[rank], action, readings[rank].confidence,
-                                 f"free understanding of hypothesis {rank + 1}: "
-                                 f"{readings[rank].reason}")
+            return Understanding(
+                hypotheses[rank],
+                action,
+                readings[rank].confidence,
+                f"free understanding of hypothesis {rank + 1}: {readings[rank].reason}",
+            )
         cores = [phrasings.core(h) for h in hypotheses]
         if any(cores):
             near = self.phrasing_matcher.match([c or "-" for c in cores])
             if near.action >= 0 and near.confidence >= PHRASING_ACCEPT:
                 said = phrasings.phrasings().sentences[near.sentence]
-                return Understanding(hypotheses[near.hypothesis], near.action,
-                                     round(near.confidence, 4),
-                                     f"sounds like the phrasing {said!r}")
+                return Understanding(
+                    hypotheses[near.hypothesis],
+                    near.action,
+                    round(near.confidence, 4),
+                    f"sounds like the phrasing {said!r}",
+                )
         if sentence is not None and match.confidence >= PHONETIC_FLOOR:
-            return Understanding(hypotheses[match.hypothesis], match.action,
-                                 round(match.confidence, 4),
-                                 f"nearest sentence {sentence!r} (no free reading)")
-        return Understanding(hypotheses[0], None, round(match.confidence, 4),
-                             f"not understood: {readings[0].reason}; nearest sentence "
-                             f"{sentence!r} only at {match.confidence:.2f}")
+            return Understanding(
+                hypotheses[match.hypothesis],
+                match.action,
+                round(match.confidence, 4),
+                f"nearest sentence {sentence!r} (no free reading)",
+            )
+        return Understanding(
+            hypotheses[0],
+            None,
+            round(match.confidence, 4),
+            f"not understood: {readings[0].reason}; nearest sentence "
+            f"{sentence!r} only at {match.confidence:.2f}",
+        )
 
     def understand_audio(self, samples: np.ndarray, sample_rate: int) -> Understanding:
         """An utterance (mono samples at ``sample_rate``): decoded to its 10-best list, then
@@ -210,8 +228,9 @@ class InstructionUnderstanding:
             self._decoder = SpeechDecoder(self.instructions, self.language_model)
         recognition = self._decoder.decode(np.asarray(samples, dtype=np.float32), sample_rate)
         if recognition.failure != FAILURE_NONE:
-            return Understanding("", None, 0.0,
-                                 f"no speech understood: {FAILURE_NAMES[recognition.failure]}")
+            return Understanding(
+                "", None, 0.0, f"no speech understood: {FAILURE_NAMES[recognition.failure]}"
+            )
         return self.understand_hypotheses(recognition.hypotheses)
 
 
@@ -226,8 +245,10 @@ def load_free_instructions(path: str | Path) -> list[tuple[str, int | None]]:
     items: list[tuple[str, int | None]] = []
     for name, texts in data.items():
         if name != NOT_AN_INSTRUCTION and name not in ACTIONS:
-            raise FreeInstructionsError(f"{path}: unknown class {name!r}; use one of "
-                                        f"{', '.join(ACTIONS)} or {NOT_AN_INSTRUCTION!r}")
+            raise FreeInstructionsError(
+                f"{path}: unknown class {name!r}; use one of "
+                f"{', '.join(ACTIONS)} or {NOT_AN_INSTRUCTION!r}"
+            )
         if not isinstance(texts, list) or not all(isinstance(t, str) and t for t in texts):
             raise FreeInstructionsError(f"{path}: {name!r} must be a list of non-empty texts")
         action = None if name == NOT_AN_INSTRUCTION else ACTIONS.index(name)

@@ -35,8 +35,9 @@ def run_keys(seed: int, label: str, run_indices: np.ndarray | list[int]) -> np.n
     """
     label_entropy = [ord(ch) for ch in label]
     keys = [
-        np.random.SeedSequence([int(seed), int(run), *label_entropy]).generate_state(
-            1, np.uint64)[0]
+        np.random.SeedSequence([int(seed), int(run), *label_entropy]).generate_state(1, np.uint64)[
+            0
+        ]
         for run in run_indices
     ]
     return np.asarray(keys, dtype=np.uint64)
@@ -52,8 +53,7 @@ def uniform(keys: np.ndarray, counters: np.ndarray, stream: int) -> np.ndarray:
     return uniform_streams(keys, counters, (stream,))[0]
 
 
-def uniform_streams(keys: np.ndarray, counters: np.ndarray,
-                    streams: tuple[int, ...]) -> np.ndarray:
+def uniform_streams(keys: np.ndarray, counters: np.ndarray, streams: tuple[int, ...]) -> np.ndarray:
     """``uniform`` for several streams at once: shape (len(streams), runs), in one pass."""
     # Unsigned array arithmetic wraps modulo 2**64 silently, which is what the mixer wants.
     counters = np.asarray(counters, dtype=np.uint64)
@@ -127,7 +127,7 @@ def _pattern_tables() -> tuple[np.ndarray, np.ndarray]:
     nth = np.full((256, 8), -1, dtype=np.int64)
     for pattern in range(256):
         columns = np.flatnonzero(bits[pattern])
-        nth[pattern, :columns.size] = columns
+        nth[pattern, : columns.size] = columns
     return bits.sum(axis=1), nth
 
 

@@ -42,8 +42,12 @@ def _text_png(lines: list[str], width: float, height: float, font_size: float) -
     draw = ImageDraw.Draw(image)
     line_height = int(font_size * 100 / 72 * 1.35)
     for index, line in enumerate(lines):
-        draw.text((int(0.02 * size[0]), int(0.05 * size[1]) + index * line_height), line,
-                  fill=(0, 0, 0), font=font)
+        draw.text(
+            (int(0.02 * size[0]), int(0.05 * size[1]) + index * line_height),
+            line,
+            fill=(0, 0, 0),
+            font=font,
+        )
     buffer = io.BytesIO()
     image.save(buffer, format="PNG")
     return buffer.getvalue()
@@ -67,37 +71,69 @@ def panel_gltf(lines: list[str], width: float, height: float, font_size: float =
     return {
         "asset": {"version": "2.0", "generator": "apprentice meshcat_text"},
         "extensionsUsed": ["KHR_materials_unlit"],
-        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1},
-                                    "indices": 2, "material": 0}]}],
-        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0},
-                                                "metallicFactor": 0.0},
-                       "doubleSided": True, "extensions": {"KHR_materials_unlit": {}}}],
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [
+            {
+                "primitives": [
+                    {"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}
+                ]
+            }
+        ],
+        "materials": [
+            {
+                "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0.0},
+                "doubleSided": True,
+                "extensions": {"KHR_materials_unlit": {}},
+            }
+        ],
         "textures": [{"source": 0, "sampler": 0}],
         "samplers": [{"magFilter": 9729, "minFilter": 9729}],
         "images": [{"uri": _data_uri("image/png", _text_png(lines, width, height, font_size))}],
-        "buffers": [{"byteLength": len(blob), "uri": _data_uri("application/octet-stream",
-                                                                 blob)}],
+        "buffers": [{"byteLength": len(blob), "uri": _data_uri("application/octet-stream", blob)}],
         "bufferViews": [
             {"buffer": 0, "byteOffset": 0, "byteLength": positions.nbytes, "target": 34962},
-            {"buffer": 0, "byteOffset": positions.nbytes, "byteLength": uvs.nbytes,
-             "target": 34962},
-            {"buffer": 0, "byteOffset": positions.nbytes + uvs.nbytes,
-             "byteLength": indices.nbytes, "target": 34963}],
+            {
+                "buffer": 0,
+                "byteOffset": positions.nbytes,
+                "byteLength": uvs.nbytes,
+                "target": 34962,
+            },
+            {
+                "buffer": 0,
+                "byteOffset": positions.nbytes + uvs.nbytes,
+                "byteLength": indices.nbytes,
+                "target": 34963,
+            },
+        ],
         "accessors": [
-            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
-             "min": [float(v) for v in positions.min(axis=0)],
-             "max": [float(v) for v in positions.max(axis=0)]},
+            {
+                "bufferView": 0,
+                "componentType": 5126,
+                "count": 4,
+                "type": "VEC3",
+                "min": [float(v) for v in positions.min(axis=0)],
+                "max": [float(v) for v in positions.max(axis=0)],
+            },
             {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
-            {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+            {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"},
+        ],
     }
 
 
 class TextPanel:
     """A text panel at one Meshcat path; ``SetText`` redraws it only when the text changes."""
 
-    def __init__(self, meshcat, path: str, X_WP: RigidTransform, width: float, height: float,
-                 font_size: float = 14):
+    def __init__(
+        self,
+        meshcat,
+        path: str,
+        X_WP: RigidTransform,
+        width: float,
+        height: float,
+        font_size: float = 14,
+    ):
         self._meshcat = meshcat
         self._path = path
         self._X_WP = X_WP

@@ -63,8 +63,9 @@ class ActionCommand:
 
     @staticmethod
     def initial(runs: int) -> ActionCommand:
-        return ActionCommand(action=_empty(runs, np.int64, NO_ACTION),
-                             sequence=_empty(runs, np.int64, 0))
+        return ActionCommand(
+            action=_empty(runs, np.int64, NO_ACTION), sequence=_empty(runs, np.int64, 0)
+        )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,8 +83,11 @@ class Advice:
     @staticmethod
     def silent(runs: int) -> Advice:
         """Nothing said in any run (the model value of "advice" ports)."""
-        return Advice(action=_empty(runs, np.int64, NO_ACTION), correct=_empty(runs, bool, False),
-                      step=_empty(runs, np.int64, 0))
+        return Advice(
+            action=_empty(runs, np.int64, NO_ACTION),
+            correct=_empty(runs, bool, False),
+            step=_empty(runs, np.int64, 0),
+        )
 
 
 @dataclasses.dataclass(frozen=True)
@@ -107,11 +111,13 @@ class HeardInstruction:
     @staticmethod
     def silent(runs: int) -> HeardInstruction:
         """Nothing heard in any run (the model value of "heard" ports)."""
-        return HeardInstruction(action=_empty(runs, np.int64, NO_ACTION),
-                                confidence=_empty(runs, np.float64, 0.0),
-                                failure=_empty(runs, np.int64, 0),
-                                correct=_empty(runs, bool, False),
-                                step=_empty(runs, np.int64, -1))
+        return HeardInstruction(
+            action=_empty(runs, np.int64, NO_ACTION),
+            confidence=_empty(runs, np.float64, 0.0),
+            failure=_empty(runs, np.int64, 0),
+            correct=_empty(runs, bool, False),
+            step=_empty(runs, np.int64, -1),
+        )
 
 
 @dataclasses.dataclass(frozen=True)

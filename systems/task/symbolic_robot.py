@@ -13,8 +13,9 @@ from apprentice.systems.task.messages import RESET, ActionCommand, Observation
 from apprentice.systems.task.task_model import FINAL, NOT_AFFORDED, START, TRANSITIONS
 
 
-def execute_commands(observation: Observation, executed: np.ndarray,
-                     command: ActionCommand) -> tuple[Observation, np.ndarray]:
+def execute_commands(
+    observation: Observation, executed: np.ndarray, command: ActionCommand
+) -> tuple[Observation, np.ndarray]:
     """Execute every command newer than ``executed`` (per-run sequence numbers).
 
     Returns the new observation and the new executed sequence numbers; runs without a new

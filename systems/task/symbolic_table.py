@@ -35,21 +35,28 @@ class SymbolicTable(LeafSystem):
     def __init__(self, runs: int, period: float = 1.0, offset: float = 0.0):
         super().__init__()
         self._runs = runs
-        self._state_index = self.DeclareAbstractState(AbstractValue.Make(
-            _TableState(Observation.initial(runs, START), np.zeros(runs, dtype=np.int64))))
+        self._state_index = self.DeclareAbstractState(
+            AbstractValue.Make(
+                _TableState(Observation.initial(runs, START), np.zeros(runs, dtype=np.int64))
+            )
+        )
         self._command = self.DeclareAbstractInputPort(
-            "command", AbstractValue.Make(ActionCommand.initial(runs)))
+            "command", AbstractValue.Make(ActionCommand.initial(runs))
+        )
         self.DeclareAbstractOutputPort(
-            "observation", lambda: AbstractValue.Make(Observation.initial(runs, START)),
+            "observation",
+            lambda: AbstractValue.Make(Observation.initial(runs, START)),
             self._calc_observation,
-            prerequisites_of_calc={self.abstract_state_ticket(self._state_index)})
+            prerequisites_of_calc={self.abstract_state_ticket(self._state_index)},
+        )
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, offset, self._execute)
 
     def _execute(self, context, state) -> None:
         command = self._command.Eval(context)
         table = state.get_mutable_abstract_state(self._state_index).get_mutable_value()
         table.observation, table.executed = execute_commands(
-            table.observation, table.executed, command)
+            table.observation, table.executed, command
+        )
 
     def _calc_observation(self, context, output) -> None:
         output.set_value(context.get_abstract_state(self._state_index).get_value().observation)

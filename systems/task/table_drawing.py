@@ -24,15 +24,19 @@ from apprentice.systems.task.messages import Observation
 from apprentice.systems.task.task_model import START, STATES, TaskState
 
 ROOT = "/table_drawing"
-SPOTS = {"home": np.array([-0.30, 0.0]), "left": np.array([0.10, 0.40]),
-         "right": np.array([0.10, -0.40])}
+SPOTS = {
+    "home": np.array([-0.30, 0.0]),
+    "left": np.array([0.10, 0.40]),
+    "right": np.array([0.10, -0.40]),
+}
 """Where each hand position is on the table top (x, y in metres; the robot stands at -x)."""
 TABLE_SIZE = (1.0, 1.4, 0.04)
 ZONE_SIZE = (0.5, 0.45)
 HAND_HEIGHT = 0.20
 HELD_HEIGHT = 0.135
-DIRT_SPOTS = np.array([[-0.12, -0.10], [0.05, 0.12], [0.14, -0.05], [-0.04, 0.02],
-                       [0.10, 0.16], [-0.15, 0.13]])
+DIRT_SPOTS = np.array(
+    [[-0.12, -0.10], [0.05, 0.12], [0.14, -0.05], [-0.04, 0.02], [0.10, 0.16], [-0.15, 0.13]]
+)
 """Dirt patches, relative to a zone's centre."""
 CUP_OFFSET = np.array([0.16, 0.0])
 """The cup stands at the back of its zone."""
@@ -70,11 +74,19 @@ class TableScene:
         meshcat.SetObject(f"{ROOT}/home_spot", Box(0.18, 0.18, 0.003), ZONE)
         meshcat.SetTransform(f"{ROOT}/home_spot", _at(SPOTS["home"], 0.0015))
         self._labels = []
-        for name, xy, text in (("left", SPOTS["left"] + [-0.31, 0], "left zone"),
-                               ("right", SPOTS["right"] + [-0.31, 0], "right zone"),
-                               ("home", SPOTS["home"] + [-0.14, 0], "home")):
-            label = TextPanel(meshcat, f"{ROOT}/labels/{name}",
-                              RigidTransform(flat, [xy[0], xy[1], 0.003]), 0.30, 0.07, 22)
+        for name, xy, text in (
+            ("left", SPOTS["left"] + [-0.31, 0], "left zone"),
+            ("right", SPOTS["right"] + [-0.31, 0], "right zone"),
+            ("home", SPOTS["home"] + [-0.14, 0], "home"),
+        ):
+            label = TextPanel(
+                meshcat,
+                f"{ROOT}/labels/{name}",
+                RigidTransform(flat, [xy[0], xy[1], 0.003]),
+                0.30,
+                0.07,
+                22,
+            )
             label.SetText([text])
             self._labels.append(label)
         meshcat.SetObject(f"{ROOT}/sponge", Box(0.12, 0.08, 0.04), SPONGE)
@@ -90,15 +102,19 @@ class TableScene:
         """Show ``state`` (a FINAL state keeps the objects where they were, zones clean)."""
         if state.is_final:
             previous = self.drawn or STATES[START]
-            state = TaskState(hand=previous.hand, held=previous.held, cup=previous.cup,
-                              table="both clean")
+            state = TaskState(
+                hand=previous.hand, held=previous.held, cup=previous.cup, table="both clean"
+            )
         meshcat = self._meshcat
         hand = SPOTS[state.hand]
         meshcat.SetTransform(f"{ROOT}/hand", _at(hand, HAND_HEIGHT))
         sponge = _at(hand, HELD_HEIGHT) if state.held == "sponge" else _at(SPOTS["home"], 0.02)
         meshcat.SetTransform(f"{ROOT}/sponge", sponge)
-        cup = (_at(hand, HELD_HEIGHT - 0.02) if state.held == "cup"
-               else _at(SPOTS[state.cup] + CUP_OFFSET, 0.055))
+        cup = (
+            _at(hand, HELD_HEIGHT - 0.02)
+            if state.held == "cup"
+            else _at(SPOTS[state.cup] + CUP_OFFSET, 0.055)
+        )
         meshcat.SetTransform(f"{ROOT}/cup", cup)
         for side in ("left", "right"):
             clean = state.table in (f"{side} clean", "both clean")
@@ -116,7 +132,8 @@ class TableDrawing(LeafSystem):
         self.scene.Draw(STATES[START])
         self._drawn_step = -1
         self._observation = self.DeclareAbstractInputPort(
-            "observation", AbstractValue.Make(Observation.initial(1, START)))
+            "observation", AbstractValue.Make(Observation.initial(1, START))
+        )
         self.DeclarePeriodicPublishEvent(period, offset, self._draw)
 
     def _draw(self, context) -> None:

@@ -64,8 +64,13 @@ START_STATE = TaskState()
 
 def _enumerate_states() -> tuple[TaskState, ...]:
     """All 46 states in code order: 3 conditions x 3 hands x 5 (held, cup) cases, then FINAL."""
-    held_cup = (("free", "left"), ("free", "right"), ("sponge", "left"), ("sponge", "right"),
-                ("cup", "hand"))
+    held_cup = (
+        ("free", "left"),
+        ("free", "right"),
+        ("sponge", "left"),
+        ("sponge", "right"),
+        ("cup", "hand"),
+    )
     states = [
         TaskState(hand=hand, held=held, cup=cup, table=table)
         for table in TABLE_CONDITIONS
@@ -110,8 +115,12 @@ def apply_action(state: TaskState, action: int) -> TaskState | None:
     if action == CLEAN:
         side = state.hand
         already_clean = state.table == f"{side} clean"
-        ok = (state.held == "sponge" and side in ("left", "right") and state.cup != side
-              and not already_clean)
+        ok = (
+            state.held == "sponge"
+            and side in ("left", "right")
+            and state.cup != side
+            and not already_clean
+        )
         if not ok:
             return None
         if state.table == "both dirty":
@@ -167,7 +176,9 @@ OPTIMAL_ACTIONS = np.zeros((NUM_STATES, NUM_ACTIONS), dtype=bool)
 policy; ties are broken at random by the teacher)."""
 for _s in range(NUM_STATES):
     for _a in np.flatnonzero(AFFORDED[_s]):
-        OPTIMAL_ACTIONS[_s, _a] = DISTANCE_TO_FINAL[TRANSITIONS[_s, _a]] == DISTANCE_TO_FINAL[_s] - 1
+        OPTIMAL_ACTIONS[_s, _a] = (
+            DISTANCE_TO_FINAL[TRANSITIONS[_s, _a]] == DISTANCE_TO_FINAL[_s] - 1
+        )
 OPTIMAL_ACTIONS.setflags(write=False)
 
 
@@ -205,4 +216,6 @@ def action_code(name: str) -> int:
     try:
         return ACTIONS.index(name)
     except ValueError:
-        raise ValueError(f"unknown action {name!r}; the actions are: {', '.join(ACTIONS)}") from None
+        raise ValueError(
+            f"unknown action {name!r}; the actions are: {', '.join(ACTIONS)}"
+        ) from None

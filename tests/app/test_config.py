@@ -21,17 +21,20 @@ def test_scenario_file_then_overrides(tmp_path):
     assert load_config_text(dump_config(config)) == config
 
 
-@pytest.mark.parametrize("override, message", [
-    ("learner.alpha=1.5", "learner.alpha = 1.5"),
-    ("teacher.consistency=-0.1", "teacher.consistency"),
-    ("runs=0", "runs = 0"),
-    ("learner.alphaa=0.1", "alphaa"),
-    ("teacher.inconsistency=maybe", "teacher.inconsistency"),
-    ("hearing.mode=telepathy", "hearing.mode"),
-    ("runs=many", "runs=many"),
-    ("setups=[{name: x, teacher: true, microphone: ub2, placement: 1m}]", "microphone"),
-    ("nonsense", "section.field=value"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("learner.alpha=1.5", "learner.alpha = 1.5"),
+        ("teacher.consistency=-0.1", "teacher.consistency"),
+        ("runs=0", "runs = 0"),
+        ("learner.alphaa=0.1", "alphaa"),
+        ("teacher.inconsistency=maybe", "teacher.inconsistency"),
+        ("hearing.mode=telepathy", "hearing.mode"),
+        ("runs=many", "runs=many"),
+        ("setups=[{name: x, teacher: true, microphone: ub2, placement: 1m}]", "microphone"),
+        ("nonsense", "section.field=value"),
+    ],
+)
 def test_bad_values_name_the_field(override, message):
     with pytest.raises(ConfigError, match=message.replace("[", r"\[")):
         load_config(overrides=[override])

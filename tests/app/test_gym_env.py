@@ -13,9 +13,24 @@ from apprentice import gym_env
 from apprentice.systems.errors import ApprenticeError
 from apprentice.systems.task import task_model
 
-OPTIMAL_PLAN = [task_model.action_code(name) for name in (
-    "get sponge", "go right", "clean", "go home", "drop sponge", "go left", "get cup",
-    "go right", "drop cup", "go home", "get sponge", "go left", "clean")]
+OPTIMAL_PLAN = [
+    task_model.action_code(name)
+    for name in (
+        "get sponge",
+        "go right",
+        "clean",
+        "go home",
+        "drop sponge",
+        "go left",
+        "get cup",
+        "go right",
+        "drop cup",
+        "go home",
+        "get sponge",
+        "go left",
+        "clean",
+    )
+]
 
 
 def test_gymnasium_check_env_passes_without_warnings():
@@ -143,8 +158,9 @@ def test_masked_softmax_of_an_all_zero_mask_is_nan():
 
 def test_vector_rollout_with_next_step_autoreset_never_gives_nan_probabilities():
     num_envs = 3
-    envs = SyncVectorEnv([lambda: gymnasium.make(gym_env.ENV_ID)] * num_envs,
-                         autoreset_mode=AutoresetMode.NEXT_STEP)
+    envs = SyncVectorEnv(
+        [lambda: gymnasium.make(gym_env.ENV_ID)] * num_envs, autoreset_mode=AutoresetMode.NEXT_STEP
+    )
     observations, infos = envs.reset(seed=0)
     rng = np.random.default_rng(0)
     finals = autoresets = 0
@@ -166,8 +182,9 @@ def test_vector_rollout_with_next_step_autoreset_never_gives_nan_probabilities()
 
 
 def test_make_vec_passes_max_episode_steps_to_every_sub_env():
-    envs = gymnasium.make_vec(gym_env.ENV_ID, num_envs=2, vectorization_mode="sync",
-                              max_episode_steps=5)
+    envs = gymnasium.make_vec(
+        gym_env.ENV_ID, num_envs=2, vectorization_mode="sync", max_episode_steps=5
+    )
     assert envs.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
     envs.reset(seed=0)
     truncated = [envs.step(np.full(2, task_model.CLEAN))[3].tolist() for _ in range(5)]

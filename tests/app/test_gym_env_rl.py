@@ -24,8 +24,8 @@ README = Path(__file__).resolve().parents[2] / "README.md"
 def readme_example() -> str:
     """The Python block of the README's Gymnasium section."""
     text = README.read_text()
-    section = text[text.index("## Gymnasium\n"):]
-    section = section[:section.index("\n## ", 1)]
+    section = text[text.index("## Gymnasium\n") :]
+    section = section[: section.index("\n## ", 1)]
     blocks = re.findall(r"```python\n(.*?)```", section, flags=re.S)
     assert len(blocks) == 1, "the README's Gymnasium section should hold one Python block"
     return blocks[0]
@@ -45,13 +45,16 @@ def test_maskable_ppo_finds_the_masks_through_plain_make_and_sb3_vec_envs():
     vec_env = make_vec_env(gym_env.ENV_ID, n_envs=2, seed=0, env_kwargs={"render_mode": None})
     assert is_masking_supported(vec_env)
     vec_env.reset()
-    np.testing.assert_array_equal(get_action_masks(vec_env),
-                                  np.stack([task_model.AFFORDED[task_model.START]] * 2))
+    np.testing.assert_array_equal(
+        get_action_masks(vec_env), np.stack([task_model.AFFORDED[task_model.START]] * 2)
+    )
 
 
 def test_make_vec_env_default_render_mode_is_refused_with_the_way_out():
-    with (pytest.raises(gym_env.CleanTableError, match="env_kwargs=.'render_mode': None"),
-          pytest.warns(UserWarning, match="render_mode='rgb_array'")):
+    with (
+        pytest.raises(gym_env.CleanTableError, match="env_kwargs=.'render_mode': None"),
+        pytest.warns(UserWarning, match="render_mode='rgb_array'"),
+    ):
         make_vec_env(gym_env.ENV_ID, n_envs=1)
 
 

@@ -16,14 +16,16 @@ from apprentice import size_plan
 from apprentice.cli import main
 from apprentice.systems.atomic_file import is_temporary_name, write_atomically
 
-SMALL = ["--runs", "2", "--episodes", "3", "--quiet", "--set", "runs_per_task=1", "--workers",
-         "1"]
+SMALL = ["--runs", "2", "--episodes", "3", "--quiet", "--set", "runs_per_task=1", "--workers", "1"]
 
 
 def files(folder):
     """Every file under ``folder`` and its bytes."""
-    return {path.relative_to(folder): path.read_bytes()
-            for path in sorted(folder.rglob("*")) if path.is_file()}
+    return {
+        path.relative_to(folder): path.read_bytes()
+        for path in sorted(folder.rglob("*"))
+        if path.is_file()
+    }
 
 
 def one_line_error(capsys, *named):
@@ -35,6 +37,7 @@ def one_line_error(capsys, *named):
 
 
 # Defect 1: a results folder belongs to one command.
+
 
 def test_a_sweep_folder_is_refused_by_reproduce_untouched(tmp_path, capsys):
     out = tmp_path / "S"
@@ -49,12 +52,28 @@ def test_a_sweep_folder_is_refused_by_reproduce_untouched(tmp_path, capsys):
 
 def test_a_reproduce_folder_is_refused_by_simulate_untouched(tmp_path, capsys):
     out = tmp_path / "R"
-    assert main(["reproduce", "--runs", "1", "--episodes", "1", "--set", "runs_per_task=1",
-                 "--quiet", "--workers", "1", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "reproduce",
+                "--runs",
+                "1",
+                "--episodes",
+                "1",
+                "--set",
+                "runs_per_task=1",
+                "--quiet",
+                "--workers",
+                "1",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     before = files(out)
     capsys.readouterr()
-    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--out",
-                 str(out)]) == 2
+    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--out", str(out)]) == 2
     one_line_error(capsys, f"--out {out}", "`apprentice reproduce`")
     assert files(out) == before
 
@@ -72,6 +91,7 @@ def test_a_folder_with_a_config_but_no_owner_is_refused(tmp_path, capsys):
 
 # Defect 4: one line and exit 2, not a traceback.
 
+
 @pytest.fixture
 def crafted(tmp_path):
     (tmp_path / "malformed.yaml").write_text("runs: [1\n")
@@ -80,17 +100,20 @@ def crafted(tmp_path):
     return tmp_path
 
 
-@pytest.mark.parametrize("arguments, named", [
-    (["--scenario", "{dir}/malformed.yaml"], "not valid YAML at line 2"),
-    (["--scenario", "{dir}/latin1.yaml"], "not UTF-8"),
-    (["--set", "learner=5"], "learner must be a mapping"),
-    (["--set", "setups=[5]"], "setups[0] must be a mapping"),
-    (["--out", "/proc/apprentice-x"], "--out /proc/apprentice-x cannot be created"),
-    (["--out", "{dir}/afile/sub"], "afile is a file"),
-    (["--set", "baxter.table_top_z=.nan"], "baxter.table_top_z = nan"),
-    (["--set", "baxter.planning_timeout=.inf"], "baxter.planning_timeout = inf"),
-    (["--set", "robot=baxter", "--set", "runs_per_task=2"], "runs_per_task = 2"),
-])
+@pytest.mark.parametrize(
+    "arguments, named",
+    [
+        (["--scenario", "{dir}/malformed.yaml"], "not valid YAML at line 2"),
+        (["--scenario", "{dir}/latin1.yaml"], "not UTF-8"),
+        (["--set", "learner=5"], "learner must be a mapping"),
+        (["--set", "setups=[5]"], "setups[0] must be a mapping"),
+        (["--out", "/proc/apprentice-x"], "--out /proc/apprentice-x cannot be created"),
+        (["--out", "{dir}/afile/sub"], "afile is a file"),
+        (["--set", "baxter.table_top_z=.nan"], "baxter.table_top_z = nan"),
+        (["--set", "baxter.planning_timeout=.inf"], "baxter.planning_timeout = inf"),
+        (["--set", "robot=baxter", "--set", "runs_per_task=2"], "runs_per_task = 2"),
+    ],
+)
 def test_bad_input_is_one_line_and_exit_2_before_any_work(crafted, capsys, arguments, named):
     arguments = [argument.replace("{dir}", str(crafted)) for argument in arguments]
     out = crafted / "out"
@@ -101,13 +124,15 @@ def test_bad_input_is_one_line_and_exit_2_before_any_work(crafted, capsys, argum
 
 @pytest.mark.baxter
 def test_an_unreachable_table_top_is_one_line(capsys):
-    assert main(["simulate", "--robot", "baxter", "--no-viewer", "--set",
-                 "baxter.table_top_z=5"]) == 2
+    assert (
+        main(["simulate", "--robot", "baxter", "--no-viewer", "--set", "baxter.table_top_z=5"]) == 2
+    )
     one_line_error(capsys, "baxter.home", "no IK solution")
 
 
 def _npz(arrays):
     import io
+
     buffer = io.BytesIO()
     np.savez(buffer, allow_pickle=True, **arrays)
     return buffer.getvalue()
@@ -116,30 +141,71 @@ def _npz(arrays):
 GOOD_NPZ = _npz({"rl": np.random.default_rng(0).random((2, 46, 8))})
 
 
-@pytest.mark.parametrize("content, named", [
-    (bytes(np.random.default_rng(1).integers(0, 256, 3000, dtype=np.uint8)), "not an .npz"),
-    (b"runs,q\n1,2\n", "not an .npz"),
-    (b"", "not an .npz"),
-    (GOOD_NPZ[:len(GOOD_NPZ) // 2], "truncated"),
-    (_npz({"rl": np.array([{"q": 1}] * 2, dtype=object)}), "Object arrays"),
-    (_npz({"rl": np.array(["a"] * 2 * 46 * 8).reshape(2, 46, 8)}), "<U1 array"),
-    (_npz({"rl": np.full((2, 46, 8), np.nan)}), "NaN"),
-    (_npz({"rl": np.zeros((2, 46, 8))}), "all zeros"),
-], ids=["random-bytes", "text", "empty", "truncated", "object-array", "strings", "nan",
-        "all-zero"])
+@pytest.mark.parametrize(
+    "content, named",
+    [
+        (bytes(np.random.default_rng(1).integers(0, 256, 3000, dtype=np.uint8)), "not an .npz"),
+        (b"runs,q\n1,2\n", "not an .npz"),
+        (b"", "not an .npz"),
+        (GOOD_NPZ[: len(GOOD_NPZ) // 2], "truncated"),
+        (_npz({"rl": np.array([{"q": 1}] * 2, dtype=object)}), "Object arrays"),
+        (_npz({"rl": np.array(["a"] * 2 * 46 * 8).reshape(2, 46, 8)}), "<U1 array"),
+        (_npz({"rl": np.full((2, 46, 8), np.nan)}), "NaN"),
+        (_npz({"rl": np.zeros((2, 46, 8))}), "all zeros"),
+    ],
+    ids=[
+        "random-bytes",
+        "text",
+        "empty",
+        "truncated",
+        "object-array",
+        "strings",
+        "nan",
+        "all-zero",
+    ],
+)
 def test_a_corrupt_or_meaningless_qtable_is_refused(tmp_path, capsys, content, named):
     tables = tmp_path / "qtables.npz"
     tables.write_bytes(content)
-    assert main(["simulate", "--robot", "symbolic", "--policy", "qtable", "--qtable",
-                 str(tables), "--qtable-setup", "rl", "--max-actions", "20"]) == 2
+    assert (
+        main(
+            [
+                "simulate",
+                "--robot",
+                "symbolic",
+                "--policy",
+                "qtable",
+                "--qtable",
+                str(tables),
+                "--qtable-setup",
+                "rl",
+                "--max-actions",
+                "20",
+            ]
+        )
+        == 2
+    )
     one_line_error(capsys, str(tables), named)
 
 
 def test_ray_address_where_nothing_listens_is_one_line_not_a_hang(tmp_path):
     pytest.importorskip("ray")
     out = tmp_path / "s"
-    command = [sys.executable, "-m", "apprentice.cli", "sweep", *SMALL, "--grid", "L=0,1",
-               "--backend", "ray", "--address", "127.0.0.1:1", "--out", str(out)]
+    command = [
+        sys.executable,
+        "-m",
+        "apprentice.cli",
+        "sweep",
+        *SMALL,
+        "--grid",
+        "L=0,1",
+        "--backend",
+        "ray",
+        "--address",
+        "127.0.0.1:1",
+        "--out",
+        str(out),
+    ]
     # The timeout only stops a hang (ray.init retried for minutes before); it is no speed test.
     finished = subprocess.run(command, capture_output=True, text=True, timeout=180)
     assert finished.returncode == 2
@@ -150,6 +216,7 @@ def test_ray_address_where_nothing_listens_is_one_line_not_a_hang(tmp_path):
 
 # Defect 5: a zero-length or otherwise damaged part file is computed again.
 
+
 def test_a_zero_length_or_damaged_part_file_is_computed_again(tmp_path):
     out = tmp_path / "run"
     assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
@@ -157,7 +224,7 @@ def test_a_zero_length_or_damaged_part_file_is_computed_again(tmp_path):
     parts = sorted((out / "parts").rglob("*.npz"))
     parts[0].write_bytes(b"")
     parts[1].write_bytes(b"PK\x03\x04" + bytes(40))
-    parts[2].write_bytes(_npz({"runs": np.array([0])}))   # an .npz holding a wrong task
+    parts[2].write_bytes(_npz({"runs": np.array([0])}))  # an .npz holding a wrong task
     assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
     assert all(path.stat().st_size > 100 for path in parts[:3])
     assert {name: (out / name).read_bytes() for name in results} == results
@@ -165,12 +232,16 @@ def test_a_zero_length_or_damaged_part_file_is_computed_again(tmp_path):
 
 # Defect 6: the stale-temporary cleanup deletes only this project's temporary names.
 
+
 def test_the_stale_temporary_cleanup_deletes_only_our_own(tmp_path):
     out = tmp_path / "run"
     assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
     ours = out / "parts" / "rl" / ".runs_0000-0000.npz.apprentice-k3x_9q2z.tmp"
-    theirs = [out / ".notes.tmp", out / "parts" / "rl" / ".runs_0000-0000.npz.abc123.tmp",
-              out / "parts" / ".my draft.tmp"]
+    theirs = [
+        out / ".notes.tmp",
+        out / "parts" / "rl" / ".runs_0000-0000.npz.abc123.tmp",
+        out / "parts" / ".my draft.tmp",
+    ]
     for path in [ours, *theirs]:
         path.write_bytes(b"half")
     assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
@@ -180,6 +251,7 @@ def test_the_stale_temporary_cleanup_deletes_only_our_own(tmp_path):
 
 def test_write_atomically_makes_only_names_the_cleanup_knows(tmp_path, monkeypatch):
     import os
+
     seen = []
     real_replace = os.replace
     monkeypatch.setattr(os, "replace", lambda src, dst: (seen.append(src), real_replace(src, dst)))
@@ -190,12 +262,16 @@ def test_write_atomically_makes_only_names_the_cleanup_knows(tmp_path, monkeypat
 
 # Defect 7: --setups edge cases.
 
-@pytest.mark.parametrize("setups, named", [
-    ("rl,rl", "--setups 'rl,rl' names rl more than once"),
-    ("rl, irl_pro1_1m ,rl", "names rl more than once"),
-    (",", "--setups ',' names no set-up"),
-    ("", "names no set-up"),
-])
+
+@pytest.mark.parametrize(
+    "setups, named",
+    [
+        ("rl,rl", "--setups 'rl,rl' names rl more than once"),
+        ("rl, irl_pro1_1m ,rl", "names rl more than once"),
+        (",", "--setups ',' names no set-up"),
+        ("", "names no set-up"),
+    ],
+)
 def test_setups_naming_none_or_one_twice_are_refused(tmp_path, capsys, setups, named):
     out = tmp_path / "out"
     assert main(["reproduce", *SMALL, "--setups", setups, "--out", str(out)]) == 2
@@ -205,16 +281,24 @@ def test_setups_naming_none_or_one_twice_are_refused(tmp_path, capsys, setups, n
 
 # Defect 8: plan for size.
 
-@pytest.mark.parametrize("command", [
-    ["reproduce", "--runs", "1000000000"],
-    ["reproduce", "--episodes", "1000000000"],
-    ["sweep", "--grid", "L=0,1", "--episodes", "1000000000"],
-    ["simulate", "--robot", "symbolic", "--episodes", "1000000000"],
-])
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["reproduce", "--runs", "1000000000"],
+        ["reproduce", "--episodes", "1000000000"],
+        ["sweep", "--grid", "L=0,1", "--episodes", "1000000000"],
+        ["simulate", "--robot", "symbolic", "--episodes", "1000000000"],
+    ],
+)
 def test_an_experiment_too_big_for_memory_is_refused_before_claiming(tmp_path, capsys, command):
     out = tmp_path / "out"
-    assert main([*command, "--quiet" if command[0] != "simulate" else "--no-viewer",
-                 "--out", str(out)]) == 2
+    assert (
+        main(
+            [*command, "--quiet" if command[0] != "simulate" else "--no-viewer", "--out", str(out)]
+        )
+        == 2
+    )
     error = one_line_error(capsys, "would need about", "GiB of memory", "the limit is")
     assert "1000000000" in error
     assert not out.exists()
@@ -230,6 +314,7 @@ def test_the_size_estimate_grows_with_runs_and_episodes_and_names_the_limit():
 
 
 # Defect 9: one column per name, weights never into the package by default, atomic pages.
+
 
 def test_a_swept_runs_field_is_one_column_of_summary_csv(tmp_path):
     out = tmp_path / "s"
@@ -248,16 +333,19 @@ def test_train_affordances_writes_to_the_user_cache_not_the_package(tmp_path, mo
     from apprentice.systems.affordance.models import shipped_weights_folder
     from apprentice.systems.affordance.onehot import train_onehot
 
-    monkeypatch.setitem(training.TRAINERS, "dmlp",
-                        lambda *a, **k: train_dmlp(*a, **k, restarts=1, max_epochs=2))
-    monkeypatch.setitem(training.TRAINERS, "onehot",
-                        lambda *a, **k: train_onehot(*a, **k, max_epochs=2))
+    monkeypatch.setitem(
+        training.TRAINERS, "dmlp", lambda *a, **k: train_dmlp(*a, **k, restarts=1, max_epochs=2)
+    )
+    monkeypatch.setitem(
+        training.TRAINERS, "onehot", lambda *a, **k: train_onehot(*a, **k, max_epochs=2)
+    )
     saved, real_save = [], common.AffordanceModel.save
 
-    def save(self, path):   # records where; the real save writes there (a temporary folder)
+    def save(self, path):  # records where; the real save writes there (a temporary folder)
         assert pathlib.Path(path).resolve().parent != shipped_weights_folder().resolve()
         saved.append(path)
         real_save(self, path)
+
     monkeypatch.setattr(common.AffordanceModel, "save", save)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     assert main(["train-affordances", "--folds", "2", "--quiet"]) == 0
@@ -265,8 +353,7 @@ def test_train_affordances_writes_to_the_user_cache_not_the_package(tmp_path, mo
     assert sorted(path.name for path in saved) == ["dmlp.pt", "onehot.pt"]
     assert {path.parent for path in saved} == {folder} and (folder / "report.json").is_file()
     saved.clear()
-    assert main(["train-affordances", "--folds", "2", "--quiet", "--out",
-                 str(tmp_path / "w")]) == 0
+    assert main(["train-affordances", "--folds", "2", "--quiet", "--out", str(tmp_path / "w")]) == 0
     assert {path.parent for path in saved} == {tmp_path / "w"}
     assert folder != shipped_weights_folder()
 

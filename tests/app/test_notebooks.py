@@ -20,8 +20,12 @@ def test_notebook_runs(path, monkeypatch, tmp_path):
     monkeypatch.setenv("APPRENTICE_TEST", "1")
     monkeypatch.setenv("MPLBACKEND", "Agg")
     notebook = nbformat.read(path, as_version=4)
-    NotebookClient(notebook, timeout=600, kernel_name="python3",
-                   resources={"metadata": {"path": str(tmp_path)}}).execute()
+    NotebookClient(
+        notebook,
+        timeout=600,
+        kernel_name="python3",
+        resources={"metadata": {"path": str(tmp_path)}},
+    ).execute()
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[path.name for path in NOTEBOOKS])
@@ -30,7 +34,8 @@ def test_committed_notebook_has_fresh_outputs(path):
     recorded = notebook.metadata.get("apprentice", {}).get("source_sha256")
     assert recorded == refresh_outputs.source_hash(notebook), (
         f"{path.name}: cells changed since its outputs were saved; run "
-        f"`python notebooks/refresh_outputs.py {path.stem}` and commit the notebook")
+        f"`python notebooks/refresh_outputs.py {path.stem}` and commit the notebook"
+    )
     for cell in notebook.cells:
         if cell.cell_type == "code":
             assert cell.execution_count is not None, f"{path.name}: a cell was never run"

@@ -42,8 +42,7 @@ def test_same_seed_same_files_whatever_the_workers(tmp_path):
     assert contents(tmp_path / "one") == contents(tmp_path / "two")
 
 
-def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, monkeypatch,
-                                                                   capsys):
+def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, monkeypatch, capsys):
     out = tmp_path / "run"
     real_save = experiment.RunFolder.save_part
     saved = []
@@ -55,10 +54,12 @@ def test_a_killed_run_finishes_the_missing_tasks_and_keeps_the_rest(tmp_path, mo
         saved.append(task)
 
     monkeypatch.setattr(experiment.RunFolder, "save_part", save_then_die)
-    assert reproduce(out, "--workers", "1") == 130   # Ctrl-C: what is kept, how to resume
+    assert reproduce(out, "--workers", "1") == 130  # Ctrl-C: what is kept, how to resume
     error = capsys.readouterr().err.strip().splitlines()
-    assert error == [f"apprentice reproduce: interrupted: 2 finished task(s) are kept in "
-                     f"{out}/; rerun the same command to run only the rest"]
+    assert error == [
+        f"apprentice reproduce: interrupted: 2 finished task(s) are kept in "
+        f"{out}/; rerun the same command to run only the rest"
+    ]
     parts = sorted((out / "parts").rglob("*.npz"))
     assert len(parts) == 2 and not (out / "episodes.csv").exists()
     kept = {path: path.stat().st_mtime_ns for path in parts}
@@ -83,7 +84,7 @@ def test_a_failing_task_is_retried_reported_and_the_rest_kept(tmp_path, capsys, 
             raise RuntimeError("the simulated worker broke")
         return real_simulate(config, task)
 
-    monkeypatch.setattr(worker, "simulate_task", fail_for_pro1)   # inherited by forked workers
+    monkeypatch.setattr(worker, "simulate_task", fail_for_pro1)  # inherited by forked workers
     out = tmp_path / "run"
     assert reproduce(out, "--workers", "2") == 1
     error = capsys.readouterr().err
@@ -105,13 +106,16 @@ def test_an_out_of_another_config_is_refused_untouched(tmp_path, capsys):
     assert contents(out) == before
 
 
-@pytest.mark.parametrize("arguments, named", [
-    (["--setups", "rl,irl_ub2"], "irl_ub2"),
-    (["--set", "learner.epsilon=2"], "learner.epsilon"),
-    (["--set", "teacher.colour=red"], "colour"),
-    (["--runs", "0"], "runs"),
-    (["--workers", "0"], "--workers"),
-])
+@pytest.mark.parametrize(
+    "arguments, named",
+    [
+        (["--setups", "rl,irl_ub2"], "irl_ub2"),
+        (["--set", "learner.epsilon=2"], "learner.epsilon"),
+        (["--set", "teacher.colour=red"], "colour"),
+        (["--runs", "0"], "runs"),
+        (["--workers", "0"], "--workers"),
+    ],
+)
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, arguments, named):
     out = tmp_path / "bad"
     assert main(["reproduce", *SMALL, "--out", str(out), *arguments]) == 2
@@ -124,8 +128,10 @@ def test_a_corrupt_weights_file_is_named_before_any_work(tmp_path, capsys):
     weights = tmp_path / "broken.pt"
     weights.write_bytes(b"not a torch file")
     out = tmp_path / "run"
-    assert main(["reproduce", *SMALL, "--out", str(out), "--set",
-                 f"affordance.weights={weights}"]) == 2
+    assert (
+        main(["reproduce", *SMALL, "--out", str(out), "--set", f"affordance.weights={weights}"])
+        == 2
+    )
     error = capsys.readouterr().err.strip().splitlines()
     assert len(error) == 1 and "broken.pt" in error[0]
     assert not out.exists()

@@ -16,13 +16,28 @@ def _episodes(folder):
 
 def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
     html = tmp_path / "episode.html"
-    assert main(["simulate", "--robot", "baxter", "--policy", "optimal", "--html", str(html),
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--robot",
+                "baxter",
+                "--policy",
+                "optimal",
+                "--html",
+                str(html),
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "Meshcat: http" in out
     rows = _episodes(tmp_path)
-    assert rows == [{"setup": "optimal", "run": "0", "episode": "1", "actions": "13",
-                     "reward": "1"}]
+    assert rows == [
+        {"setup": "optimal", "run": "0", "episode": "1", "actions": "13", "reward": "1"}
+    ]
     page = html.read_text()
     assert page.startswith("<!DOCTYPE html>") and "dirt" in page
     assert (tmp_path / "config.yaml").read_text().count("robot: baxter") == 1
@@ -32,35 +47,101 @@ def test_baxter_learning_episode_with_the_teacher(tmp_path):
     """A teacher that always speaks, heard perfectly, guides every action after the learner's
     own first one, so the Baxter cleans the table on a shortest path from there (13 actions,
     or 15 after a first `go`)."""
-    assert main(["simulate", "--robot", "baxter", "--policy", "learn", "--episodes", "1",
-                 "--max-actions", "30", "--no-viewer", "--out", str(tmp_path),
-                 "--set", "teacher.feedback_probability=1", "--set", "teacher.consistency=1",
-                 "--set", "hearing.mode=channel", "--set", "hearing.sentence_accuracy=1"]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--robot",
+                "baxter",
+                "--policy",
+                "learn",
+                "--episodes",
+                "1",
+                "--max-actions",
+                "30",
+                "--no-viewer",
+                "--out",
+                str(tmp_path),
+                "--set",
+                "teacher.feedback_probability=1",
+                "--set",
+                "teacher.consistency=1",
+                "--set",
+                "hearing.mode=channel",
+                "--set",
+                "hearing.sentence_accuracy=1",
+            ]
+        )
+        == 0
+    )
     (row,) = _episodes(tmp_path)
     assert row["setup"] == "irl_snowflake_1m" and row["reward"] == "1"
     assert int(row["actions"]) in (13, 15)
 
 
 def test_symbolic_learning_and_qtable_policies(tmp_path):
-    assert main(["simulate", "--robot", "symbolic", "--policy", "learn", "--episodes", "3",
-                 "--out", str(tmp_path / "learn")]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--robot",
+                "symbolic",
+                "--policy",
+                "learn",
+                "--episodes",
+                "3",
+                "--out",
+                str(tmp_path / "learn"),
+            ]
+        )
+        == 0
+    )
     rows = _episodes(tmp_path / "learn")
     assert [row["episode"] for row in rows] == ["1", "2", "3"]
     assert all(row["setup"] == "irl_snowflake_1m" for row in rows)
     tables = tmp_path / "qtables.npz"
     np.savez(tables, rl=optimal_policy(np.random.default_rng(0))[None])
-    assert main(["simulate", "--robot", "symbolic", "--policy", "qtable", "--qtable",
-                 str(tables), "--qtable-setup", "rl", "--out", str(tmp_path / "q")]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--robot",
+                "symbolic",
+                "--policy",
+                "qtable",
+                "--qtable",
+                str(tables),
+                "--qtable-setup",
+                "rl",
+                "--out",
+                str(tmp_path / "q"),
+            ]
+        )
+        == 0
+    )
     assert _episodes(tmp_path / "q")[0]["actions"] == "13"
 
 
 def test_an_out_of_another_config_is_refused_before_any_work(tmp_path, capsys):
     out = tmp_path / "run"
-    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--out",
-                 str(out)]) == 0
+    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--out", str(out)]) == 0
     before = (out / "episodes.csv").read_bytes()
-    assert main(["simulate", "--robot", "symbolic", "--policy", "optimal", "--seed", "5",
-                 "--out", str(out)]) == 2
+    assert (
+        main(
+            [
+                "simulate",
+                "--robot",
+                "symbolic",
+                "--policy",
+                "optimal",
+                "--seed",
+                "5",
+                "--out",
+                str(out),
+            ]
+        )
+        == 2
+    )
     assert "different config" in capsys.readouterr().err
     assert (out / "episodes.csv").read_bytes() == before
 
@@ -74,6 +155,20 @@ def test_bad_input_is_a_usage_error(tmp_path, capsys):
     assert "baxter.planner" in capsys.readouterr().err
     tables = tmp_path / "bad.npz"
     np.savez(tables, rl=np.zeros((2, 3)))
-    assert main(["simulate", "--policy", "qtable", "--qtable", str(tables), "--qtable-setup",
-                 "rl", "--robot", "symbolic"]) == 2
+    assert (
+        main(
+            [
+                "simulate",
+                "--policy",
+                "qtable",
+                "--qtable",
+                str(tables),
+                "--qtable-setup",
+                "rl",
+                "--robot",
+                "symbolic",
+            ]
+        )
+        == 2
+    )
     assert "shape" in capsys.readouterr().err

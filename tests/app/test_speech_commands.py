@@ -22,11 +22,16 @@ def wavs(tmp_path_factory):
     spoken = Synthesizer(load_instructions()).render("go to the right", "piper:joe")
     soundfile.write(folder / "good.wav", np.stack([spoken, spoken], 1), 16_000)
     soundfile.write(folder / "silence.wav", np.zeros(16_000), 16_000)
-    soundfile.write(folder / "noise.wav",
-                    0.1 * np.random.default_rng(0).standard_normal(32_000), 16_000)
+    soundfile.write(
+        folder / "noise.wav", 0.1 * np.random.default_rng(0).standard_normal(32_000), 16_000
+    )
     soundfile.write(folder / "clipped.wav", np.clip(spoken * 30, -1, 1), 16_000)
-    soundfile.write(folder / "nan.wav", np.where(np.arange(len(spoken)) % 50, spoken, np.nan),
-                    16_000, subtype="FLOAT")
+    soundfile.write(
+        folder / "nan.wav",
+        np.where(np.arange(len(spoken)) % 50, spoken, np.nan),
+        16_000,
+        subtype="FLOAT",
+    )
     soundfile.write(folder / "slow.wav", spoken[::4], 4_000)
     whole = (folder / "good.wav").read_bytes()
     (folder / "truncated.wav").write_bytes(whole[: len(whole) // 2])
@@ -70,33 +75,81 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(voices, "flite_available", lambda: False)  # as on a pip-only machine
     cache = tmp_path / "cache.json.gz"  # a copy: a test never writes the shipped cache
     shutil.copy(SHIPPED_CACHE, cache)
-    assert main(["asr-eval", "--out", str(tmp_path), "--microphones", "headset", "--quiet",
-                 "--set", f"hearing.speech_cache={cache}"]) == 0
+    assert (
+        main(
+            [
+                "asr-eval",
+                "--out",
+                str(tmp_path),
+                "--microphones",
+                "headset",
+                "--quiet",
+                "--set",
+                f"hearing.speech_cache={cache}",
+            ]
+        )
+        == 0
+    )
     with open(tmp_path / "table2.csv") as stream:
         rows = list(csv.DictReader(stream))
-    assert list(rows[0]) == ["microphone", "placement", "utterances", "wer_raw", "ser_raw",
-                             "wer", "ser", "class_error"]
-    assert [(r["microphone"], r["placement"]) for r in rows] == [("headset", "normal"),
-                                                                 ("headset", "1m")]
+    assert list(rows[0]) == [
+        "microphone",
+        "placement",
+        "utterances",
+        "wer_raw",
+        "ser_raw",
+        "wer",
+        "ser",
+        "class_error",
+    ]
+    assert [(r["microphone"], r["placement"]) for r in rows] == [
+        ("headset", "normal"),
+        ("headset", "1m"),
+    ]
     for row in rows:
         assert float(row["ser"]) < float(row["ser_raw"])
     assert (tmp_path / "table2.png").stat().st_size > 10_000
     assert "paper SER" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("command, message", [
-    (["asr-eval", "--out", "x", "--microphones", "yeti"], "unknown microphone 'yeti'"),
-    (["asr-eval", "--out", "x", "--set", "hearing.noise_draws=0"], "hearing.noise_draws"),
-    (["build-speech-cache", "--set", "hearing.voices=[espeak:klingon]", "--set",
-      "hearing.speech_cache=unused.json.gz"], "klingon"),
-    (["recognize", "a.wav", "--rejection-threshold", "2"], "--rejection-threshold"),
-    (["asr-eval", "--out", "x", "--set", "hearing.speech_cache=README.md"],
-     "speech cache README.md is unreadable"),
-    (["build-speech-cache", "--set", "hearing.speech_cache=README.md"],
-     "speech cache README.md is unreadable"),
-    (["reproduce", "--set", "hearing.mode=speech", "--set", "hearing.noise_draws=5",
-      "--out", "never-written"], "apprentice build-speech-cache"),
-])
+@pytest.mark.parametrize(
+    "command, message",
+    [
+        (["asr-eval", "--out", "x", "--microphones", "yeti"], "unknown microphone 'yeti'"),
+        (["asr-eval", "--out", "x", "--set", "hearing.noise_draws=0"], "hearing.noise_draws"),
+        (
+            [
+                "build-speech-cache",
+                "--set",
+                "hearing.voices=[espeak:klingon]",
+                "--set",
+                "hearing.speech_cache=unused.json.gz",
+            ],
+            "klingon",
+        ),
+        (["recognize", "a.wav", "--rejection-threshold", "2"], "--rejection-threshold"),
+        (
+            ["asr-eval", "--out", "x", "--set", "hearing.speech_cache=README.md"],
+            "speech cache README.md is unreadable",
+        ),
+        (
+            ["build-speech-cache", "--set", "hearing.speech_cache=README.md"],
+            "speech cache README.md is unreadable",
+        ),
+        (
+            [
+                "reproduce",
+                "--set",
+                "hearing.mode=speech",
+                "--set",
+                "hearing.noise_draws=5",
+                "--out",
+                "never-written",
+            ],
+            "apprentice build-speech-cache",
+        ),
+    ],
+)
 def test_bad_input_is_one_line_and_status_2(command, message, capsys):
     assert main(command) == 2
     error = capsys.readouterr().err
@@ -105,8 +158,25 @@ def test_bad_input_is_one_line_and_status_2(command, message, capsys):
 
 def test_reproduce_through_cached_speech(tmp_path, capsys):
     out = tmp_path / "speech"
-    assert main(["reproduce", "--runs", "3", "--episodes", "4", "--quiet", "--workers", "1",
-                 "--set", "hearing.mode=speech", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "reproduce",
+                "--runs",
+                "3",
+                "--episodes",
+                "4",
+                "--quiet",
+                "--workers",
+                "1",
+                "--set",
+                "hearing.mode=speech",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["setups"]) == {"rl", "irl_pro1_1m", "irl_snowflake_1m"}
     assert "12.55" in capsys.readouterr().out
@@ -125,8 +195,9 @@ def test_recognize_refuses_crafted_headers_and_goes_on(wavs, tmp_path, capsys):
     assert main(["recognize", *names, str(wavs / "good.wav")]) == 0
     captured = capsys.readouterr()
     records = [json.loads(line) for line in captured.out.splitlines()]
-    assert [r["failure"] for r in records[:2]] == ["over the limits (at most 192000 Hz, 30 s, "
-                                                   "8 channels)"] * 2
+    assert [r["failure"] for r in records[:2]] == [
+        "over the limits (at most 192000 Hz, 30 s, 8 channels)"
+    ] * 2
     assert records[2]["class"] == "go right"
     for name in names:
         assert f"{name}: refused: sample rate" in captured.err and "192000 Hz" in captured.err
@@ -138,16 +209,40 @@ def _truncated_cache(folder):
     return path
 
 
-@pytest.mark.parametrize("command", [
-    ["asr-eval", "--out", "{tmp}/t2", "--microphones", "headset"],
-    ["build-speech-cache"],
-    ["reproduce", "--runs", "1", "--episodes", "1", "--set", "hearing.mode=speech",
-     "--out", "{tmp}/r"],
-    ["sweep", "--runs", "1", "--episodes", "1", "--grid", "L=0.5", "--set",
-     "hearing.mode=speech", "--out", "{tmp}/s"],
-])
-def test_a_truncated_speech_cache_is_one_line_and_status_2_from_every_reader(tmp_path, capsys,
-                                                                            command):
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["asr-eval", "--out", "{tmp}/t2", "--microphones", "headset"],
+        ["build-speech-cache"],
+        [
+            "reproduce",
+            "--runs",
+            "1",
+            "--episodes",
+            "1",
+            "--set",
+            "hearing.mode=speech",
+            "--out",
+            "{tmp}/r",
+        ],
+        [
+            "sweep",
+            "--runs",
+            "1",
+            "--episodes",
+            "1",
+            "--grid",
+            "L=0.5",
+            "--set",
+            "hearing.mode=speech",
+            "--out",
+            "{tmp}/s",
+        ],
+    ],
+)
+def test_a_truncated_speech_cache_is_one_line_and_status_2_from_every_reader(
+    tmp_path, capsys, command
+):
     """Issue 11.4: every command that reads the speech cache names the damaged file and what
     to do, in one line, with exit status 2."""
     cache = _truncated_cache(tmp_path)
@@ -163,8 +258,7 @@ def _hear_go_right(self, samples, rate=16_000):
     return Recognition(hypotheses=("go to the right",))
 
 
-def test_asr_eval_and_build_write_the_users_cache_never_the_package(tmp_path, monkeypatch,
-                                                                    capsys):
+def test_asr_eval_and_build_write_the_users_cache_never_the_package(tmp_path, monkeypatch, capsys):
     """Issue 11.9: by default what asr-eval and build-speech-cache decode goes to the user's
     cache under XDG_CACHE_HOME; ``--out FILE`` names another; only ``--package-cache`` writes
     the package's own file (here a stand-in copy of it)."""
@@ -178,13 +272,32 @@ def test_asr_eval_and_build_write_the_users_cache_never_the_package(tmp_path, mo
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
     monkeypatch.setattr(SpeechDecoder, "decode", _hear_go_right)
     voice = ["--set", "hearing.voices=[espeak:en-us+m3]"]  # not in the shipped cache
-    assert main(["asr-eval", "--out", str(tmp_path / "t2"), "--microphones", "headset",
-                 "--quiet", *voice]) == 0
+    assert (
+        main(
+            [
+                "asr-eval",
+                "--out",
+                str(tmp_path / "t2"),
+                "--microphones",
+                "headset",
+                "--quiet",
+                *voice,
+            ]
+        )
+        == 0
+    )
     user = tmp_path / "xdg" / "apprentice" / "speech_cache.json.gz"
     assert package.read_bytes() == shipped
     assert len(SpeechCache.load(user).renders) >= len(SpeechCache.load(package).renders) + 66
-    build = ["build-speech-cache", "--corpus", "reproduce", "--quiet", *voice,
-             "--set", "hearing.noise_draws=1"]
+    build = [
+        "build-speech-cache",
+        "--corpus",
+        "reproduce",
+        "--quiet",
+        *voice,
+        "--set",
+        "hearing.noise_draws=1",
+    ]
     assert main([*build, "--out", str(tmp_path / "mine.json.gz")]) == 0
     assert package.read_bytes() == shipped
     assert len(SpeechCache.load(tmp_path / "mine.json.gz").renders) == 66
@@ -214,11 +327,23 @@ def test_asr_eval_tables_and_plot_are_written_atomically(tmp_path, monkeypatch):
     from apprentice import asr_evaluation
 
     written = {}
-    monkeypatch.setattr(asr_evaluation, "write_atomically",
-                        lambda path, data: written.__setitem__(path.name, data))
-    rows = [{"microphone": m, "placement": p, "utterances": 165, "wer_raw": 0.5, "ser_raw": 0.9,
-             "wer": 0.2, "ser": 0.4, "class_error": 0.3}
-            for m in ("headset", "pro1") for p in ("normal", "1m")]
+    monkeypatch.setattr(
+        asr_evaluation, "write_atomically", lambda path, data: written.__setitem__(path.name, data)
+    )
+    rows = [
+        {
+            "microphone": m,
+            "placement": p,
+            "utterances": 165,
+            "wer_raw": 0.5,
+            "ser_raw": 0.9,
+            "wer": 0.2,
+            "ser": 0.4,
+            "class_error": 0.3,
+        }
+        for m in ("headset", "pro1")
+        for p in ("normal", "1m")
+    ]
     asr_evaluation.write_table(rows, tmp_path / "table2.csv")
     asr_evaluation.plot(rows, tmp_path / "table2.png", "title")
     assert written["table2.csv"].splitlines()[0] == ",".join(rows[0])

@@ -13,13 +13,24 @@ from apprentice.systems.learning.advice_channels import ACTION_KEYS, button_labe
 from apprentice.systems.task.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
 
 DESCRIBED = {state.describe(): code for code, state in enumerate(STATES)}
-KEYS = {"KeyS": "s", "KeyC": "c", "KeyD": "d", "KeyF": "f", "KeyW": "w",
-        "ArrowDown": "\ue015", "ArrowLeft": "\ue012", "ArrowRight": "\ue014"}
+KEYS = {
+    "KeyS": "s",
+    "KeyC": "c",
+    "KeyD": "d",
+    "KeyF": "f",
+    "KeyW": "w",
+    "ArrowDown": "\ue015",
+    "ArrowLeft": "\ue012",
+    "ArrowRight": "\ue014",
+}
 """WebDriver key values of the shortcuts (arrow keys are WebDriver's private-use code points)."""
 
-pytestmark = [pytest.mark.slow,
-              pytest.mark.skipif(not browser_available(),
-                                 reason="needs Debian's chromium and chromium-driver")]
+pytestmark = [
+    pytest.mark.slow,
+    pytest.mark.skipif(
+        not browser_available(), reason="needs Debian's chromium and chromium-driver"
+    ),
+]
 
 
 def button(label: str) -> str:
@@ -36,18 +47,35 @@ def next_waiting_state(lines) -> int:
 def test_clicks_and_shortcuts_in_the_page_reach_the_learner(tmp_path):
     out = tmp_path / "out"
     teach = subprocess.Popen(
-        [sys.executable, "-m", "apprentice.cli", "teach", "--channels", "buttons", "--pace",
-         "120", "--episodes", "1", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=open(tmp_path / "stderr.txt", "w"), text=True,
-        bufsize=1, env=dict(os.environ, PYTHONUNBUFFERED="1"))
+        [
+            sys.executable,
+            "-m",
+            "apprentice.cli",
+            "teach",
+            "--channels",
+            "buttons",
+            "--pace",
+            "120",
+            "--episodes",
+            "1",
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=open(tmp_path / "stderr.txt", "w"),
+        text=True,
+        bufsize=1,
+        env=dict(os.environ, PYTHONUNBUFFERED="1"),
+    )
     try:
         lines = iter(teach.stdout)
         url = next(line for line in lines if "teaching page" in line).split(": ", 1)[1].strip()
         advised = []
         with HeadlessChromium() as browser:
             browser.open(url)
-            browser.click("//div[contains(@class,'close-button')][normalize-space()='Open "
-                          "Controls']")
+            browser.click(
+                "//div[contains(@class,'close-button')][normalize-space()='Open Controls']"
+            )
             state = next_waiting_state(lines)
             action = ACTIONS[int(np.flatnonzero(OPTIMAL_ACTIONS[state])[0])]
             browser.click(button(button_label(action)))

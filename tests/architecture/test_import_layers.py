@@ -8,8 +8,12 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-PACKAGE_DIRS = {"apprentice": ROOT / "apprentice", "apprentice.systems": ROOT / "systems",
-                "apprentice.diagrams": ROOT / "diagrams", "apprentice.models": ROOT / "models"}
+PACKAGE_DIRS = {
+    "apprentice": ROOT / "apprentice",
+    "apprentice.systems": ROOT / "systems",
+    "apprentice.diagrams": ROOT / "diagrams",
+    "apprentice.models": ROOT / "models",
+}
 DOMAINS = ("learning", "affordance", "speech", "baxter")
 
 
@@ -46,8 +50,11 @@ def layer(module: str) -> tuple[int, str]:
     """(rank, domain) of a module: a module may import only lower ranks, or its own rank and
     domain."""
     if module.startswith("apprentice.models") or module in (
-            "apprentice.systems", "apprentice.systems.errors", "apprentice.systems.atomic_file",
-            "apprentice.systems.yaml_file"):
+        "apprentice.systems",
+        "apprentice.systems.errors",
+        "apprentice.systems.atomic_file",
+        "apprentice.systems.yaml_file",
+    ):
         return 0, "base"
     if module.startswith("apprentice.systems.task"):
         return 1, "task"
@@ -74,7 +81,8 @@ def test_no_module_imports_upward_or_across_domains(module):
     for target in GRAPH[module]:
         target_rank, target_domain = layer(target)
         assert target_rank < rank or (target_rank == rank and target_domain == domain), (
-            f"{module} ({domain}) imports {target} ({target_domain})")
+            f"{module} ({domain}) imports {target} ({target_domain})"
+        )
 
 
 def test_no_import_cycle():
@@ -87,7 +95,7 @@ def test_no_import_cycle():
         path.append(module)
         for target in sorted(GRAPH[module]):
             if state.get(target) == 1:
-                cycle = path[path.index(target):] + [target]
+                cycle = path[path.index(target) :] + [target]
                 pytest.fail("import cycle: " + " -> ".join(cycle))
             if target not in state:
                 visit(target)

@@ -15,12 +15,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 from learning_kernel import RunKernel  # noqa: E402
 
 
-@pytest.mark.parametrize("overrides", [
-    [],                                                    # cached speech
-    ["hearing.mode=channel"],
-    ["hearing.mode=channel", "teacher.inconsistency=wrong_advice", "teacher.consistency=0.6"],
-    ["hearing.mode=channel", "max_actions_per_episode=14"],  # truncated episodes
-])
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        [],  # cached speech
+        ["hearing.mode=channel"],
+        ["hearing.mode=channel", "teacher.inconsistency=wrong_advice", "teacher.consistency=0.6"],
+        ["hearing.mode=channel", "max_actions_per_episode=14"],  # truncated episodes
+    ],
+)
 @pytest.mark.parametrize("setup", ["rl", "irl_pro1_1m"])
 def test_kernel_reproduces_the_diagram(setup, overrides):
     config = load_config(overrides=["episodes=8", "seed=3", *overrides])

@@ -17,18 +17,21 @@ def test_shipped_scenario_matches_the_defaults():
     assert config.baxter == ExperimentConfig().baxter
 
 
-@pytest.mark.parametrize("override, field", [
-    ("baxter.time_step=0.05", "baxter.time_step"),
-    ("baxter.planner=Dijkstra", "baxter.planner"),
-    ("baxter.left_zone=[0.9, 0.0]", "baxter.left_zone"),
-    ("baxter.home=[0.5]", "baxter.home"),
-    ("baxter.home=[0.42, -0.44]", "baxter.home"),  # in reach, but off the table's edge
-    ("baxter.table_center=[0.9, -0.4]", "baxter.home"),  # the table moved away from the spots
-    ("baxter.right_zone=[0.6, -0.32]", "baxter.right_zone"),  # overlaps the left zone
-    ("baxter.home=[0.6, -0.32]", "baxter.home"),  # the sponge would stand on the left zone
-    ("baxter.clean_fraction=0.2", "baxter.clean_fraction"),
-    ("baxter.no_such_field=1", "no_such_field"),
-])
+@pytest.mark.parametrize(
+    "override, field",
+    [
+        ("baxter.time_step=0.05", "baxter.time_step"),
+        ("baxter.planner=Dijkstra", "baxter.planner"),
+        ("baxter.left_zone=[0.9, 0.0]", "baxter.left_zone"),
+        ("baxter.home=[0.5]", "baxter.home"),
+        ("baxter.home=[0.42, -0.44]", "baxter.home"),  # in reach, but off the table's edge
+        ("baxter.table_center=[0.9, -0.4]", "baxter.home"),  # the table moved away from the spots
+        ("baxter.right_zone=[0.6, -0.32]", "baxter.right_zone"),  # overlaps the left zone
+        ("baxter.home=[0.6, -0.32]", "baxter.home"),  # the sponge would stand on the left zone
+        ("baxter.clean_fraction=0.2", "baxter.clean_fraction"),
+        ("baxter.no_such_field=1", "no_such_field"),
+    ],
+)
 def test_bad_values_name_their_field(override, field):
     with pytest.raises(ConfigError, match=field.replace(".", r"\.")):
         load_config(overrides=[override])

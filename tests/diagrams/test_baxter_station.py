@@ -58,8 +58,9 @@ def _sponge(driver):
 
 def _set_object(driver, name: str, X_WO: RigidTransform) -> None:
     station = driver.station
-    station.plant.SetFreeBodyPose(station.plant_context(driver.context),
-                                  station.physics.bodies[name], X_WO)
+    station.plant.SetFreeBodyPose(
+        station.plant_context(driver.context), station.physics.bodies[name], X_WO
+    )
 
 
 def _switch_suction(driver, on: bool) -> None:
@@ -81,7 +82,8 @@ def _place_arm(driver, X_WT: RigidTransform) -> None:
     executor = station.executor
     context = executor.GetMyMutableContextFromRoot(driver.context)
     context.get_mutable_abstract_state(0).set_value(
-        dataclasses.replace(executor.state(context), hold_q=q))
+        dataclasses.replace(executor.state(context), hold_q=q)
+    )
     station.diff_ik.set_arm(station.diff_ik.GetMyMutableContextFromRoot(driver.context), q)
 
 
@@ -125,8 +127,9 @@ def test_unafforded_actions_at_start_fail_and_change_nothing(driver, action):
     assert not driver.execute(action)
     assert driver.last_failure
     assert _code(driver) == START
-    np.testing.assert_allclose(driver.station.tip_pose(driver.context).translation(),
-                               tip_before, atol=5e-3)
+    np.testing.assert_allclose(
+        driver.station.tip_pose(driver.context).translation(), tip_before, atol=5e-3
+    )
 
 
 def test_grasp_from_a_wrong_pose_fails(driver):
@@ -206,9 +209,11 @@ def test_a_hovering_sponge_wipes_nothing(driver, monkeypatch):
     xy = np.asarray(CONFIG.right_zone)
     height = skills.grasp_heights["sponge"] + 0.003
     strokes = wiping_strokes(xy, CONFIG.zone_size)
-    hovering = tuple([skills._line(strokes[0], STROKE_LIFT)]
-                     + [skills._line(p, height, settle=0.0) for p in strokes]
-                     + [skills._back_up("right")])
+    hovering = tuple(
+        [skills._line(strokes[0], STROKE_LIFT)]
+        + [skills._line(p, height, settle=0.0) for p in strokes]
+        + [skills._back_up("right")]
+    )
     monkeypatch.setattr(skills, "clean", lambda state: (hovering, ""))
     assert driver.execute(GET_SPONGE) and driver.execute(GO_RIGHT)
     assert not driver.execute(CLEAN)
@@ -272,8 +277,9 @@ def test_the_station_speaks_the_robot_protocol():
     port = diagram.get_input_port(0)
 
     def send(action, sequence, duration=3.0):
-        port.FixValue(context, ActionCommand(action=np.array([action]),
-                                             sequence=np.array([sequence])))
+        port.FixValue(
+            context, ActionCommand(action=np.array([action]), sequence=np.array([sequence]))
+        )
         status = simulator.AdvanceTo(context.get_time() + duration)
         if status.reason() == status.ReturnReason.kReachedTerminationCondition:
             assert on_termination(context)
@@ -298,8 +304,15 @@ def test_the_learner_and_the_plant_run_in_one_diagram_under_one_simulator():
     an episode cut short at 3 actions ends with a RESET done without a second Simulator."""
     from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
 
-    config = load_config(overrides=["robot=baxter", "runs=1", "runs_per_task=1", "episodes=2",
-                                    "hearing.mode=channel"])
+    config = load_config(
+        overrides=[
+            "robot=baxter",
+            "runs=1",
+            "runs_per_task=1",
+            "episodes=2",
+            "hearing.mode=channel",
+        ]
+    )
     config.max_actions_per_episode = 2  # below the config's floor of 13, to keep the test short
     cleaning = MakeCleaningDiagram(config, config.setups[0].name, [0])
     station = cleaning.diagram.GetSubsystemByName("baxter_station")

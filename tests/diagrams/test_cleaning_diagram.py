@@ -42,8 +42,9 @@ def test_one_diagram_simulated_twice_gives_the_same_runs():
 
 
 def test_the_wrong_advice_teacher_runs_through_the_diagram():
-    config = load_config(overrides=["episodes=10", "teacher.inconsistency=wrong_advice",
-                                    "teacher.consistency=0.5"])
+    config = load_config(
+        overrides=["episodes=10", "teacher.inconsistency=wrong_advice", "teacher.consistency=0.5"]
+    )
     learner = SimulateUntilDone(MakeCleaningDiagram(config, "irl_snowflake_1m", range(4)))
     assert learner.done.all() and (learner.episode_rewards == 1.0).all()
     assert learner.advice_followed.sum() > learner.advice_correct.sum() > 0
@@ -58,10 +59,14 @@ def test_learning_curves_have_the_shape_of_fig_11(hearing, final_at_most):
     episodes stay a little longer than the channel's.
     """
     config = load_config(overrides=["runs=40", "episodes=100", f"hearing.mode={hearing}"])
-    curves = {setup: SimulateUntilDone(MakeCleaningDiagram(config, setup, range(40)))
-              .episode_actions.mean(axis=0) for setup in SETUPS}
+    curves = {
+        setup: SimulateUntilDone(
+            MakeCleaningDiagram(config, setup, range(40))
+        ).episode_actions.mean(axis=0)
+        for setup in SETUPS
+    }
     for irl in SETUPS[1:]:
         assert curves[irl][:10].mean() < 0.75 * curves["rl"][:10].mean()
     for curve in curves.values():
         assert 13.0 <= curve[-10:].mean() <= final_at_most
-    assert curves["rl"][0] > 150          # a random afforded walk: 221 on average
+    assert curves["rl"][0] > 150  # a random afforded walk: 221 on average

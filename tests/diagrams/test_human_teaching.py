@@ -19,8 +19,15 @@ from apprentice.systems.task.task_model import (
 
 
 def human_config(episodes, seed=0, **human):
-    overrides = ["teacher.kind=human", "runs=1", "runs_per_task=1", f"episodes={episodes}",
-                 f"seed={seed}", "teacher.human.pace=0", "teacher.human.channels=[scripted]"]
+    overrides = [
+        "teacher.kind=human",
+        "runs=1",
+        "runs_per_task=1",
+        f"episodes={episodes}",
+        f"seed={seed}",
+        "teacher.human.pace=0",
+        "teacher.human.channels=[scripted]",
+    ]
     config = load_config(None, overrides + [f"teacher.human.{k}={v}" for k, v in human.items()])
     config.setups = [SetupConfig(name="teach")]
     return config
@@ -51,8 +58,9 @@ def test_a_person_advising_the_optimal_action_teaches_the_13_action_policy(seed)
     assert all(record.followed for record in records)
     assert state.advice_correct[0] == state.advice_followed[0]
     # Only the first action of an episode is the learner's own; the rest is a shortest path.
-    worst_start = max(1 + DISTANCE_TO_FINAL[TRANSITIONS[START, a]]
-                      for a in np.flatnonzero(AFFORDED[START]))
+    worst_start = max(
+        1 + DISTANCE_TO_FINAL[TRANSITIONS[START, a]] for a in np.flatnonzero(AFFORDED[START])
+    )
     assert (state.episode_actions[0] <= worst_start).all()
 
 
@@ -63,8 +71,9 @@ def test_advice_that_is_not_afforded_is_logged_and_not_followed():
         def poll(self, robot_state):
             if robot_state is None:
                 return []
-            return [HumanAdvice(channel=self.name, said="drop the cup", action=DROP_CUP,
-                                confidence=0.9)]
+            return [
+                HumanAdvice(channel=self.name, said="drop the cup", action=DROP_CUP, confidence=0.9)
+            ]
 
         def close(self):
             pass
@@ -83,8 +92,9 @@ def test_advice_that_is_not_afforded_is_logged_and_not_followed():
     for record in records:
         held_cup = "held=cup" in record.state and "hand=home" not in record.state
         assert record.followed == held_cup
-        assert record.note == ("" if held_cup else
-                               "not afforded here: the learner chose its own action")
+        assert record.note == (
+            "" if held_cup else "not afforded here: the learner chose its own action"
+        )
 
 
 def test_the_teacher_speaks_the_hearing_message():
@@ -93,8 +103,9 @@ def test_the_teacher_speaks_the_hearing_message():
     teacher = cleaning.diagram.GetSubsystemByName("human_teacher")
     context = teacher.CreateDefaultContext()
     assert isinstance(teacher.GetOutputPort("heard").Allocate().get_value(), HeardInstruction)
-    assert cleaning.learner.GetInputPort("heard").Allocate().get_value().__class__ is \
-        HeardInstruction
+    assert (
+        cleaning.learner.GetInputPort("heard").Allocate().get_value().__class__ is HeardInstruction
+    )
     assert context is not None
 
 

@@ -31,10 +31,17 @@ def test_cached_speech_run_does_not_depend_on_its_batch():
 
 
 def test_live_speech_diagram_decodes_in_the_loop_like_the_reference_loop():
-    config = load_config(overrides=SPEECH + [
-        "hearing.speech=live", "hearing.voices=[piper:joe]", "episodes=1",
-        "max_actions_per_episode=13", "teacher.feedback_probability=0.5",
-        "teacher.consistency=1.0"])
+    config = load_config(
+        overrides=SPEECH
+        + [
+            "hearing.speech=live",
+            "hearing.voices=[piper:joe]",
+            "episodes=1",
+            "max_actions_per_episode=13",
+            "teacher.feedback_probability=0.5",
+            "teacher.consistency=1.0",
+        ]
+    )
     setup = config.setups[2]  # Snowflake at 1 m
     diagram = SimulateUntilDone(MakeCleaningDiagram(config, setup.name, [0]))
     reference = RunReferenceLoop(config, setup.name, [0])
@@ -48,9 +55,16 @@ def test_live_speech_diagram_decodes_in_the_loop_like_the_reference_loop():
 def test_live_speech_run_does_not_depend_on_its_batch():
     """Issue 11.2: with live decoding, a run gives the same episodes whether it shares its
     task (and its recogniser) with another run or not (runs_per_task 2 and 1)."""
-    config = load_config(overrides=SPEECH + [
-        "hearing.speech=live", "hearing.voices=[flite:slt]", "episodes=1",
-        "max_actions_per_episode=40", "teacher.feedback_probability=1.0"])
+    config = load_config(
+        overrides=SPEECH
+        + [
+            "hearing.speech=live",
+            "hearing.voices=[flite:slt]",
+            "episodes=1",
+            "max_actions_per_episode=40",
+            "teacher.feedback_probability=1.0",
+        ]
+    )
     together = SimulateUntilDone(MakeCleaningDiagram(config, "irl_pro1_1m", [0, 1]))
     alone = SimulateUntilDone(MakeCleaningDiagram(config, "irl_pro1_1m", [1]))
     assert together.advice_heard[1].sum() + together.hearing_failures[1].sum() >= 20

@@ -12,8 +12,14 @@ from pydrake.multibody.plant import MultibodyPlant
 
 from apprentice.models.drake_models import BAXTER_URL, register_models
 
-REFERENCE = Path(__file__).resolve().parents[2] / ".." / "shared" / "reference" / \
-    "baxter_description" / "baxter.urdf"
+REFERENCE = (
+    Path(__file__).resolve().parents[2]
+    / ".."
+    / "shared"
+    / "reference"
+    / "baxter_description"
+    / "baxter.urdf"
+)
 ARM_JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 
 
@@ -38,8 +44,11 @@ def _tip(baxter, q_right, frame="right_suction_tip"):
 
 def test_joint_names_and_order(baxter):
     plant, _, _ = baxter
-    names = [plant.get_joint(plant.GetJointByName(f"{side}_{j}").index()).position_start()
-             for side in ("right", "left") for j in ARM_JOINTS]
+    names = [
+        plant.get_joint(plant.GetJointByName(f"{side}_{j}").index()).position_start()
+        for side in ("right", "left")
+        for j in ARM_JOINTS
+    ]
     assert names == list(range(14))
     assert np.array_equal(plant.MakeActuationMatrix(), np.eye(14))
     for frame in ("right_hand", "left_hand", "right_suction_tip", "base"):
@@ -57,9 +66,16 @@ def test_spec_oracles(baxter):
 
 def test_masses_and_limits(baxter):
     plant, _, _ = baxter
-    masses = {"upper_shoulder": 5.70, "lower_shoulder": 3.23, "upper_elbow": 4.31,
-              "lower_elbow": 2.07, "upper_forearm": 2.25, "lower_forearm": 1.61,
-              "wrist": 0.35, "hand": 0.19}
+    masses = {
+        "upper_shoulder": 5.70,
+        "lower_shoulder": 3.23,
+        "upper_elbow": 4.31,
+        "lower_elbow": 2.07,
+        "upper_forearm": 2.25,
+        "lower_forearm": 1.61,
+        "wrist": 0.35,
+        "hand": 0.19,
+    }
     for link, mass in masses.items():
         assert plant.GetBodyByName(f"right_{link}").default_mass() == pytest.approx(mass)
     assert plant.GetBodyByName("right_suction_gripper").default_mass() == pytest.approx(0.3)
@@ -114,8 +130,11 @@ def test_matches_reference_for_random_joints(baxter, side):
         q = rng.uniform(lower, upper)
         plant.SetPositions(context, q)
         ours = plant.GetFrameByName(f"{side}_hand").CalcPoseInWorld(context).GetAsMatrix4()
-        names = {f"{s}_{j}": q[i * 7 + k] for i, s in enumerate(("right", "left"))
-                 for k, j in enumerate(ARM_JOINTS)}
+        names = {
+            f"{s}_{j}": q[i * 7 + k]
+            for i, s in enumerate(("right", "left"))
+            for k, j in enumerate(ARM_JOINTS)
+        }
         theirs = _reference_pose(chain, names)
         np.testing.assert_allclose(ours[:3, 3], theirs[:3, 3], atol=1e-6)
         np.testing.assert_allclose(ours[:3, :3], theirs[:3, :3], atol=1e-6)
@@ -143,7 +162,8 @@ def test_object_dimensions_match_the_scene_files():
     for name in ("sponge", "cup"):
         grasp = plant.GetFrameByName("grasp", plant.GetModelInstanceByName(name))
         assert grasp.GetFixedPoseInBodyFrame().translation()[2] == pytest.approx(
-            GRASP_HEIGHTS[name])
+            GRASP_HEIGHTS[name]
+        )
     scene = Path(__file__).resolve().parents[2] / "models" / "scene"
     box = ET.parse(scene / "sponge.sdf").getroot().find(".//visual/geometry/box/size")
     assert [float(v) for v in box.text.split()] == pytest.approx(list(SPONGE_SIZE))

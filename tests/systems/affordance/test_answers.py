@@ -20,15 +20,19 @@ def test_shipped_answers_are_the_networks_and_belong_to_the_shipped_weights(name
     answers = affordance_models.load_affordance_answers(name)
     assert entry["weights_sha256"] == answers.weights_sha256
     np.testing.assert_array_equal(
-        answers.table, affordance_models.load_affordance_model(name).predict_table())
+        answers.table, affordance_models.load_affordance_model(name).predict_table()
+    )
 
 
 def test_fresh_answers_are_read_without_importing_torch():
-    probe = ("import sys; from apprentice.systems.affordance.models import "
-             "load_affordance_answers; load_affordance_answers('dmlp'); "
-             "print('torch' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                         check=True).stdout.strip()
+    probe = (
+        "import sys; from apprentice.systems.affordance.models import "
+        "load_affordance_answers; load_affordance_answers('dmlp'); "
+        "print('torch' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True
+    ).stdout.strip()
     assert out == "False"
 
 
@@ -43,22 +47,37 @@ def test_answers_of_other_weights_are_rebuilt_and_rewritten(tmp_path):
     cached = affordance_models.answers_path(weights)
     true_table = affordance_models.load_affordance_model("dmlp").predict_table()
     wrong = np.full_like(true_table, -1).tolist()
-    cached.write_text(json.dumps({"format": affordance_models.ANSWERS_FORMAT, "model": "dmlp",
-                                  "weights_sha256": "0" * 64, "table": wrong}))
+    cached.write_text(
+        json.dumps(
+            {
+                "format": affordance_models.ANSWERS_FORMAT,
+                "model": "dmlp",
+                "weights_sha256": "0" * 64,
+                "table": wrong,
+            }
+        )
+    )
     answers = affordance_models.load_affordance_answers("dmlp", str(weights))
     np.testing.assert_array_equal(answers.table, true_table)
     assert json.loads(cached.read_text())["weights_sha256"] == answers.weights_sha256
 
 
-@pytest.mark.parametrize("content", ["not json", '{"format": 1}', '{"format": 1, "model": '
-                                     '"dmlp", "weights_sha256": "HASH", "table": [[1, 2]]}'])
+@pytest.mark.parametrize(
+    "content",
+    [
+        "not json",
+        '{"format": 1}',
+        '{"format": 1, "model": "dmlp", "weights_sha256": "HASH", "table": [[1, 2]]}',
+    ],
+)
 def test_damaged_or_misshapen_answers_are_rebuilt(tmp_path, content):
     weights = _copy_weights(tmp_path)
     digest = affordance_models.load_affordance_answers("dmlp", str(weights)).weights_sha256
     affordance_models.answers_path(weights).write_text(content.replace("HASH", digest))
     answers = affordance_models.load_affordance_answers("dmlp", str(weights))
     np.testing.assert_array_equal(
-        answers.table, affordance_models.load_affordance_model("dmlp").predict_table())
+        answers.table, affordance_models.load_affordance_model("dmlp").predict_table()
+    )
 
 
 def test_new_weights_get_their_own_answers(tmp_path):

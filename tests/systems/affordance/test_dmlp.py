@@ -66,9 +66,13 @@ def test_levenberg_marquardt_solves_rosenbrock():
         jac = torch.tensor([[-20.0 * float(theta[0]), 10.0], [-1.0, 0.0]], dtype=torch.float64)
         return residuals(theta), jac
 
-    result = dmlp.levenberg_marquardt(residuals_and_jacobian, residuals,
-                                      torch.tensor([-1.2, 1.0], dtype=torch.float64),
-                                      max_epochs=200, done=lambda r: float(r @ r) < 1e-20)
+    result = dmlp.levenberg_marquardt(
+        residuals_and_jacobian,
+        residuals,
+        torch.tensor([-1.2, 1.0], dtype=torch.float64),
+        max_epochs=200,
+        done=lambda r: float(r @ r) < 1e-20,
+    )
     assert result.stop_reason == "fitted"
     np.testing.assert_allclose(result.theta, [1.0, 1.0], atol=1e-8)
     assert all(later < earlier for earlier, later in zip(result.history, result.history[1:]))
@@ -90,8 +94,9 @@ def test_levenberg_marquardt_fits_a_small_dmlp():
         out, jac = dmlp.dmlp_jacobian(net, x)
         return out - target, jac
 
-    result = dmlp.levenberg_marquardt(residuals_and_jacobian, residuals, net.parameter_vector(),
-                                      max_epochs=150)
+    result = dmlp.levenberg_marquardt(
+        residuals_and_jacobian, residuals, net.parameter_vector(), max_epochs=150
+    )
     assert result.history[-1] < 1e-3 * result.history[0]
     assert all(later <= earlier for earlier, later in zip(result.history, result.history[1:]))
 

@@ -102,10 +102,14 @@ def test_accuracy_splits_afforded_and_not_afforded():
 
 def test_train_affordances_command_writes_weights_and_report(tmp_path, monkeypatch, capsys):
     # Short training keeps the test fast; the full run is benchmarks/affordance_accuracy.py.
-    monkeypatch.setitem(affordance_training.TRAINERS, "dmlp",
-                        lambda *a, **k: train_dmlp(*a, **k, restarts=1, max_epochs=3))
-    monkeypatch.setitem(affordance_training.TRAINERS, "onehot",
-                        lambda *a, **k: train_onehot(*a, **k, max_epochs=3))
+    monkeypatch.setitem(
+        affordance_training.TRAINERS,
+        "dmlp",
+        lambda *a, **k: train_dmlp(*a, **k, restarts=1, max_epochs=3),
+    )
+    monkeypatch.setitem(
+        affordance_training.TRAINERS, "onehot", lambda *a, **k: train_onehot(*a, **k, max_epochs=3)
+    )
     status = cli.main(["train-affordances", "--out", str(tmp_path), "--folds", "2", "--quiet"])
     assert status == 0
     report = json.loads((tmp_path / "report.json").read_text())
@@ -113,15 +117,19 @@ def test_train_affordances_command_writes_weights_and_report(tmp_path, monkeypat
     for name in ("dmlp", "onehot"):
         model = affordance_models.load_affordance_model(name, str(tmp_path / f"{name}.pt"))
         assert report["models"][name]["all_pairs"]["correct"] == int(
-            (model.predict_table() == task_model.TRANSITIONS).sum())
+            (model.predict_table() == task_model.TRANSITIONS).sum()
+        )
     printed = capsys.readouterr().out
     assert "held_out" in printed and "onehot" in printed
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["--folds", "1"], "--folds 1"),
-    (["--seed", "-3"], "--seed -3"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--folds", "1"], "--folds 1"),
+        (["--seed", "-3"], "--seed -3"),
+    ],
+)
 def test_train_affordances_bad_arguments_exit_2(argv, message, capsys):
     assert cli.main(["train-affordances", *argv]) == 2
     error = capsys.readouterr().err

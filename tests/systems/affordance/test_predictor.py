@@ -36,9 +36,13 @@ class _TableModel(AffordanceModel):
 
 def _evaluate(model, states):
     observation = Observation.initial(len(states), task_model.START)
-    observation = Observation(state=np.asarray(states), reward=observation.reward,
-                              terminated=observation.terminated,
-                              succeeded=observation.succeeded, step=observation.step)
+    observation = Observation(
+        state=np.asarray(states),
+        reward=observation.reward,
+        terminated=observation.terminated,
+        succeeded=observation.succeeded,
+        step=observation.step,
+    )
     builder = DiagramBuilder()
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(observation)))
     predictor = builder.AddSystem(AffordancePredictor(model))
@@ -56,15 +60,18 @@ def test_mask_from_the_shipped_network_matches_the_task_for_a_few_states():
     np.testing.assert_array_equal(mask.afforded, task_model.AFFORDED[states])
     np.testing.assert_array_equal(mask.predicted_next, task_model.TRANSITIONS[states])
     # From the start only "get sponge", "go left" and "go right" are afforded.
-    assert list(np.flatnonzero(mask.afforded[0])) == [task_model.GET_SPONGE,
-                                                      task_model.GO_LEFT, task_model.GO_RIGHT]
+    assert list(np.flatnonzero(mask.afforded[0])) == [
+        task_model.GET_SPONGE,
+        task_model.GO_LEFT,
+        task_model.GO_RIGHT,
+    ]
     assert not mask.afforded[1].any()
 
 
 def test_the_networks_mistakes_reach_the_learner():
     wrong = task_model.TRANSITIONS.copy()
-    wrong[task_model.START, task_model.CLEAN] = 3          # claims "clean" works at the start
-    wrong[task_model.START, task_model.GO_LEFT] = -1        # and that "go left" does not
+    wrong[task_model.START, task_model.CLEAN] = 3  # claims "clean" works at the start
+    wrong[task_model.START, task_model.GO_LEFT] = -1  # and that "go left" does not
     mask = _evaluate(_TableModel.with_table(wrong), [task_model.START])
     assert mask.afforded[0, task_model.CLEAN] and not mask.afforded[0, task_model.GO_LEFT]
     assert mask.predicted_next[0, task_model.CLEAN] == 3

@@ -77,16 +77,19 @@ def test_wiping_strokes_cover_the_zone(zone_size, dirt_cells):
     for a, b in zip(strokes[:-1], strokes[1:]):
         steps = max(2, int(np.linalg.norm(b - a) / (config.cartesian_speed * DT)))
         for s in np.linspace(0, 1, steps):
-            rubbed = field.rub(rubbed, _on_table((1 - s) * a + s * b), PRESS,
-                               config.cartesian_speed, DT)
+            rubbed = field.rub(
+                rubbed, _on_table((1 - s) * a + s * b), PRESS, config.cartesian_speed, DT
+            )
     assert field.wiped(rubbed)["right"].all()
 
 
 def test_the_suction_cup_seals_only_close_square_and_centred():
     X_WG = RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0.5, -0.4, 0.0])  # z down
+
     def tip(dz=0.0, dx=0.0, tilt=0.0):
         R = RotationMatrix.MakeXRotation(np.pi) @ RotationMatrix.MakeYRotation(tilt)
         return RigidTransform(R, [0.5 + dx, -0.4, dz])
+
     rng, side = CONFIG.suction_range, CONFIG.suction_tolerance
     assert seal_failure(tip(0.002), X_WG, rng, side) == ""
     assert seal_failure(tip(0.004, 0.004, 0.15), X_WG, rng, side) == ""
@@ -94,7 +97,7 @@ def test_the_suction_cup_seals_only_close_square_and_centred():
     assert "mm from the face" in seal_failure(tip(rng + 0.001), X_WG, rng, side)
     assert "off the face's centre" in seal_failure(tip(0.002, 0.02), X_WG, rng, side)
     assert "degrees" in seal_failure(tip(0.002, 0.0, 0.5), X_WG, rng, side)
-    assert suction_cup_force_limit() == pytest.approx(np.pi * 0.02 ** 2 * 30e3)
+    assert suction_cup_force_limit() == pytest.approx(np.pi * 0.02**2 * 30e3)
 
 
 def test_the_suction_cups_wrench_is_bounded_by_its_area_times_its_vacuum():
@@ -105,8 +108,9 @@ def test_the_suction_cups_wrench_is_bounded_by_its_area_times_its_vacuum():
     np.testing.assert_allclose(small, [0, 0, 0, 0, 0, 0.2 * 9.81])  # holds the weight up
     pulled = hold_wrench(M, np.array([0, 0, 0, 0, 0, 0.5]), np.zeros(6), weight, 80.0, limit)
     assert np.linalg.norm(pulled[3:]) == pytest.approx(limit)
-    twisted = hold_wrench(np.eye(6), np.array([3.0, 0, 0, 0, 0, 0]), np.zeros(6), weight,
-                          80.0, limit)
+    twisted = hold_wrench(
+        np.eye(6), np.array([3.0, 0, 0, 0, 0, 0]), np.zeros(6), weight, 80.0, limit
+    )
     assert np.linalg.norm(twisted[:3]) <= limit * 0.02 + 1e-9
 
 
@@ -133,9 +137,9 @@ def test_hover_poses_reach_their_spots(planner):
     for name in ("home", "left_zone", "right_zone"):
         q = planner.hover_q(name, getattr(CONFIG, name))
         X = planner.tip_pose(q)
-        np.testing.assert_allclose(X.translation(),
-                                   [*getattr(CONFIG, name), TOP + CONFIG.hover_height],
-                                   atol=2e-3)
+        np.testing.assert_allclose(
+            X.translation(), [*getattr(CONFIG, name), TOP + CONFIG.hover_height], atol=2e-3
+        )
         assert X.rotation().matrix()[2, 2] < -0.999
         assert planner.is_free(q)
 
@@ -187,9 +191,13 @@ def test_a_plan_replays_from_its_seed(planner):
 
 
 def _observation(state, step, terminated=False):
-    return Observation(state=np.array([state]), reward=np.array([float(terminated)]),
-                       terminated=np.array([terminated]), succeeded=np.array([True]),
-                       step=np.array([step]))
+    return Observation(
+        state=np.array([state]),
+        reward=np.array([float(terminated)]),
+        terminated=np.array([terminated]),
+        succeeded=np.array([True]),
+        step=np.array([step]),
+    )
 
 
 def test_optimal_policy_driver_walks_a_shortest_path():

@@ -45,8 +45,11 @@ def test_keyboard_lines_through_a_pipe_are_understood_in_free_words(understandin
         said = poll_until(channel, 4)
         channel.close()
     grab, question, pause, resume = said
-    assert (grab.channel, grab.said, grab.action) == ("keyboard", "could you grab the sponge",
-                                                      GET_SPONGE)
+    assert (grab.channel, grab.said, grab.action) == (
+        "keyboard",
+        "could you grab the sponge",
+        GET_SPONGE,
+    )
     assert grab.confidence > 0.5
     assert question.action == -1 and "question" in question.reason
     assert (pause.control, resume.control) == ("pause", "resume")
@@ -83,6 +86,7 @@ def test_the_voice_channel_needs_an_existing_folder(tmp_path, understanding):
 def test_the_microphone_channel_says_clearly_when_it_cannot_listen(understanding):
     try:
         import sounddevice
+
         sounddevice.query_devices(kind="input")
     except Exception:
         with pytest.raises(ChannelError, match="microphone"):
@@ -96,8 +100,19 @@ def test_utterances_are_cut_at_half_a_second_of_silence():
     rng = np.random.default_rng(0)
     loud = lambda seconds: 0.3 * rng.standard_normal(int(seconds * rate))  # noqa: E731
     quiet = lambda seconds: np.zeros(int(seconds * rate))  # noqa: E731
-    samples = np.concatenate([quiet(0.4), loud(0.8), quiet(0.2), loud(0.4), quiet(0.7),
-                              loud(0.1), quiet(0.7), loud(0.6), quiet(0.3)])
+    samples = np.concatenate(
+        [
+            quiet(0.4),
+            loud(0.8),
+            quiet(0.2),
+            loud(0.4),
+            quiet(0.7),
+            loud(0.1),
+            quiet(0.7),
+            loud(0.6),
+            quiet(0.3),
+        ]
+    )
     spans = split_utterances(samples, rate)
     assert [(round(a / rate, 2), round(b / rate, 2)) for a, b in spans] == [(0.4, 1.8)]
 
@@ -105,13 +120,13 @@ def test_utterances_are_cut_at_half_a_second_of_silence():
 def test_the_scripted_person_advises_a_shortest_path_action_only_when_asked():
     person = ScriptedPerson()
     assert person.poll(None) == []
-    advice, = person.poll(START)
+    (advice,) = person.poll(START)
     assert OPTIMAL_ACTIONS[START, advice.action] and advice.confidence == 1.0
 
 
 def test_every_button_has_its_own_shortcut():
     assert set(ACTION_KEYS) == set(ACTIONS)
     assert len(set(ACTION_KEYS.values())) == len(ACTIONS)
-    assert "KeyH" not in ACTION_KEYS.values()     # the Meshcat page hides its controls on H
+    assert "KeyH" not in ACTION_KEYS.values()  # the Meshcat page hides its controls on H
     assert button_label("go left") == "go left [arrow left]"
     assert button_label("pause") == "pause [p]"

@@ -13,8 +13,13 @@ RUNS = 20_000
 
 def observations(state=None):
     state = np.random.default_rng(0).integers(0, task.FINAL, RUNS) if state is None else state
-    return Observation(state=state, reward=np.zeros(RUNS), terminated=state == task.FINAL,
-                       succeeded=np.ones(RUNS, bool), step=np.arange(RUNS))
+    return Observation(
+        state=state,
+        reward=np.zeros(RUNS),
+        terminated=state == task.FINAL,
+        succeeded=np.ones(RUNS, bool),
+        step=np.arange(RUNS),
+    )
 
 
 KEYS = run_keys(0, "teacher", [0]).repeat(RUNS)

@@ -25,7 +25,7 @@ class QueueChannel:
 
     def __init__(self, clock):
         self.clock = clock
-        self.scheduled = []   # (time, HumanAdvice-kwargs)
+        self.scheduled = []  # (time, HumanAdvice-kwargs)
         self.polls = []
 
     def say(self, at, **kwargs):
@@ -61,7 +61,7 @@ def test_stops_waiting_as_soon_as_an_instruction_is_understood():
     advice = desk.decide(START, episode=1, step=2)
     assert advice.action == GET_SPONGE
     assert clock.now < 101.0
-    record, = desk.records
+    (record,) = desk.records
     assert (record.episode, record.step, record.understood) == (1, 2, "get sponge")
     assert record.state == "hand=home held=free cup=left table=both dirty"
 
@@ -84,8 +84,7 @@ def test_busy_advice_counts_for_the_next_decision_and_the_newest_wins():
     assert notes["go left"] == "superseded by later advice"
     assert notes["what time is it"] == "not understood: a question, not an instruction"
     assert notes["go right"] == ""
-    assert [record.said for record in desk.records] == ["go left", "what time is it",
-                                                        "go right"]
+    assert [record.said for record in desk.records] == ["go left", "what time is it", "go right"]
 
 
 def test_not_understood_advice_does_not_end_the_wait():
@@ -125,7 +124,7 @@ def test_pause_holds_the_decision_until_resume_and_stop_ends():
     channel.say(100.1, said="clicked pause", control=PAUSE)
     channel.say(160.0, said="clicked resume", control=RESUME)
     assert desk.decide(START, episode=1, step=2) is None
-    assert clock.now >= 161.0           # held for the whole pause, then the full pace
+    assert clock.now >= 161.0  # held for the whole pause, then the full pace
     assert not desk.paused
     channel.say(clock.now + 0.2, said="clicked stop", control=STOP)
     desk.decide(START, episode=1, step=3)

@@ -18,15 +18,18 @@ def test_speech_like_audio_passes():
     assert diagnose(_speechlike()) == audio.FAILURE_NONE
 
 
-@pytest.mark.parametrize("samples, failure", [
-    (None, audio.FAILURE_UNREADABLE),
-    (np.zeros(0), audio.FAILURE_UNREADABLE),
-    (np.zeros(16_000), audio.FAILURE_SILENT),
-    (np.full(16_000, np.nan), audio.FAILURE_INVALID_SAMPLES),
-    (np.ones(1000) * 0.1, audio.FAILURE_TOO_SHORT),
-    (np.clip(_speechlike() * 20, -1, 1), audio.FAILURE_CLIPPED),
-    (np.random.default_rng(0).standard_normal(32_000) * 0.1, audio.FAILURE_NOISE),
-])
+@pytest.mark.parametrize(
+    "samples, failure",
+    [
+        (None, audio.FAILURE_UNREADABLE),
+        (np.zeros(0), audio.FAILURE_UNREADABLE),
+        (np.zeros(16_000), audio.FAILURE_SILENT),
+        (np.full(16_000, np.nan), audio.FAILURE_INVALID_SAMPLES),
+        (np.ones(1000) * 0.1, audio.FAILURE_TOO_SHORT),
+        (np.clip(_speechlike() * 20, -1, 1), audio.FAILURE_CLIPPED),
+        (np.random.default_rng(0).standard_normal(32_000) * 0.1, audio.FAILURE_NOISE),
+    ],
+)
 def test_bad_audio_is_diagnosed(samples, failure):
     assert diagnose(samples) == failure
 
@@ -44,11 +47,14 @@ def test_any_rate_and_channel_count_becomes_16k_mono(tmp_path):
     assert abs(len(samples) - 16_000) <= 1
 
 
-@pytest.mark.parametrize("name, samples, reason", [
-    ("silent.wav", np.zeros(16_000), "silence"),
-    ("clipped.wav", np.clip(_speechlike() * 20, -1, 1), "clipped"),
-    ("short.wav", _speechlike(0.1), "shorter"),
-])
+@pytest.mark.parametrize(
+    "name, samples, reason",
+    [
+        ("silent.wav", np.zeros(16_000), "silence"),
+        ("clipped.wav", np.clip(_speechlike() * 20, -1, 1), "clipped"),
+        ("short.wav", _speechlike(0.1), "shorter"),
+    ],
+)
 def test_bad_recordings_are_refused_naming_the_file(tmp_path, name, samples, reason):
     path = tmp_path / name
     soundfile.write(path, samples, 16_000)

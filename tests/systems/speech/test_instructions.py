@@ -3,8 +3,13 @@ import pytest
 from apprentice.systems.speech.instructions import InstructionsError, load_instructions
 from apprentice.systems.task.task_model import ACTIONS
 
-PAPER_GET_SPONGE = {"get the sponge", "pick up the sponge", "take the sponge",
-                    "grasp the sponge", "lift the sponge"}
+PAPER_GET_SPONGE = {
+    "get the sponge",
+    "pick up the sponge",
+    "take the sponge",
+    "grasp the sponge",
+    "lift the sponge",
+}
 
 
 def test_shipped_sentences_match_table_ii_granularity():

@@ -38,9 +38,9 @@ def _snr_db(microphone, placement):
     noisy = model.capture(_tone_burst(), noise_generator("snr"))
     quiet = model.capture(np.zeros(16_000, np.float32), noise_generator("snr"))
     lead = int(0.3 * 16_000)
-    signal = noisy[lead:lead + 12_000] - quiet[lead:lead + 12_000]
-    noise = quiet[lead:lead + 12_000]
-    return 10 * np.log10(np.mean(signal ** 2) / np.mean(noise ** 2))
+    signal = noisy[lead : lead + 12_000] - quiet[lead : lead + 12_000]
+    noise = quiet[lead : lead + 12_000]
+    return 10 * np.log10(np.mean(signal**2) / np.mean(noise**2))
 
 
 def test_distance_lowers_the_signal_to_noise_ratio():
@@ -52,8 +52,8 @@ def _direct_to_rest_db(microphone):
     model = MicrophoneModel(microphone, "1m")
     rir = model._speech_rir
     peak = int(np.argmax(np.abs(rir)))
-    direct = np.sum(rir[peak - 40:peak + 40] ** 2)
-    return 10 * np.log10(direct / (np.sum(rir ** 2) - direct + np.sum(model._noise_rir ** 2)))
+    direct = np.sum(rir[peak - 40 : peak + 40] ** 2)
+    return 10 * np.log10(direct / (np.sum(rir**2) - direct + np.sum(model._noise_rir**2)))
 
 
 def test_directional_patterns_reject_the_room_better_than_omni():
@@ -64,8 +64,8 @@ def test_directional_patterns_reject_the_room_better_than_omni():
 def _direct_and_reflected_energy(model):
     rir = model._speech_rir
     peak = int(np.argmax(np.abs(rir)))
-    direct = np.sum(rir[peak - 40:peak + 40] ** 2)
-    return direct, np.sum(rir ** 2) - direct
+    direct = np.sum(rir[peak - 40 : peak + 40] ** 2)
+    return direct, np.sum(rir**2) - direct
 
 
 def test_a_boundary_microphone_gets_the_pressure_zone_gain():
@@ -74,8 +74,10 @@ def test_a_boundary_microphone_gets_the_pressure_zone_gain():
     so 3 dB more direct-to-reverberant ratio; its gain is set on the doubled speech."""
     boundary, free = MicrophoneModel("ub1", "1m"), MicrophoneModel("pro1", "1m")
     assert boundary.profile.mounting == "boundary" and free.profile.mounting == "free_field"
-    (direct_b, rest_b), (direct_f, rest_f) = (_direct_and_reflected_energy(boundary),
-                                              _direct_and_reflected_energy(free))
+    (direct_b, rest_b), (direct_f, rest_f) = (
+        _direct_and_reflected_energy(boundary),
+        _direct_and_reflected_energy(free),
+    )
     assert 10 * np.log10(direct_b / direct_f) == pytest.approx(6.02, abs=0.1)
     assert 10 * np.log10(rest_b / rest_f) == pytest.approx(3.01, abs=0.1)
     assert _direct_to_rest_db("ub1") > _direct_to_rest_db("pro1") + 2.5
@@ -94,12 +96,18 @@ def test_a_bad_profile_names_the_field(tmp_path):
         MicrophoneModel("ub1", "2m")
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda d: d["room"].update(max_image_order="20"), "room.max_image_order = '20'"),
-    (lambda d: d["microphones"]["pro1"].update(pattern=["omni"]), "pro1.pattern = \\['omni'\\]"),
-    (lambda d: d["room"].update(talker_m=[2.0, "a", 1.6]), "room.talker_m"),
-    (lambda d: d.update(microphones=["snowflake"]), "microphones must map"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda d: d["room"].update(max_image_order="20"), "room.max_image_order = '20'"),
+        (
+            lambda d: d["microphones"]["pro1"].update(pattern=["omni"]),
+            "pro1.pattern = \\['omni'\\]",
+        ),
+        (lambda d: d["room"].update(talker_m=[2.0, "a", 1.6]), "room.talker_m"),
+        (lambda d: d.update(microphones=["snowflake"]), "microphones must map"),
+    ],
+)
 def test_a_mistyped_profile_value_names_the_field(tmp_path, edit, message):
     data = yaml.safe_load(open(load_profiles().source))
     edit(data)

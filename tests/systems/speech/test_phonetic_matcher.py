@@ -65,5 +65,6 @@ def test_winning_rank_counts_unpronounceable_hypotheses_too(instructions):
 def test_recogniser_fillers_are_not_pronounced(instructions):
     matcher = PhoneticMatcher(instructions)
     assert matcher.hypothesis_string("<sil> go home [NOISE]") == matcher.hypothesis_string(
-        "go home")
+        "go home"
+    )
     assert matcher.hypothesis_string("go(2) home") == matcher.hypothesis_string("go home")

@@ -14,15 +14,18 @@ def test_cmudict_words_lose_their_stress_marks():
     assert pronunciation_source("Sponge") == "cmudict"
 
 
-@pytest.mark.parametrize("word, phonemes", [
-    ("grasp", ("G", "R", "AE", "S", "P")),
-    ("home", ("HH", "OW", "M")),
-    ("wipe", ("W", "AY", "P")),
-    ("change", ("CH", "AE", "N", "JH")),
-    ("little", ("L", "IH", "T", "AH", "L")),
-    ("knight", ("N", "AY", "T")),
-    ("city", ("S", "IH", "T", "IY")),
-])
+@pytest.mark.parametrize(
+    "word, phonemes",
+    [
+        ("grasp", ("G", "R", "AE", "S", "P")),
+        ("home", ("HH", "OW", "M")),
+        ("wipe", ("W", "AY", "P")),
+        ("change", ("CH", "AE", "N", "JH")),
+        ("little", ("L", "IH", "T", "AH", "L")),
+        ("knight", ("N", "AY", "T")),
+        ("city", ("S", "IH", "T", "IY")),
+    ],
+)
 def test_letter_to_sound_rules(word, phonemes):
     assert letter_to_sound(word) == phonemes
 

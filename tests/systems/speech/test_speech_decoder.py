@@ -48,21 +48,21 @@ def test_bad_audio_is_reported_not_decoded(instructions):
 
 
 def test_settings_key_changes_with_what_changes_recognition(instructions):
-    keys = {SpeechDecoder(instructions, lm).settings_key
-            for lm in ("generic", "grammar", "domain")}
+    keys = {SpeechDecoder(instructions, lm).settings_key for lm in ("generic", "grammar", "domain")}
     keys.add(SpeechDecoder(instructions, nbest=5).settings_key)
     assert len(keys) == 4
 
 
-@pytest.mark.parametrize("language_model, generator",
-                         [("grammar", "_jsgf"), ("domain", "_arpa_bigram")])
-def test_settings_key_changes_with_the_generated_model(instructions, monkeypatch,
-                                                       language_model, generator):
+@pytest.mark.parametrize(
+    "language_model, generator", [("grammar", "_jsgf"), ("domain", "_arpa_bigram")]
+)
+def test_settings_key_changes_with_the_generated_model(
+    instructions, monkeypatch, language_model, generator
+):
     generic = SpeechDecoder(instructions).settings_key
     before = SpeechDecoder(instructions, language_model).settings_key
     original = getattr(speech_decoder, generator)
-    monkeypatch.setattr(speech_decoder, generator,
-                        lambda sentences: original(sentences) + "\n")
+    monkeypatch.setattr(speech_decoder, generator, lambda sentences: original(sentences) + "\n")
     assert SpeechDecoder(instructions, language_model).settings_key != before
     assert SpeechDecoder(instructions).settings_key == generic
 
@@ -137,13 +137,16 @@ def captured(instructions):
     from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
 
     synthesizer, microphone = Synthesizer(instructions), MicrophoneModel("pro1", "1m")
-    return [microphone.capture(synthesizer.render(sentence, "flite:slt"), noise_generator(i))
-            for i, sentence in enumerate(instructions.sentences[:3])]
+    return [
+        microphone.capture(synthesizer.render(sentence, "flite:slt"), noise_generator(i))
+        for i, sentence in enumerate(instructions.sentences[:3])
+    ]
 
 
 @pytest.mark.parametrize("language_model", ["generic", "grammar"])
-def test_a_recognition_does_not_depend_on_what_was_decoded_before(instructions, captured,
-                                                                  language_model):
+def test_a_recognition_does_not_depend_on_what_was_decoded_before(
+    instructions, captured, language_model
+):
     """Issue 11.2: the same audio gives the same 10-best first, third, and after other audio,
     and what a fresh decoder gives."""
     decoder = SpeechDecoder(instructions, language_model)

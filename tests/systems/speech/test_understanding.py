@@ -48,17 +48,20 @@ def test_the_instruction_sentences_are_understood_with_confidence_one(understand
         assert (result.action, result.confidence) == (action, 1.0)
 
 
-@pytest.mark.parametrize("text, reason", [
-    ("where did you put the mug?", "question"),
-    ("don't pick up the cup", "negated"),
-    ("the left side looks clean", "statement"),
-    ("I think I will go left", "themselves"),
-    ("go to the bathroom", "'bathroom' is not a place"),
-    ("pick up the keys", "'keys' is not an object"),
-    ("halt", "steers the session"),
-    ("grab it", "names no object"),
-    ("go left, no", "correction"),
-])
+@pytest.mark.parametrize(
+    "text, reason",
+    [
+        ("where did you put the mug?", "question"),
+        ("don't pick up the cup", "negated"),
+        ("the left side looks clean", "statement"),
+        ("I think I will go left", "themselves"),
+        ("go to the bathroom", "'bathroom' is not a place"),
+        ("pick up the keys", "'keys' is not an object"),
+        ("halt", "steers the session"),
+        ("grab it", "names no object"),
+        ("go left, no", "correction"),
+    ],
+)
 def test_refusals_say_why(understanding, text, reason):
     result = understanding.understand_text(text)
     assert result.action is None and reason in result.reason
@@ -94,8 +97,9 @@ def test_misheard_words_are_read_as_the_task_word_they_sound_like():
 def test_audio_rule_phonetic_match_first_then_free_understanding(understanding):
     close = understanding.understand_hypotheses(["go to the right", "go to the light"])
     assert close.action_name == "go right" and "sounds like" in close.reason
-    free = understanding.understand_hypotheses(["could you please grab me that sponge",
-                                                "could you police grab me that sponge"])
+    free = understanding.understand_hypotheses(
+        ["could you please grab me that sponge", "could you police grab me that sponge"]
+    )
     assert free.action_name == "get sponge" and "free understanding" in free.reason
     phrasing = understanding.understand_hypotheses(["grab the mob"])
     assert phrasing.action_name == "get cup" and "phrasing 'grab the mug'" in phrasing.reason
@@ -123,10 +127,14 @@ def test_spoken_free_instructions_through_the_headset(understanding):
     synthesizer = Synthesizer(load_instructions())
     headset = MicrophoneModel("headset", "normal")
     heard = {}
-    for text in ("please pick up the sponge now", "could you wipe the table for me",
-                 "what a lovely day"):
-        audio = headset.capture(synthesizer.render(text, "piper:joe"),
-                                noise_generator("test", text, 0))
+    for text in (
+        "please pick up the sponge now",
+        "could you wipe the table for me",
+        "what a lovely day",
+    ):
+        audio = headset.capture(
+            synthesizer.render(text, "piper:joe"), noise_generator("test", text, 0)
+        )
         heard[text] = understanding.understand_audio(audio, 16_000)
     assert heard["please pick up the sponge now"].action_name == "get sponge"
     assert heard["could you wipe the table for me"].action_name == "clean"

@@ -57,8 +57,11 @@ def test_recordings_voice_reads_a_manifest(tmp_path, synthesizer):
         writer.writerow(["file", "sentence", "speaker"])
         for i, sentence in enumerate(instructions.sentences):
             name = f"{i}.wav"
-            soundfile.write(tmp_path / name, synthesizer.render(sentence, "espeak:en-us+m3"),
-                            22_050 if i % 2 else 16_000)
+            soundfile.write(
+                tmp_path / name,
+                synthesizer.render(sentence, "espeak:en-us+m3"),
+                22_050 if i % 2 else 16_000,
+            )
             writer.writerow([name, sentence.upper(), "ann"])
     voice = f"recordings:{tmp_path}:ann"
     fresh = Synthesizer(instructions)
@@ -75,12 +78,17 @@ def test_incomplete_recordings_name_a_missing_sentence(tmp_path, synthesizer):
         Synthesizer(synthesizer.instructions).render("go home", f"recordings:{tmp_path}:ann")
 
 
-@pytest.mark.parametrize("rows, message", [
-    ("a.wav,go home,ann\n\na.wav,Go home!,ann\n", "line 4: speaker 'ann' already recorded "
-                                                  "'go home' on line 2"),
-    ("a.wav,go home,\n", "line 2: no speaker"),
-    ("a.wav,go homeward,ann\n", "line 2: 'go homeward' is not one of the instructions"),
-])
+@pytest.mark.parametrize(
+    "rows, message",
+    [
+        (
+            "a.wav,go home,ann\n\na.wav,Go home!,ann\n",
+            "line 4: speaker 'ann' already recorded 'go home' on line 2",
+        ),
+        ("a.wav,go home,\n", "line 2: no speaker"),
+        ("a.wav,go homeward,ann\n", "line 2: 'go homeward' is not one of the instructions"),
+    ],
+)
 def test_a_bad_manifest_row_names_its_line(tmp_path, synthesizer, rows, message):
     from apprentice.systems.speech.voices import load_recordings
 

@@ -16,7 +16,7 @@ def test_a_draw_depends_only_on_its_run_counter_and_stream():
     keys = counter_rng.run_keys(7, "rl", range(6))
     counters = np.array([3, 9, 0, 5, 5, 1])
     batch = counter_rng.uniform(keys, counters, 4)
-    single = [counter_rng.uniform(keys[i:i + 1], counters[i:i + 1], 4)[0] for i in range(6)]
+    single = [counter_rng.uniform(keys[i : i + 1], counters[i : i + 1], 4)[0] for i in range(6)]
     assert np.array_equal(batch, single)
     assert not np.array_equal(batch, counter_rng.uniform(keys, counters, 5))
     assert len(set(keys.tolist())) == 6
@@ -31,8 +31,9 @@ def test_keys_differ_by_seed_and_label():
 
 def test_choose_among_is_uniform_over_true_entries():
     mask = np.tile(np.array([True, False, True, True, False]), (30_000, 1))
-    u = counter_rng.uniform(np.repeat(counter_rng.run_keys(0, "c", [0]), 30_000),
-                            np.arange(30_000), 0)
+    u = counter_rng.uniform(
+        np.repeat(counter_rng.run_keys(0, "c", [0]), 30_000), np.arange(30_000), 0
+    )
     picks = counter_rng.choose_among(mask, u)
     counts = np.bincount(picks, minlength=5)
     assert counts[1] == counts[4] == 0
@@ -58,8 +59,10 @@ def test_lockstep_and_mixed_counters_both_follow_the_definition():
     keys = counter_rng.run_keys(3, "irl", range(5))
     for counters in (np.full(5, 41), np.array([41, 41, 7, 41, 0])):
         draws = counter_rng.uniform_streams(keys, counters, (0, 3, 18))
-        expected = [[_reference_uniform(int(k), int(c), s) for k, c in zip(keys, counters)]
-                    for s in (0, 3, 18)]
+        expected = [
+            [_reference_uniform(int(k), int(c), s) for k, c in zip(keys, counters)]
+            for s in (0, 3, 18)
+        ]
         assert np.array_equal(draws, np.array(expected))
 
 
@@ -67,7 +70,7 @@ def test_choose_among_picks_the_kth_true_entry_for_every_pattern():
     rng = np.random.default_rng(5)
     for width in (5, 8, 12):
         masks = rng.random((512, width)) < rng.random((512, 1))
-        masks[:256, :min(width, 8)] = (np.arange(256)[:, None] >> np.arange(min(width, 8))) & 1
+        masks[:256, : min(width, 8)] = (np.arange(256)[:, None] >> np.arange(min(width, 8))) & 1
         u = rng.random(512)
         expected = []
         for row, draw in zip(masks, u):

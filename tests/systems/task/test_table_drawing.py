@@ -36,11 +36,22 @@ def test_every_state_can_be_drawn_and_final_keeps_the_objects_in_place(meshcat):
         before = scene.drawn
         scene.Draw(STATES[code])
     assert code == FINAL and action == CLEAN
-    assert (scene.drawn.hand, scene.drawn.held, scene.drawn.cup) == (before.hand, before.held,
-                                                                     before.cup)
+    assert (scene.drawn.hand, scene.drawn.held, scene.drawn.cup) == (
+        before.hand,
+        before.held,
+        before.cup,
+    )
     assert scene.drawn.table == "both clean"
-    for path in ("table", "zones/left", "zones/right", "sponge", "cup", "hand/wrist",
-                 "dirt/left/0", "labels/home"):
+    for path in (
+        "table",
+        "zones/left",
+        "zones/right",
+        "sponge",
+        "cup",
+        "hand/wrist",
+        "dirt/left/0",
+        "labels/home",
+    ):
         assert meshcat.HasPath(f"{ROOT}/{path}"), path
 
 
@@ -52,7 +63,7 @@ def test_a_panel_is_a_valid_embedded_gltf_with_the_text_as_its_png_texture():
     assert len(blob) == gltf["buffers"][0]["byteLength"]
     views = gltf["bufferViews"]
     assert sum(view["byteLength"] for view in views) == len(blob)
-    positions = np.frombuffer(blob[:views[0]["byteLength"]], dtype=np.float32).reshape(4, 3)
+    positions = np.frombuffer(blob[: views[0]["byteLength"]], dtype=np.float32).reshape(4, 3)
     # glTF is y-up: the panel's height (0.3 m) along y, its width (1.5 m) along z, flat in x.
     assert np.ptp(positions, axis=0) == pytest.approx([0.0, 0.3, 1.5])
     json.dumps(gltf)

@@ -25,13 +25,34 @@ def test_118_afforded_and_250_not():
 
 
 def test_actions_in_spec_order():
-    assert task.ACTIONS == ("get sponge", "get cup", "drop sponge", "drop cup", "go home",
-                            "go left", "go right", "clean")
+    assert task.ACTIONS == (
+        "get sponge",
+        "get cup",
+        "drop sponge",
+        "drop cup",
+        "go home",
+        "go left",
+        "go right",
+        "clean",
+    )
 
 
 def test_the_spec_solution_is_valid_and_shortest():
-    names = ["get sponge", "go right", "clean", "go home", "drop sponge", "go left", "get cup",
-             "go right", "drop cup", "go home", "get sponge", "go left", "clean"]
+    names = [
+        "get sponge",
+        "go right",
+        "clean",
+        "go home",
+        "drop sponge",
+        "go left",
+        "get cup",
+        "go right",
+        "drop cup",
+        "go home",
+        "get sponge",
+        "go left",
+        "clean",
+    ]
     state = task.START
     for name in names:
         state = int(task.TRANSITIONS[state, task.action_code(name)])
@@ -48,7 +69,7 @@ def test_optimal_actions_step_one_closer_to_final():
             assert task.DISTANCE_TO_FINAL[nxt] == task.DISTANCE_TO_FINAL[state] - 1
     assert not task.OPTIMAL_ACTIONS[task.FINAL].any()
     # Every non-final state has at least one optimal action.
-    assert task.OPTIMAL_ACTIONS[:task.FINAL].any(axis=1).all()
+    assert task.OPTIMAL_ACTIONS[: task.FINAL].any(axis=1).all()
 
 
 def test_expected_random_afforded_walk_is_221_actions():
@@ -70,9 +91,9 @@ def test_random_walk_simulation_agrees_with_the_absorbing_chain():
 def test_preconditions():
     start = task.STATES[task.START]
     assert start == task.TaskState("home", "free", "left", "both dirty")
-    assert task.apply_action(start, task.GET_CUP) is None          # cup is on the left
-    assert task.apply_action(start, task.CLEAN) is None            # no sponge
-    assert task.apply_action(start, task.GO_HOME) is None          # already home
+    assert task.apply_action(start, task.GET_CUP) is None  # cup is on the left
+    assert task.apply_action(start, task.CLEAN) is None  # no sponge
+    assert task.apply_action(start, task.GO_HOME) is None  # already home
     holding_cup = task.TaskState("left", "cup", "hand", "both dirty")
     assert task.apply_action(holding_cup, task.GO_RIGHT).cup == "hand"
     assert task.apply_action(holding_cup, task.DROP_CUP).cup == "left"

@@ -7,12 +7,14 @@ project's one atomic writer, so a killed command never leaves half a file.
 from __future__ import annotations
 
 import argparse
+import typing
 from pathlib import Path
-
-from pydrake.systems.framework import Diagram
 
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import UsageError
+
+if typing.TYPE_CHECKING:  # pydrake is imported only by the commands that build a Diagram
+    from pydrake.systems.framework import Diagram
 
 
 def add_graphviz_argument(parser: argparse.ArgumentParser) -> None:

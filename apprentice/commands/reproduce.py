@@ -14,13 +14,12 @@ HELP = "Reproduce the paper's Fig. 11 (RL against IRL) and its table."
 DEFAULT_OUT = "results/reproduce"
 
 
-def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
-    """The options every experiment command shares: scenario, overrides, size and seed."""
-    parser.add_argument(
-        "--scenario",
-        metavar="FILE",
-        help="scenario YAML (see scenarios/); default: the paper's set-ups",
-    )
+def add_config_arguments(
+    parser: argparse.ArgumentParser,
+    scenario_help: str = "scenario YAML (see scenarios/); default: the paper's set-ups",
+) -> None:
+    """``--scenario FILE`` and ``--set FIELD=VALUE``: every command that loads a config."""
+    parser.add_argument("--scenario", metavar="FILE", help=scenario_help)
     parser.add_argument(
         "--set",
         metavar="FIELD=VALUE",
@@ -30,6 +29,11 @@ def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
         help="override one config field, e.g. --set learner.epsilon=0.1 "
         "(repeatable; applied after the scenario)",
     )
+
+
+def add_experiment_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options every experiment command shares: scenario, overrides, size and seed."""
+    add_config_arguments(parser)
     parser.add_argument("--runs", type=int, help="runs per set-up (default 100)")
     parser.add_argument("--episodes", type=int, help="episodes per run (default 100)")
     parser.add_argument("--seed", type=int, help="the one seed all randomness flows from")

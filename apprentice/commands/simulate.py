@@ -24,19 +24,12 @@ POLICIES = ("learn", "optimal", "qtable")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--scenario",
-        metavar="FILE",
-        help="scenario YAML, e.g. scenarios/baxter.yaml (default: the built-in "
-        "settings, which that file spells out)",
-    )
-    parser.add_argument(
-        "--set",
-        metavar="FIELD=VALUE",
-        action="append",
-        default=[],
-        dest="overrides",
-        help="override one config field (repeatable)",
+    from apprentice.commands.reproduce import add_config_arguments
+
+    add_config_arguments(
+        parser,
+        "scenario YAML, e.g. scenarios/baxter.yaml (default: the built-in settings, which that "
+        "file spells out)",
     )
     from apprentice.diagrams.config import ROBOTS
 

@@ -11,6 +11,7 @@ pause, resume and stop) are one channel; lines typed in this terminal another; W
 
 import argparse
 
+from apprentice.commands.reproduce import add_config_arguments
 from apprentice.systems.errors import UsageError
 
 NAME = "teach"
@@ -65,17 +66,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=0,
         help="the seed of the learner's own random choices (default 0)",
     )
-    parser.add_argument(
-        "--scenario", metavar="FILE", help="scenario YAML for the learner and robot settings"
-    )
-    parser.add_argument(
-        "--set",
-        metavar="FIELD=VALUE",
-        action="append",
-        default=[],
-        dest="overrides",
-        help="override one config field (repeatable)",
-    )
+    add_config_arguments(parser, "scenario YAML for the learner and robot settings")
 
 
 def _channels(args) -> list[str]:

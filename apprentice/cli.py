@@ -22,7 +22,7 @@ COMMAND_MODULES = {
     ),
     "train-affordances": (
         "train_affordances",
-        "Train the affordance networks and save their weights under models/.",
+        "Train the affordance networks and save their weights (default: the user cache).",
     ),
     "simulate": (
         "simulate",

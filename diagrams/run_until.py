@@ -45,17 +45,15 @@ def AdvanceUntilDone(
     simulator.set_monitor(monitor)
     try:
         simulator.Initialize()
-        if done(system.GetMyContextFromRoot(simulator.get_context())):
+        if done(context):
             return
-        while simulator.get_context().get_time() < time_bound and not done(
-            system.GetMyContextFromRoot(simulator.get_context())
-        ):
+        while simulator.get_context().get_time() < time_bound and not done(context):
             simulator.AdvanceTo(time_bound)
             if on_termination is None or not on_termination(simulator.get_mutable_context()):
                 break
     finally:
         simulator.clear_monitor()
-    if not done(system.GetMyContextFromRoot(simulator.get_context())):
+    if not done(context):
         raise SimulationDidNotFinish(
             f"{system.get_name()} had not finished at t = {time_bound:g} s"
         )

@@ -88,13 +88,8 @@ def speak(
     said = advice.action >= 0
     runs = len(said)
     if not said.any():
-        none = np.full(runs, -1, dtype=np.int64)
-        return Utterance(
-            sentence=none,
-            voice=none,
-            draw=none,
-            intended=none,
-            correct=np.zeros(runs, bool),
+        return dataclasses.replace(
+            Utterance.silent(runs),
             step=advice.step,
             audio=(None,) * runs if synthesizer is not None else (),
         )

@@ -193,10 +193,20 @@ def MakeCleaningDiagram(
     affordances = builder.AddNamedSystem(
         "affordance_predictor", AffordancePredictor(affordance_model)
     )
+    # A person's session stops by its own monitor, after the teacher's desk has seen the last
+    # step (see Learner); every other Diagram is ended by the learner's last decision.
+    taught_by_a_person = config.teacher.kind == "human"
     learner = builder.AddNamedSystem(
-        "learner", Learner(sarsa_parameters(config), keys, period=period, offset=period / 2)
+        "learner",
+        Learner(
+            sarsa_parameters(config),
+            keys,
+            period=period,
+            offset=period / 2,
+            ends_simulation=not taught_by_a_person,
+        ),
     )
-    if config.teacher.kind == "human":
+    if taught_by_a_person:
         from apprentice.diagrams.human_teaching import AddHumanTeacher
 
         teacher = AddHumanTeacher(builder, config, period, meshcat, **(human or {}))
@@ -232,15 +242,17 @@ def MakeCleaningDiagram(
 def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
     """Run the Diagram until every run has finished its episodes; return the learner state.
 
-    A Simulator monitor stops the run at the decision that ends the last episode.
+    The learner ends the simulation at the decision that ends the last episode (or, in a
+    person's session, a monitor after that step).
     """
     simulator = Simulator(cleaning.diagram)
     learner = cleaning.learner
     AdvanceUntilDone(
         simulator,
         learner,
-        lambda context: learner.learner_state(context).done.all(),
+        lambda context: learner.learner_state(context).all_done(),
         cleaning.time_bound,
         on_termination=cleaning.on_termination,
+        ends_itself=learner.ends_simulation,
     )
     return learner.learner_state(learner.GetMyContextFromRoot(simulator.get_context()))

@@ -1,8 +1,10 @@
-"""Running a Diagram until its decision-maker says every run is done, by a Simulator monitor.
+"""Running a Diagram until its decision-maker says every run is done.
 
-The monitor is Drake's own way to stop a simulation on a condition: it is called after every
-step, and returning ``EventStatus.ReachedTermination`` makes ``AdvanceTo`` return at once, so
-no run overshoots its last episode and no caller polls in chunks.
+Drake's own way to stop a simulation on a condition is an ``EventStatus.ReachedTermination``,
+which makes ``AdvanceTo`` return at once, so no run overshoots its last episode and no caller
+polls in chunks. Either the decision-maker returns it from its own event (the ``Learner`` does,
+so nothing else runs per step), or a Simulator monitor, called after every step, checks
+``done`` and returns it.
 """
 
 from __future__ import annotations
@@ -24,13 +26,15 @@ def AdvanceUntilDone(
     time_bound: float,
     on_step: typing.Callable[[Context], None] | None = None,
     on_termination: typing.Callable[[Context], bool] | None = None,
+    ends_itself: bool = False,
 ) -> None:
     """Advance ``simulator`` until ``done(context of system)`` holds, at most to ``time_bound``.
 
     ``on_step`` (if given) sees ``system``'s context after every step, e.g. to show progress.
     ``on_termination`` (if given) is called with the root context when another system ended
     ``AdvanceTo`` early (the Baxter station's RESET); when it returns True (it handled it) the
-    simulation goes on.
+    simulation goes on. ``ends_itself``: ``system`` returns ``ReachedTermination`` from its
+    own event once ``done`` holds, so the monitor is installed only for ``on_step``.
     """
     # The simulator keeps one root context, so the system's subcontext is looked up once.
     context = system.GetMyContextFromRoot(simulator.get_context())
@@ -42,7 +46,8 @@ def AdvanceUntilDone(
             return EventStatus.ReachedTermination(system, "every run has finished its episodes")
         return EventStatus.DidNothing()
 
-    simulator.set_monitor(monitor)
+    if on_step is not None or not ends_itself:
+        simulator.set_monitor(monitor)
     try:
         simulator.Initialize()
         if done(context):

@@ -49,9 +49,12 @@ def advise(params: AdviseParameters, keys: np.ndarray, observation: Observation)
     """The teacher's advice for every run's current observation."""
     state, step = observation.state, observation.step
     runs = len(state)
-    silent = np.full(runs, NO_ACTION, dtype=np.int64)
     if not params.enabled:
-        return Advice(action=silent, correct=np.zeros(runs, bool), step=step.copy())
+        return Advice(
+            action=np.full(runs, NO_ACTION, dtype=np.int64),
+            correct=np.zeros(runs, bool),
+            step=step.copy(),
+        )
     wrong_advice = params.inconsistency == "wrong_advice"
     u = counter_rng.uniform_streams(
         keys,
@@ -65,10 +68,8 @@ def advise(params: AdviseParameters, keys: np.ndarray, observation: Observation)
     best = counter_rng.choose_among(optimal, u[2])
     if wrong_advice:
         wrong = counter_rng.choose_among(~optimal, u[3])
-        action, correct = np.where(consistent, best, wrong), consistent
+        action, correct = np.where(consistent, best, wrong), speaks & consistent
     else:
         speaks &= consistent
-        action, correct = best, np.ones(runs, bool)
-    return Advice(
-        action=np.where(speaks, action, NO_ACTION), correct=speaks & correct, step=step.copy()
-    )
+        action, correct = best, speaks  # all that is said is optimal
+    return Advice(action=np.where(speaks, action, NO_ACTION), correct=correct, step=step.copy())

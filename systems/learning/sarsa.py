@@ -27,6 +27,7 @@ import dataclasses
 
 import numpy as np
 
+from apprentice.systems.learning.spare_buffer import own_array
 from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import RESET, AffordanceMask, HeardInstruction, Observation
 from apprentice.systems.task.task_model import NUM_ACTIONS, NUM_STATES
@@ -95,9 +96,14 @@ class SarsaState:
         """(R,) bool: the run has finished all its episodes."""
         return self.episode >= self.episode_actions.shape[1]
 
+    def all_done(self) -> bool:
+        """Every run has finished all its episodes (one reduction, not ``done.all()``'s two)."""
+        return bool(np.minimum.reduce(self.episode) >= self.episode_actions.shape[1])
+
     def __post_init__(self):
         self._shared = False
         self._counters = None
+        self._spares = {}
 
     def __deepcopy__(self, memo) -> SarsaState:
         # Drake copies abstract state twice per unrestricted update (the context's into its
@@ -106,12 +112,15 @@ class SarsaState:
         # them, so an update copies the arrays once, and no state ever sees another's writes.
         twin = object.__new__(SarsaState)
         twin.__dict__.update(self.__dict__)
+        twin._spares = dict(self._spares)
         twin._shared = self._shared = True
         return twin
 
     def make_writable(self) -> None:
         """Own the arrays before writing to them in place (see ``__deepcopy__``). The keys are
-        never written, so they stay shared."""
+        never written, so they stay shared. The arrays written at a few entries per update
+        (Q-values, episode records) are made from the previous version's buffer where nothing
+        observes it any more (``spare_buffer``), the others are copied."""
         if not self._shared:
             return
         block = self._counters
@@ -120,16 +129,28 @@ class SarsaState:
             for name, row in zip(_COUNTER_FIELDS, block):
                 setattr(self, name, row)
             self._counters = block
-            names = _BLOCK_FIELDS
+            copied = ("in_episode",)
         else:  # built field by field: copy field by field
             self._counters = None
-            names = _SARSA_FIELDS
-        for name in names:
+            copied = _COUNTER_FIELDS + ("in_episode",)
+        for name in copied:
             setattr(self, name, getattr(self, name).copy())
+        spares = {}
+        for name in _SPARSELY_WRITTEN:
+            array, spares[name] = own_array(getattr(self, name), self._spares.get(name))
+            setattr(self, name, array)
+        self._spares = spares
         self._shared = False
 
+    def put(self, name: str, flat_index: np.ndarray, values: np.ndarray) -> None:
+        """``np.put`` into one of the sparsely written arrays (after ``make_writable``), noted
+        for the spare buffer; neither argument may be changed afterwards."""
+        np.put(getattr(self, name), flat_index, values)
+        spare = self._spares.get(name)
+        if spare is not None:
+            spare.record(flat_index, values)
 
-_SARSA_FIELDS = tuple(field.name for field in dataclasses.fields(SarsaState))
+
 _COUNTER_FIELDS = (
     "state",
     "action",
@@ -144,8 +165,8 @@ _COUNTER_FIELDS = (
     "command_action",
     "command_sequence",
 )
-_BLOCK_FIELDS = ("q", "in_episode", "episode_actions", "episode_rewards")
-"""The fields that are not rows of the counter block, and not the keys."""
+_SPARSELY_WRITTEN = ("q", "episode_actions", "episode_rewards")
+"""The fields an update writes at a few entries (``SarsaState.put``), not whole rows."""
 
 
 def epsilon_greedy(
@@ -169,7 +190,7 @@ def epsilon_greedy(
 
 def fresh_runs(learner: SarsaState, observation: Observation) -> np.ndarray:
     """Indices of the runs with an observation newer than the last one acted upon."""
-    return np.flatnonzero((observation.step > learner.last_step) & ~learner.done)
+    return ((observation.step > learner.last_step) & ~learner.done).nonzero()[0]
 
 
 def sarsa_decide(
@@ -203,31 +224,36 @@ def decide_fresh(
     # every run is fresh (all but the last periods of a batch), a slice, which is a view
     # rather than a gather. The Q-table is always indexed by ``runs``.
     pick = runs if runs.size < len(learner.keys) else slice(None)
-    learner.last_step[pick] = observation.step[pick]
+    steps = observation.step[pick]
+    learner.last_step[pick] = steps
     new_state = observation.state[pick]
     afforded = affordances.afforded[pick]
-    steps = observation.step[pick]
     keys = learner.keys[pick]
-    starting = ~learner.in_episode[pick]
-    terminal = ~starting & observation.terminated[pick]
-    truncated = ~starting & ~terminal & (learner.actions_in_episode[pick] >= params.max_actions)
-    continuing = ~starting & ~terminal & ~truncated
+    # A run not in an episode starts one; a run in one ends it (terminal or truncated) or
+    # continues it.
+    in_episode = learner.in_episode[pick]
+    terminal = in_episode & observation.terminated[pick]
+    truncated = in_episode & ~terminal & (learner.actions_in_episode[pick] >= params.max_actions)
+    ending = terminal | truncated
+    continuing = in_episode & ~ending
 
     choice = epsilon_greedy(learner.q[runs, new_state], afforded, keys, steps, params.epsilon)
     choice = _follow_heard_advice(learner, pick, continuing, choice, afforded, heard, observation)
 
     old_state, old_action = learner.state[pick], learner.action[pick]
     reward = observation.reward[pick]
-    q_old = learner.q[runs, old_state, old_action]
+    q_index = np.ravel_multi_index((runs, old_state, old_action), learner.q.shape)
+    q_old = learner.q.reshape(-1)[q_index]
     bootstrap = np.where(continuing, learner.q[runs, new_state, np.maximum(choice, 0)], 0.0)
-    update = continuing | terminal
+    # One scatter for every fresh run: the runs that do not update (episode starts and
+    # truncations) write their old value back, which is cheaper than selecting the others.
     q_new = q_old + params.alpha * (reward + params.gamma * bootstrap - q_old)
-    learner.q[runs[update], old_state[update], old_action[update]] = q_new[update]
+    learner.put("q", q_index, np.where(continuing | terminal, q_new, q_old))
 
-    ending = terminal | truncated
-    _record_episodes(learner, runs[ending], np.where(terminal, reward, 0.0)[ending])
+    if np.count_nonzero(ending):  # (a direct C call: ndarray.any() wraps it in Python)
+        _record_episodes(learner, runs[ending], np.where(terminal, reward, 0.0)[ending])
 
-    acting = starting | continuing
+    acting = ~ending  # starting or continuing
     learner.state[pick] = np.where(acting, new_state, old_state)
     learner.action[pick] = np.where(acting, choice, old_action)
     learner.in_episode[pick] = acting
@@ -262,9 +288,9 @@ def _follow_heard_advice(
 
 
 def _record_episodes(learner: SarsaState, runs: np.ndarray, rewards: np.ndarray) -> None:
-    episode = learner.episode[runs]
-    learner.episode_actions[runs, episode] = learner.actions_in_episode[runs]
-    learner.episode_rewards[runs, episode] = rewards
+    index = runs * learner.episode_actions.shape[1] + learner.episode[runs]
+    learner.put("episode_actions", index, learner.actions_in_episode[runs])
+    learner.put("episode_rewards", index, rewards)
     learner.episode[runs] += 1
     learner.actions_in_episode[runs] = 0
 

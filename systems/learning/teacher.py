@@ -1,7 +1,9 @@
 """``Teacher``: the advise teacher as a Drake LeafSystem (wraps ``advise.advise``).
 
 Stateless: the advice is a pure function of the robot's observation (randomness keyed by the
-observation step), so Drake computes it on demand and caches it.
+observation step), so Drake computes it on demand and caches it. A teacher that takes no part
+(``enabled=False``, the RL set-ups) says nothing whatever it observes: its output depends on
+nothing, so Drake computes it once, and the hearing systems behind it never recompute either.
 """
 
 from __future__ import annotations
@@ -26,12 +28,19 @@ class Teacher(LeafSystem):
         self._observation = self.DeclareAbstractInputPort(
             "observation", AbstractValue.Make(Observation.initial(runs, START))
         )
+        if params.enabled:
+            calc, prerequisite = self._calc_advice, self._observation.ticket()
+        else:
+            calc, prerequisite = self._calc_silence, self.nothing_ticket()
         self.DeclareAbstractOutputPort(
             "advice",
             lambda: AbstractValue.Make(Advice.silent(runs)),
-            self._calc_advice,
-            prerequisites_of_calc={self._observation.ticket()},
+            calc,
+            prerequisites_of_calc={prerequisite},
         )
 
     def _calc_advice(self, context, output) -> None:
         output.set_value(advise(self._params, self._keys, self._observation.Eval(context)))
+
+    def _calc_silence(self, context, output) -> None:
+        output.set_value(Advice.silent(len(self._keys)))

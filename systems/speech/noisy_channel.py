@@ -26,7 +26,7 @@ def hear_through_channel(
         raise ValueError(f"sentence accuracy {sentence_accuracy!r} must be between 0 and 1")
     said = advice.action >= 0
     runs = len(said)
-    if not said.any():
+    if not np.count_nonzero(said):  # (a direct C call: ndarray.any() wraps it in Python)
         return HeardInstruction(
             action=advice.action.copy(),
             confidence=np.zeros(runs),

@@ -87,7 +87,7 @@ def speak(
     empty)."""
     said = advice.action >= 0
     runs = len(said)
-    if not said.any():
+    if not np.count_nonzero(said):  # (a direct C call: ndarray.any() wraps it in Python)
         return dataclasses.replace(
             Utterance.silent(runs),
             step=advice.step,
@@ -152,7 +152,7 @@ def _heard(
 def hear_cached(table: ReplayTable, utterance: Utterance) -> HeardInstruction:
     """Cached mode: look every run's utterance up in the pool's replay table."""
     said = utterance.sentence >= 0
-    if not said.any():
+    if not np.count_nonzero(said):
         runs = len(said)
         return _heard(
             utterance,

@@ -20,12 +20,16 @@ _TO_UNIT = 1.0 / float(1 << 53)
 
 def _mix(z: np.ndarray) -> np.ndarray:
     """SplitMix64's finaliser, elementwise (in place on a fresh array: ``z`` is consumed)."""
-    z ^= z >> np.uint64(30)
+    shifted = z >> _S30
+    z ^= shifted
     z *= _M1
-    z ^= z >> np.uint64(27)
+    z ^= np.right_shift(z, _S27, out=shifted)
     z *= _M2
-    z ^= z >> np.uint64(31)
+    z ^= np.right_shift(z, _S31, out=shifted)
     return z
+
+
+_S30, _S27, _S31 = np.uint64(30), np.uint64(27), np.uint64(31)
 
 
 def run_keys(seed: int, label: str, run_indices: np.ndarray | list[int]) -> np.ndarray:
@@ -55,12 +59,17 @@ def uniform(keys: np.ndarray, counters: np.ndarray, stream: int) -> np.ndarray:
 
 def uniform_streams(keys: np.ndarray, counters: np.ndarray, streams: tuple[int, ...]) -> np.ndarray:
     """``uniform`` for several streams at once: shape (len(streams), runs), in one pass."""
-    # Unsigned array arithmetic wraps modulo 2**64 silently, which is what the mixer wants.
-    counters = np.asarray(counters, dtype=np.uint64)
-    if counters.size and (counters == counters[0]).all():
-        inner = _lockstep_inner(int(counters[0]), tuple(streams))
+    counters = np.asarray(counters)
+    first = counters[0] if counters.size else 0
+    # (count_nonzero is a direct C call; ndarray.any() wraps it in Python.)
+    if counters.size and not np.count_nonzero(counters != first):
+        inner = _lockstep_inner(int(first), tuple(streams))
     else:
-        counter = counters[None, :] * _STREAM_STRIDE + np.asarray(streams, np.uint64)[:, None]
+        # Unsigned array arithmetic wraps modulo 2**64 silently, which is what the mixer wants.
+        counter = (
+            counters.astype(np.uint64)[None, :] * _STREAM_STRIDE
+            + np.asarray(streams, np.uint64)[:, None]
+        )
         inner = _mix(counter * _GOLDEN + _GOLDEN)
     z = _mix(np.asarray(keys, dtype=np.uint64)[None, :] ^ inner)
     z >>= np.uint64(11)

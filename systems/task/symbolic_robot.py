@@ -22,7 +22,7 @@ def execute_commands(
     command keep their observation unchanged.
     """
     new = command.sequence > executed
-    if not new.any():
+    if not np.count_nonzero(new):  # (a direct C call: ndarray.any() wraps it in Python)
         return observation, executed
     action = command.action
     reset = new & (action == RESET)

@@ -70,3 +70,20 @@ def test_learning_curves_have_the_shape_of_fig_11(hearing, final_at_most):
     for curve in curves.values():
         assert 13.0 <= curve[-10:].mean() <= final_at_most
     assert curves["rl"][0] > 150  # a random afforded walk: 221 on average
+
+
+def test_the_learner_ends_the_simulation_at_the_decision_that_ends_the_last_episode():
+    from pydrake.systems.analysis import Simulator, SimulatorStatus
+
+    config = load_config(overrides=["episodes=3", "hearing.mode=channel"])
+    cleaning = MakeCleaningDiagram(config, "rl", range(2))
+    simulator = Simulator(cleaning.diagram)
+    status = simulator.AdvanceTo(cleaning.time_bound)
+    assert status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition
+    assert "every run has finished its episodes" in status.FormatMessage()
+    learner = cleaning.learner.learner_state(
+        cleaning.learner.GetMyContextFromRoot(simulator.get_context())
+    )
+    assert learner.all_done()
+    # It stops at the mid-period decision on the last observation (step k is observed at k s).
+    assert simulator.get_context().get_time() == learner.last_step.max() + 0.5

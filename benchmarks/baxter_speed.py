@@ -14,6 +14,15 @@ episode in at most 30 s of wall time.
   (the other objects standing at their start places), ``--repeats`` times each, each plan
   seeded as the executor seeds it (RRTConnect, simplification and dense re-check included).
 - ``--profile``: the Python functions that take the most time in one more episode (cProfile).
+- ``--floor``: where the station's cost beyond the bare plant comes from, over the same logged
+  motion, each variant against the bare plant (best of 3, alternating): the desired state from
+  a minimal Python system instead of the C++ trajectory source (what any Python source of the
+  arm's command costs per step); that and a minimal Python system on the applied-spatial-force
+  input (an empty force list that reads the plant's state); and the bare plant with the
+  station's suction cup replaying the executor's logged suction switch, so that it picks up,
+  carries and presses the objects as the station does (the cup's Python force and the physics
+  of held and pressed objects). What the last leaves to the station's rate is the executor,
+  the differential IK, the dirt and the estimator.
 
 Prints the machine's calibration line (``benchmarks/calibration.py``) first and the load
 average between the parts: the machine is shared. Beside each wall-clock real-time factor it
@@ -24,6 +33,7 @@ whatever the other load).
 """
 
 import argparse
+import contextlib
 import cProfile
 import itertools
 import os
@@ -32,16 +42,19 @@ import statistics
 import time
 
 from calibration import print_calibration
+from pydrake.common.value import Value
+from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from apprentice.diagrams.baxter_driver import BaxterDriver
 from apprentice.diagrams.baxter_plant import AddBaxterPlant
-from apprentice.diagrams.baxter_station import MakeBaxterStation
+from apprentice.diagrams.baxter_station import AddSuctionCup, MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.baxter.skill_executor import plan_seed
+from apprentice.systems.baxter.suction_cup import SuctionCup
 from apprentice.systems.task.messages import RESET
 from apprentice.systems.task.task_model import CLEAN, GET_SPONGE, GO_RIGHT, optimal_plan
 
@@ -70,24 +83,132 @@ def run_episodes(driver: BaxterDriver, episodes: int) -> list:
     return results
 
 
-def bare_plant_speed(config, start_arm, log) -> tuple:
-    """(wall s, simulated s, CPU s) of the bare plant replaying the logged desired state."""
+class PythonTrajectorySource(LeafSystem):
+    """The desired state from a trajectory, evaluated in Python at every step (``--floor``)."""
+
+    def __init__(self, trajectory):
+        super().__init__()
+        self._trajectory = trajectory
+        self.DeclareVectorOutputPort(
+            "desired_state",
+            trajectory.rows(),
+            self._calc,
+            prerequisites_of_calc={self.time_ticket()},
+        )
+
+    def _calc(self, context, output) -> None:
+        output.SetFromVector(self._trajectory.value(context.get_time()).ravel())
+
+
+class NoForces(LeafSystem):
+    """An empty applied-force list that depends on the plant's state (``--floor``)."""
+
+    def __init__(self, plant):
+        super().__init__()
+        self._state = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
+        self.DeclareAbstractOutputPort(
+            "applied_forces",
+            lambda: Value([ExternallyAppliedSpatialForce()]),
+            lambda context, output: output.set_value([]),
+            prerequisites_of_calc={self._state.ticket()},
+        )
+
+
+def bare_plant_speed(
+    config, start_arm, log, python_source=False, python_forces=False, suction_log=None
+) -> tuple:
+    """(wall s, simulated s, CPU s) of the bare plant replaying the logged desired state;
+    ``python_source``, ``python_forces``, ``suction_log``: see ``--floor``."""
     builder = DiagramBuilder()
     physics = AddBaxterPlant(builder, config)
     physics.set_start_as_default(config, start_arm)
     times, values = log.sample_times(), log.data()
+    trajectory = PiecewisePolynomial.FirstOrderHold(times - times[0], values)
     source = builder.AddSystem(
-        TrajectorySource(PiecewisePolynomial.FirstOrderHold(times - times[0], values))
+        PythonTrajectorySource(trajectory) if python_source else TrajectorySource(trajectory)
     )
     builder.Connect(
         source.get_output_port(), physics.plant.get_desired_state_input_port(physics.baxter)
     )
+    if suction_log is not None:
+        switch = builder.AddSystem(
+            TrajectorySource(
+                PiecewisePolynomial.ZeroOrderHold(
+                    suction_log.sample_times() - times[0], suction_log.data()
+                )
+            )
+        )
+        cup = AddSuctionCup(builder, physics, config)
+        builder.Connect(switch.get_output_port(), cup.GetInputPort("suction_on"))
+    elif python_forces:
+        forces = builder.AddSystem(NoForces(physics.plant))
+        builder.Connect(physics.plant.get_state_output_port(), forces.get_input_port())
+        builder.Connect(
+            forces.get_output_port(), physics.plant.get_applied_spatial_force_input_port()
+        )
     simulator = Simulator(builder.Build())
     simulator.Initialize()
     duration = float(times[-1] - times[0])
     began, cpu = time.perf_counter(), time.process_time()
     simulator.AdvanceTo(duration)
     return time.perf_counter() - began, duration, time.process_time() - cpu
+
+
+def print_floor(config, station, driver) -> None:
+    """``--floor``: each variant's CPU-second rate against the bare plant's (best of 3 each,
+    the variants alternating)."""
+    log = station.command_log.FindLog(driver.context)
+    suction_log = station.suction_log.FindLog(driver.context)
+    variants = {
+        "bare plant (C++ trajectory source)": {},
+        "desired state from a Python system": dict(python_source=True),
+        "... and an empty Python force list": dict(python_source=True, python_forces=True),
+        "bare plant with the suction cup, replaying its switch": dict(suction_log=suction_log),
+    }
+    best = dict.fromkeys(variants, 0.0)
+    cup_share = 1.0
+    for _ in range(3):
+        for label, kwargs in variants.items():
+            with timed_suction_callbacks() as in_cup:
+                _, sim, cpu = bare_plant_speed(config, station.start_arm, log, **kwargs)
+            if sim / cpu > best[label]:
+                best[label] = sim / cpu
+                if "suction_log" in kwargs:
+                    cup_share = in_cup[0] / cpu
+    bare = best["bare plant (C++ trajectory source)"]
+    for label, rate in best.items():
+        print(f"floor: {label}: {rate:.2f} simulated s per CPU s, {rate / bare:.2f} of the bare")
+    with_cup = best["bare plant with the suction cup, replaying its switch"]
+    print(
+        f"floor: of the last, {100 * cup_share:.0f} % of the CPU time was inside the cup's "
+        f"Python callbacks; without them it would run at {with_cup / (1 - cup_share):.2f} "
+        f"simulated s per CPU s, {with_cup / (1 - cup_share) / bare:.2f} of the bare plant"
+    )
+
+
+@contextlib.contextmanager
+def timed_suction_callbacks():
+    """Accumulate the CPU time spent inside ``SuctionCup``'s force and update callbacks."""
+    spent = [0.0]
+    originals = {name: getattr(SuctionCup, name) for name in ("_calc_forces", "_update")}
+
+    def timed(method):
+        def wrapper(*args):
+            began = time.process_time()
+            try:
+                return method(*args)
+            finally:
+                spent[0] += time.process_time() - began
+
+        return wrapper
+
+    for name, method in originals.items():
+        setattr(SuctionCup, name, timed(method))
+    try:
+        yield spent
+    finally:
+        for name, method in originals.items():
+            setattr(SuctionCup, name, method)
 
 
 def planning_times(station, driver, repeats: int) -> list:
@@ -113,6 +234,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=3)
     parser.add_argument("--repeats", type=int, default=10)
+    parser.add_argument(
+        "--floor",
+        action="store_true",
+        help="measure the bare plant with minimal Python systems on its per-step inputs",
+    )
     parser.add_argument(
         "--profile",
         action="store_true",
@@ -144,6 +270,8 @@ def main() -> None:
         f"{(sim / wall) / (bare_sim / bare_wall):.2f} "
         f"({(sim / cpu) / (bare_sim / bare_cpu):.2f})"
     )
+    if args.floor:
+        print_floor(config, station, driver)
     print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     times = planning_times(station, driver, args.repeats)
     print(

@@ -47,7 +47,8 @@ class BaxterStation(Diagram):
         self, config, planner: ArmPlanner, key: int, meshcat=None, log_period: float | None = None
     ):
         """``log_period``: given, the arm's desired state (the switch's output) is logged at
-        that period into ``command_log`` (the speed benchmark replays it on the bare plant)."""
+        that period into ``command_log``, and the suction switch at every plant step into
+        ``suction_log`` (the speed benchmark replays them on the bare plant)."""
         super().__init__()
         self.config = config
         self.planner = planner
@@ -75,22 +76,7 @@ class BaxterStation(Diagram):
         )
         builder.Connect(diff_ik.GetOutputPort("desired_state"), switch.get_input_port(pose_port))
 
-        X_OG = {name: grasp_pose_in_body(plant, body) for name, body in physics.bodies.items()}
-        suction = builder.AddNamedSystem(
-            "suction_cup",
-            SuctionCup(
-                plant,
-                physics.tip,
-                physics.bodies,
-                X_OG,
-                config.suction_range,
-                config.suction_tolerance,
-            ),
-        )
-        builder.Connect(state_port, suction.GetInputPort("plant_state"))
-        builder.Connect(
-            suction.GetOutputPort("applied_forces"), plant.get_applied_spatial_force_input_port()
-        )
+        suction = AddSuctionCup(builder, physics, config)
 
         wiper = builder.AddNamedSystem(
             "dirt_wiper", DirtWiper(config, plant, physics.bodies["sponge"], physics.table, meshcat)
@@ -144,9 +130,12 @@ class BaxterStation(Diagram):
         builder.ExportInput(executor.GetInputPort("command"), "command")
         builder.ExportOutput(executor.GetOutputPort("observation"), "observation")
         builder.ExportOutput(executor.GetOutputPort("busy"), "busy")
-        self.command_log = None
+        self.command_log = self.suction_log = None
         if log_period is not None:
             self.command_log = LogVectorOutput(switch.get_output_port(), builder, log_period)
+            self.suction_log = LogVectorOutput(
+                executor.GetOutputPort("suction_on"), builder, plant.time_step()
+            )
         visualizer = None
         if meshcat is not None:
             visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat)
@@ -209,6 +198,30 @@ class BaxterStation(Diagram):
             return False
         self.reset(context)
         return True
+
+
+def AddSuctionCup(builder, physics, config) -> SuctionCup:
+    """The station's suction cup on ``physics`` (``AddBaxterPlant``'s), reading the plant's
+    state and acting through its applied spatial force input; its ``suction_on`` input is left
+    for the caller to connect."""
+    plant = physics.plant
+    X_OG = {name: grasp_pose_in_body(plant, body) for name, body in physics.bodies.items()}
+    suction = builder.AddNamedSystem(
+        "suction_cup",
+        SuctionCup(
+            plant,
+            physics.tip,
+            physics.bodies,
+            X_OG,
+            config.suction_range,
+            config.suction_tolerance,
+        ),
+    )
+    builder.Connect(plant.get_state_output_port(), suction.GetInputPort("plant_state"))
+    builder.Connect(
+        suction.GetOutputPort("applied_forces"), plant.get_applied_spatial_force_input_port()
+    )
+    return suction
 
 
 def MakeBaxterStation(

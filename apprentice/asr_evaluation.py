@@ -22,17 +22,6 @@ from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS, TABLE_II
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.speech.speech_cache import SpeechCache, replay_table
 
-COLUMNS = (
-    "microphone",
-    "placement",
-    "utterances",
-    "wer_raw",
-    "ser_raw",
-    "wer",
-    "ser",
-    "class_error",
-)
-
 
 @dataclasses.dataclass(frozen=True)
 class Scores:

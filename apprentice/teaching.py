@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from apprentice.results import RunFolder, npz_bytes
+from apprentice.sweep_summary import OPTIMUM
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import UsageError
 
@@ -81,12 +82,12 @@ def actions_plot_png(episode_actions: np.ndarray, records: typing.Sequence) -> b
     figure = Figure(figsize=(7.5, 5.0))
     top, bottom = figure.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 1.4]})
     top.plot(episodes, episode_actions, "o-", color="tab:blue", label="actions")
-    top.axhline(13, color="grey", ls="--", lw=1, label="optimum (13)")
+    top.axhline(OPTIMUM, color="grey", ls="--", lw=1, label=f"optimum ({OPTIMUM})")
     top.set_ylabel("actions in the episode")
-    if len(episode_actions) and episode_actions.max() > 20 * 13:
+    if len(episode_actions) and episode_actions.max() > 20 * OPTIMUM:
         top.set_yscale("log")
     else:
-        top.set_ylim(0, max(int(episode_actions.max(initial=13)) * 1.15, 16))
+        top.set_ylim(0, max(int(episode_actions.max(initial=OPTIMUM)) * 1.15, 16))
     top.legend(loc="best", fontsize=8)
     top.set_title("Teaching session: actions per episode and the person's advice")
     bottom.bar(episodes, followed, color="tab:green", label="followed")
@@ -177,7 +178,7 @@ class TeachingSession:
         ended = "done"
 
         def done(context) -> bool:
-            return bool(learner.learner_state(context).done.all()) or self.teacher.stopped
+            return bool(learner.learner_state(context).all_done()) or self.teacher.stopped
 
         def keep(context) -> None:
             state = learner.learner_state(context)

@@ -154,35 +154,42 @@ def bare_plant_speed(
     return time.perf_counter() - began, duration, time.process_time() - cpu
 
 
-def print_floor(config, station, driver) -> None:
+def print_floor(config, station, driver, station_rate: float) -> None:
     """``--floor``: each variant's CPU-second rate against the bare plant's (best of 3 each,
-    the variants alternating)."""
+    the variants alternating, none of them timed inside), the full station's
+    (``station_rate``, simulated s per CPU s) against the bare plant with and without the cup,
+    and, from one more run of the cup variant with its callbacks timed, an extrapolation of
+    that variant without the cup's Python time."""
     log = station.command_log.FindLog(driver.context)
-    suction_log = station.suction_log.FindLog(driver.context)
+    with_cup = dict(suction_log=station.suction_log.FindLog(driver.context))
     variants = {
         "bare plant (C++ trajectory source)": {},
         "desired state from a Python system": dict(python_source=True),
         "... and an empty Python force list": dict(python_source=True, python_forces=True),
-        "bare plant with the suction cup, replaying its switch": dict(suction_log=suction_log),
+        "bare plant with the suction cup, replaying its switch": with_cup,
     }
     best = dict.fromkeys(variants, 0.0)
-    cup_share = 1.0
     for _ in range(3):
         for label, kwargs in variants.items():
-            with timed_suction_callbacks() as in_cup:
-                _, sim, cpu = bare_plant_speed(config, station.start_arm, log, **kwargs)
-            if sim / cpu > best[label]:
-                best[label] = sim / cpu
-                if "suction_log" in kwargs:
-                    cup_share = in_cup[0] / cpu
+            _, sim, cpu = bare_plant_speed(config, station.start_arm, log, **kwargs)
+            best[label] = max(best[label], sim / cpu)
     bare = best["bare plant (C++ trajectory source)"]
+    cup = best["bare plant with the suction cup, replaying its switch"]
     for label, rate in best.items():
         print(f"floor: {label}: {rate:.2f} simulated s per CPU s, {rate / bare:.2f} of the bare")
-    with_cup = best["bare plant with the suction cup, replaying its switch"]
     print(
-        f"floor: of the last, {100 * cup_share:.0f} % of the CPU time was inside the cup's "
-        f"Python callbacks; without them it would run at {with_cup / (1 - cup_share):.2f} "
-        f"simulated s per CPU s, {with_cup / (1 - cup_share) / bare:.2f} of the bare plant"
+        f"floor: the full station: {station_rate:.2f} simulated s per CPU s, "
+        f"{station_rate / bare:.2f} of the bare plant, {station_rate / cup:.2f} of the bare "
+        "plant with the suction cup"
+    )
+    with timed_suction_callbacks() as in_cup:
+        _, _, cpu = bare_plant_speed(config, station.start_arm, log, **with_cup)
+    share = in_cup[0] / cpu
+    print(
+        f"floor: in a further timed run, {100 * share:.0f} % of the cup variant's CPU time "
+        f"was inside the cup's Python callbacks; without it (extrapolated, not measured) "
+        f"{cup / (1 - share):.2f} simulated s per CPU s, {cup / (1 - share) / bare:.2f} of "
+        "the bare plant"
     )
 
 
@@ -271,7 +278,7 @@ def main() -> None:
         f"({(sim / cpu) / (bare_sim / bare_cpu):.2f})"
     )
     if args.floor:
-        print_floor(config, station, driver)
+        print_floor(config, station, driver, sim / cpu)
     print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     times = planning_times(station, driver, args.repeats)
     print(

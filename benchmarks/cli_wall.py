@@ -83,9 +83,12 @@ def main() -> None:
         if len(codes) == 2:
             first, second = Path(scratch) / "0-0", Path(scratch) / "1-0"
             for name in COMPARED:
-                if (first / name).exists() or (second / name).exists():
+                here = [folder for folder in (first, second) if (folder / name).exists()]
+                if len(here) == 2:
                     same = filecmp.cmp(first / name, second / name, shallow=False)
                     print(f"  {name}: {'byte-identical' if same else 'DIFFERENT'}")
+                elif here:
+                    print(f"  {name}: written by one code only")
     medians = {name: statistics.median(values) for name, values in times.items()}
     for name, value in medians.items():
         print(f"{name:<40} median {value:6.1f} s wall over {args.repeats}")

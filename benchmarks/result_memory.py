@@ -82,7 +82,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, nargs=2, default=[200, 800])
     args = parser.parse_args()
     print_calibration()
-    setups = 3
+    setups = len(load_config().setups)  # assembly_peak's config: the default set-ups
     small, large = (assembly_peak(args.runs, e) for e in args.episodes)
     cells = [setups * args.runs * e for e in args.episodes]
     per_cell = (large - small) / (cells[1] - cells[0])

@@ -73,12 +73,12 @@ class BaxterStationConfig:
 
 def check_station_config(config: BaxterStationConfig, check) -> None:
     """Validate the ``baxter`` section with ``check(condition, field, value, requirement)``."""
-    check(
-        0.0005 <= config.time_step <= 0.01,
-        "baxter.time_step",
-        config.time_step,
-        "between 0.0005 and 0.01 s",
-    )
+
+    def between(name: str, low: float, high: float, unit: str = "") -> None:
+        value = getattr(config, name)
+        check(low <= value <= high, f"baxter.{name}", value, f"between {low:g} and {high:g}{unit}")
+
+    between("time_step", 0.0005, 0.01, " s")
     for name in ("table_center", "home", "left_zone", "right_zone"):
         value = getattr(config, name)
         check(len(value) == 2, f"baxter.{name}", value, "a list of two numbers [x, y]")
@@ -90,12 +90,7 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
             [x, y],
             "within the arm's reach (x 0.4..0.72 m, y -0.8..0.2 m, SPEC 5)",
         )
-    check(
-        0.05 <= config.zone_size <= 0.3,
-        "baxter.zone_size",
-        config.zone_size,
-        "between 0.05 and 0.3 m",
-    )
+    between("zone_size", 0.05, 0.3, " m")
     for name, margin in (
         ("home", HOME_MARGIN),
         ("left_zone", config.zone_size / 2),
@@ -128,19 +123,9 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
             f"clear of the {name.replace('_', ' ')} {[x, y]} (the sponge kept at "
             "home must not stand on a zone's dirt)",
         )
-    check(2 <= config.dirt_cells <= 12, "baxter.dirt_cells", config.dirt_cells, "between 2 and 12")
-    check(
-        0.5 <= config.clean_fraction <= 1.0,
-        "baxter.clean_fraction",
-        config.clean_fraction,
-        "between 0.5 and 1",
-    )
-    check(
-        0.14 <= config.hover_height <= 0.35,
-        "baxter.hover_height",
-        config.hover_height,
-        "between 0.14 and 0.35 m (a held cup must clear the table)",
-    )
+    between("dirt_cells", 2, 12)
+    between("clean_fraction", 0.5, 1.0)
+    between("hover_height", 0.14, 0.35, " m (a held cup must clear the table)")
     check(
         config.planner in PLANNERS,
         "baxter.planner",
@@ -159,18 +144,8 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
         config.cartesian_speed,
         "in (0, 0.5] m/s",
     )
-    check(
-        0.001 <= config.suction_tolerance <= 0.02,
-        "baxter.suction_tolerance",
-        config.suction_tolerance,
-        "between 0.001 and 0.02 m",
-    )
-    check(
-        0.001 <= config.suction_range <= 0.02,
-        "baxter.suction_range",
-        config.suction_range,
-        "between 0.001 and 0.02 m (a vacuum cup acts within a few mm)",
-    )
+    between("suction_tolerance", 0.001, 0.02, " m")
+    between("suction_range", 0.001, 0.02, " m (a vacuum cup acts within a few mm)")
     check(config.wipe_force > 0, "baxter.wipe_force", config.wipe_force, "positive (N)")
     check(config.wipe_speed > 0, "baxter.wipe_speed", config.wipe_speed, "positive (m/s)")
     check(config.wipe_time > 0, "baxter.wipe_time", config.wipe_time, "positive (s)")
@@ -180,12 +155,7 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
         config.press_force,
         f"between baxter.wipe_force = {config.wipe_force} and 30 N",
     )
-    check(
-        0.002 <= config.press_depth <= 0.03,
-        "baxter.press_depth",
-        config.press_depth,
-        "between 0.002 and 0.03 m",
-    )
+    between("press_depth", 0.002, 0.03, " m")
     check(config.poll_period > 0, "baxter.poll_period", config.poll_period, "positive")
     check(
         config.realtime_rate >= 0,

@@ -8,8 +8,6 @@ and restores whole-station snapshots (a Context clone: poses, suction, dirt, exe
 controller).
 """
 
-from time import perf_counter
-
 import numpy as np
 from pydrake.systems.analysis import Simulator, SimulatorStatus
 
@@ -34,8 +32,6 @@ class BaxterDriver:
         self.simulator.set_target_realtime_rate(realtime_rate)
         self.context = self.simulator.get_mutable_context()
         self._sequence = 0
-        self.wall_time = 0.0
-        """Wall-clock seconds spent in ``AdvanceTo`` so far."""
         station.GetInputPort("command").FixValue(self.context, ActionCommand.initial(1))
         self.station.reset(self.context)
         self.simulator.Initialize()
@@ -48,9 +44,7 @@ class BaxterDriver:
     def advance_to(self, time: float) -> None:
         """Advance the simulation, carrying out a RESET when the station asks for one."""
         while self.context.get_time() < time:
-            began = perf_counter()
             status = self.simulator.AdvanceTo(time)
-            self.wall_time += perf_counter() - began
             if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
                 self.station.handle_termination(self.context)
 

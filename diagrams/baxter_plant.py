@@ -68,9 +68,7 @@ class BaxterPlant:
     """The objects' bodies by name ("sponge", "cup")."""
     tip: object
     """The body of frame ``right_suction_tip`` (the suction cup's lip)."""
-    gripper: object
     table: object
-    gravity: object
     control_plant: MultibodyPlant
     """The Baxter alone, which the gravity compensation holds by reference (kept alive here)."""
 
@@ -148,9 +146,7 @@ def AddBaxterPlant(builder, config) -> BaxterPlant:
         baxter=baxter,
         bodies=bodies,
         tip=plant.GetBodyByName("right_suction_tip"),
-        gripper=plant.GetBodyByName("right_suction_gripper"),
         table=plant.GetBodyByName("table_top"),
-        gravity=gravity,
         control_plant=control_plant,
     )
 

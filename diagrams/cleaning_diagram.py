@@ -21,8 +21,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from apprentice.diagrams.config import ConfigError, ExperimentConfig, SetupConfig
 from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
 from apprentice.models.paper_numbers import sentence_accuracy
-from apprentice.systems.affordance.common import AffordanceModel
-from apprentice.systems.affordance.models import AffordanceAnswers, load_affordance_answers
+from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.affordance.predictor import AffordancePredictor
 from apprentice.systems.learning.advise import AdviseParameters
 from apprentice.systems.learning.learner import Learner
@@ -165,15 +164,13 @@ def MakeCleaningDiagram(
     setup_name: str,
     run_indices: typing.Sequence[int],
     meshcat=None,
-    affordance_model: AffordanceModel | AffordanceAnswers | None = None,
     human: dict | None = None,
 ) -> CleaningDiagram:
     """Build the Diagram that steps the given runs of one set-up of ``config``.
 
-    ``affordance_model`` is the trained predictor the learner asks, or its answers table; give
-    it when building many Diagrams (a worker, a sweep) so the weights are read once. Without it
-    the answers of the config's weights (``affordance.model``, ``affordance.weights``) are
-    loaded here (``models.load_affordance_answers``: no torch while the cached table is fresh).
+    The learner asks the answers of the config's affordance weights (``affordance.model``,
+    ``affordance.weights``; ``models.load_affordance_answers``: no torch while the table cached
+    beside the weights is fresh).
 
     With ``config.teacher.kind == "human"`` a ``HumanTeacher`` takes the teacher's and the
     hearing's place (and relays the robot's observation to the learner and the affordance
@@ -186,13 +183,8 @@ def MakeCleaningDiagram(
     builder = DiagramBuilder()
     robot = AddRobot(builder, config, len(keys), meshcat, keys)
     command_in, observation_out, period = robot.command, robot.observation, robot.period
-    if affordance_model is None:
-        affordance_model = load_affordance_answers(
-            config.affordance.model, config.affordance.weights
-        )
-    affordances = builder.AddNamedSystem(
-        "affordance_predictor", AffordancePredictor(affordance_model)
-    )
+    answers = load_affordance_answers(config.affordance.model, config.affordance.weights)
+    affordances = builder.AddNamedSystem("affordance_predictor", AffordancePredictor(answers))
     # A person's session stops by its own monitor, after the teacher's desk has seen the last
     # step (see Learner); every other Diagram is ended by the learner's last decision.
     taught_by_a_person = config.teacher.kind == "human"

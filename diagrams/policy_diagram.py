@@ -27,7 +27,6 @@ class PolicyDiagram:
 
     diagram: Diagram
     driver: PolicyDriver
-    decision_period: float
     time_bound: float
     """A simulated time by which the driver has surely finished (a bug if not)."""
     on_termination: typing.Callable | None = None
@@ -58,7 +57,6 @@ def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram
     return PolicyDiagram(
         diagram=diagram,
         driver=driver,
-        decision_period=period,
         time_bound=episode_time_bound(
             config.episodes, config.max_actions_per_episode, robot.action_time
         ),

@@ -104,7 +104,7 @@ class DirtWiper(LeafSystem):
         self.DeclareVectorOutputPort(
             "wiped_fraction", 2, self._calc_fraction, prerequisites_of_calc={self.xa_ticket()}
         )
-        self.DeclareVectorOutputPort(
+        self._press_force = self.DeclareVectorOutputPort(
             "press_force",
             1,
             self._calc_press_force,
@@ -155,7 +155,7 @@ class DirtWiper(LeafSystem):
         rubbed = self.field.rub(
             self.rubbed(context),
             X_WS,
-            self.normal_force(context),
+            float(self._press_force.Eval(context)[0]),
             float(np.linalg.norm(v.translational()[:2])),
             PERIOD,
         )

@@ -71,9 +71,9 @@ class Step:
     """One step of a skill (immutable: the executor's state shares them between copies).
 
     kinds: ``joints`` (follow ``trajectory``), ``line`` (the tip straight to ``target`` at
-    ``speed``), ``stroke`` (to ``xy`` at the pressed height), ``press`` (down at ``speed`` until
-    the sponge presses with ``force``, at most to ``target``'s height; ``force`` is then held
-    through the strokes), ``suction`` (switch to ``on``),
+    ``speed``), ``stroke`` (to ``xy`` at the pressed height), ``press`` (down at ``PRESS_SPEED``
+    until the sponge presses with ``force``, at most to ``target``'s height; ``force`` is then
+    held through the strokes), ``suction`` (switch to ``on``),
     ``check_held`` (fail unless the cup holds ``name``). Each waits ``settle`` s after it.
     ``cleanup`` steps run even after an earlier step failed (e.g. backing up)."""
 
@@ -188,7 +188,6 @@ class SkillPlanner:
             Step(
                 "press",
                 target=self._pose(strokes[0], resting - self.config.press_depth),
-                speed=PRESS_SPEED,
                 force=self.config.press_force,
             ),
         ]

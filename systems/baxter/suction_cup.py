@@ -182,7 +182,7 @@ class SuctionCup(LeafSystem):
     def _poses(self, scratch, index: int):
         X_WT = self._plant.EvalBodyPoseInWorld(scratch, self._tip)
         X_WO = self._plant.EvalBodyPoseInWorld(scratch, self._bodies[index])
-        return X_WT, X_WO, X_WO @ self._X_OG[index]
+        return X_WT, X_WO @ self._X_OG[index]
 
     def _update(self, context, state) -> None:
         grip = self.grip(context)
@@ -193,12 +193,12 @@ class SuctionCup(LeafSystem):
             return
         scratch = self._kinematics(context)
         if grip.held >= 0:
-            X_WT, _, X_WG = self._poses(scratch, grip.held)
+            X_WT, X_WG = self._poses(scratch, grip.held)
             if np.linalg.norm(X_WG.translation() - X_WT.translation()) > SUCTION_SEAL_STRETCH:
                 state.get_mutable_abstract_state(self._grip).set_value(Grip())
             return
         for index in range(len(self._bodies)):
-            X_WT, _, X_WG = self._poses(scratch, index)
+            X_WT, X_WG = self._poses(scratch, index)
             if not seal_failure(X_WT, X_WG, self._range, self._tolerance):
                 R_TG = (X_WT.rotation().inverse() @ X_WG.rotation()).matrix()
                 state.get_mutable_abstract_state(self._grip).set_value(Grip(index, R_TG))

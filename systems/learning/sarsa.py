@@ -74,13 +74,10 @@ class SarsaState:
     @staticmethod
     def initial(keys: np.ndarray, episodes: int) -> SarsaState:
         runs = len(keys)
-        # The (R,) counters are rows of one block, so that a copy of the state is five array
-        # copies, not seventeen (see ``make_writable``).
-        counters = np.zeros((len(_COUNTER_FIELDS), runs), dtype=np.int64)
-        rows = dict(zip(_COUNTER_FIELDS, counters))
+        rows = {name: np.zeros(runs, dtype=np.int64) for name in _COUNTER_FIELDS}
         rows["last_step"][:] = -1
         rows["command_action"][:] = -1
-        learner = SarsaState(
+        return SarsaState(
             keys=np.asarray(keys, dtype=np.uint64).copy(),
             q=np.zeros((runs, NUM_STATES, NUM_ACTIONS)),
             in_episode=np.zeros(runs, dtype=bool),
@@ -88,8 +85,6 @@ class SarsaState:
             episode_rewards=np.zeros((runs, episodes)),
             **rows,
         )
-        learner._counters = counters
-        return learner
 
     @property
     def done(self) -> np.ndarray:
@@ -102,8 +97,14 @@ class SarsaState:
 
     def __post_init__(self):
         self._shared = False
-        self._counters = None
         self._spares = {}
+        # The (R,) counters become rows of one block, so that owning them after a copy is one
+        # array copy, not twelve (see ``make_writable``).
+        self._counters = np.stack(
+            [np.asarray(getattr(self, name), dtype=np.int64) for name in _COUNTER_FIELDS]
+        )
+        for name, row in zip(_COUNTER_FIELDS, self._counters):
+            setattr(self, name, row)
 
     def __deepcopy__(self, memo) -> SarsaState:
         # Drake copies abstract state twice per unrestricted update (the context's into its
@@ -123,18 +124,10 @@ class SarsaState:
         observes it any more (``spare_buffer``), the others are copied."""
         if not self._shared:
             return
-        block = self._counters
-        if block is not None and all(getattr(self, name).base is block for name in _COUNTER_FIELDS):
-            block = block.copy()
-            for name, row in zip(_COUNTER_FIELDS, block):
-                setattr(self, name, row)
-            self._counters = block
-            copied = ("in_episode",)
-        else:  # built field by field: copy field by field
-            self._counters = None
-            copied = _COUNTER_FIELDS + ("in_episode",)
-        for name in copied:
-            setattr(self, name, getattr(self, name).copy())
+        self._counters = self._counters.copy()
+        for name, row in zip(_COUNTER_FIELDS, self._counters):
+            setattr(self, name, row)
+        self.in_episode = self.in_episode.copy()
         spares = {}
         for name in _SPARSELY_WRITTEN:
             array, spares[name] = own_array(getattr(self, name), self._spares.get(name))

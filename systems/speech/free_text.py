@@ -52,9 +52,6 @@ _IRREGULAR = {
     "gone": "go",
     "came": "come",
     "swept": "sweep",
-    "moving": "move",
-    "placing": "place",
-    "leaving": "leave",
 }
 _CODE = {name: code for code, name in enumerate(ACTIONS)}
 

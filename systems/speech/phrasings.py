@@ -15,7 +15,7 @@ import functools
 from apprentice.systems.speech import lexicon
 from apprentice.systems.speech.free_text import words_of
 from apprentice.systems.speech.instructions import Instructions
-from apprentice.systems.task.task_model import ACTIONS
+from apprentice.systems.task.task_model import action_code
 
 GET = ("get", "grab", "take", "fetch", "lift", "grasp", "hold", "collect", "bring")
 DROP = ("drop", "place", "release", "leave", "let go of", "put down", "set down", "lay down")
@@ -84,13 +84,17 @@ def _phrasings() -> list[tuple[str, str]]:
     return list(dict(rows).items())
 
 
+# what ``core`` strips: politeness, address and fillers
+_NOT_CORE = lexicon.POLITE | lexicon.FILLERS | {",", "for", "me"}
+
+
 @functools.lru_cache(maxsize=1)
 def phrasings() -> Instructions:
     """The phrasings as an instruction set (what ``PhoneticMatcher`` takes)."""
     rows = _phrasings()
     return Instructions(
         sentences=tuple(p for p, _ in rows),
-        classes=tuple(ACTIONS.index(c) for _, c in rows),
+        classes=tuple(action_code(c) for _, c in rows),
         source="apprentice.systems.speech.phrasings",
     )
 
@@ -98,5 +102,4 @@ def phrasings() -> Instructions:
 def core(hypothesis: str) -> str:
     """A hypothesis without politeness, address and fillers ("could you please grab the
     sponge" -> "grab the sponge"): the part a phrasing may match."""
-    skip = lexicon.POLITE | lexicon.FILLERS | {",", "for", "me"}
-    return " ".join(w for w in words_of(hypothesis) if w not in skip)
+    return " ".join(w for w in words_of(hypothesis) if w not in _NOT_CORE)

@@ -137,19 +137,24 @@ class SpeechCache:
             fcntl.flock(folder, fcntl.LOCK_EX)
             on_disk = SpeechCache.load(self.path)
             forgotten = {key for key in self.dropped if key not in self.renders}
-            for mine, theirs in (
-                (self.renders, on_disk.renders),
-                (self.recognitions, on_disk.recognitions),
-                (self.identities, on_disk.identities),
-            ):
-                for key, value in theirs.items():
-                    mine.setdefault(key, value)
+            self._fill_from(on_disk)
             for key in forgotten:
                 self.renders.pop(key, None)
             self._write()
             self.dropped.clear()
         finally:
             os.close(folder)
+
+    def _fill_from(self, other: SpeechCache) -> None:
+        """Add ``other``'s renders, recognitions and identities that this cache lacks (its
+        own entries win)."""
+        for mine, theirs in (
+            (self.renders, other.renders),
+            (self.recognitions, other.recognitions),
+            (self.identities, other.identities),
+        ):
+            for key, value in theirs.items():
+                mine.setdefault(key, value)
 
     def drop(self, key: str) -> None:
         """Forget the audio hash recorded for a render key (kept out of the file at the next
@@ -238,13 +243,7 @@ def open_cache(path: str | Path | None = None) -> SpeechCache:
     if path is not None:
         return SpeechCache.load(path)
     shipped, user = SpeechCache.load(SHIPPED_CACHE), SpeechCache.load(user_cache_path())
-    for mine, theirs in (
-        (user.renders, shipped.renders),
-        (user.recognitions, shipped.recognitions),
-        (user.identities, shipped.identities),
-    ):
-        for key, value in theirs.items():
-            mine.setdefault(key, value)
+    user._fill_from(shipped)
     return user
 
 

@@ -49,7 +49,7 @@ from rapidfuzz.distance import OSA, Levenshtein
 from apprentice.systems.speech import lexicon, phrasings
 from apprentice.systems.speech.free_text import FreeText
 from apprentice.systems.speech.instructions import Instructions, InstructionsError, normalise
-from apprentice.systems.task.task_model import ACTIONS
+from apprentice.systems.task.task_model import ACTIONS, action_code
 
 PHONETIC_ACCEPT = 0.7
 MIN_VOTE = 0.3
@@ -167,15 +167,15 @@ class InstructionUnderstanding:
         hypotheses = [h for h in hypotheses if h.strip()]
         if not hypotheses:
             return Understanding("", None, 0.0, "nothing heard")
+
+        def matched(m, reason: str) -> Understanding:
+            """What a phonetic match ``m`` of ``hypotheses`` says, for ``reason``."""
+            return Understanding(hypotheses[m.hypothesis], m.action, round(m.confidence, 4), reason)
+
         match = self.matcher.match(hypotheses)
         sentence = self.instructions.sentences[match.sentence] if match.sentence >= 0 else None
         if sentence is not None and match.confidence >= PHONETIC_ACCEPT:
-            return Understanding(
-                hypotheses[match.hypothesis],
-                match.action,
-                round(match.confidence, 4),
-                f"sounds like the sentence {sentence!r}",
-            )
+            return matched(match, f"sounds like the sentence {sentence!r}")
         readings = [self._spoken.read(h) for h in hypotheses]
         votes: dict[int, float] = {}
         for rank, reading in enumerate(readings):
@@ -197,19 +197,9 @@ class InstructionUnderstanding:
             near = self.phrasing_matcher.match([c or "-" for c in cores])
             if near.action >= 0 and near.confidence >= PHRASING_ACCEPT:
                 said = phrasings.phrasings().sentences[near.sentence]
-                return Understanding(
-                    hypotheses[near.hypothesis],
-                    near.action,
-                    round(near.confidence, 4),
-                    f"sounds like the phrasing {said!r}",
-                )
+                return matched(near, f"sounds like the phrasing {said!r}")
         if sentence is not None and match.confidence >= PHONETIC_FLOOR:
-            return Understanding(
-                hypotheses[match.hypothesis],
-                match.action,
-                round(match.confidence, 4),
-                f"nearest sentence {sentence!r} (no free reading)",
-            )
+            return matched(match, f"nearest sentence {sentence!r} (no free reading)")
         return Understanding(
             hypotheses[0],
             None,
@@ -251,6 +241,6 @@ def load_free_instructions(path: str | Path) -> list[tuple[str, int | None]]:
             )
         if not isinstance(texts, list) or not all(isinstance(t, str) and t for t in texts):
             raise FreeInstructionsError(f"{path}: {name!r} must be a list of non-empty texts")
-        action = None if name == NOT_AN_INSTRUCTION else ACTIONS.index(name)
+        action = None if name == NOT_AN_INSTRUCTION else action_code(name)
         items += [(text, action) for text in texts]
     return items

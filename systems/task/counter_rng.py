@@ -14,8 +14,12 @@ import numpy as np
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
-_STREAM_STRIDE = np.uint64(1 << 8)
+_STREAM_BITS = 8
+_STREAM_STRIDE = np.uint64(1 << _STREAM_BITS)
 _TO_UNIT = 1.0 / float(1 << 53)
+_SHIFTS = (30, 27, 31)
+"""SplitMix64's finaliser: z ^= z >> 30; z *= M1; z ^= z >> 27; z *= M2; z ^= z >> 31."""
+_S30, _S27, _S31 = (np.uint64(shift) for shift in _SHIFTS)
 
 
 def _mix(z: np.ndarray) -> np.ndarray:
@@ -29,7 +33,12 @@ def _mix(z: np.ndarray) -> np.ndarray:
     return z
 
 
-_S30, _S27, _S31 = np.uint64(30), np.uint64(27), np.uint64(31)
+def _mix_int(z: int) -> int:
+    """``_mix`` of one 64-bit value in Python integers."""
+    s30, s27, s31 = _SHIFTS
+    z = ((z ^ (z >> s30)) * _M1_INT) & _MASK
+    z = ((z ^ (z >> s27)) * _M2_INT) & _MASK
+    return z ^ (z >> s31)
 
 
 def run_keys(seed: int, label: str, run_indices: np.ndarray | list[int]) -> np.ndarray:
@@ -81,17 +90,16 @@ def uniform_streams(keys: np.ndarray, counters: np.ndarray, streams: tuple[int, 
 def _lockstep_inner(counter: int, streams: tuple[int, ...]) -> np.ndarray:
     """The inner mix for runs in lockstep (one counter): (len(streams), 1), in Python integers
     (a handful of streams is cheaper so than through numpy)."""
-    mask = (1 << 64) - 1
-    inner = []
-    for stream in streams:
-        z = ((((counter << 8) + stream) & mask) * _GOLDEN_INT + _GOLDEN_INT) & mask
-        z = ((z ^ (z >> 30)) * _M1_INT) & mask
-        z = ((z ^ (z >> 27)) * _M2_INT) & mask
-        inner.append(z ^ (z >> 31))
+    first = (counter << _STREAM_BITS) & _MASK
+    inner = [
+        _mix_int((((first + stream) & _MASK) * _GOLDEN_INT + _GOLDEN_INT) & _MASK)
+        for stream in streams
+    ]
     return np.array(inner, dtype=np.uint64)[:, None]
 
 
 _GOLDEN_INT, _M1_INT, _M2_INT = int(_GOLDEN), int(_M1), int(_M2)
+_MASK = (1 << 64) - 1
 
 
 def choose_among(mask: np.ndarray, u: np.ndarray) -> np.ndarray:

@@ -340,6 +340,7 @@ def test_train_affordances_writes_to_the_user_cache_not_the_package(tmp_path, mo
         training.TRAINERS, "onehot", lambda *a, **k: train_onehot(*a, **k, max_epochs=2)
     )
     saved, real_save = [], common.AffordanceModel.save
+    shipped = {path: path.read_bytes() for path in shipped_weights_folder().iterdir()}
 
     def save(self, path):  # records where; the real save writes there (a temporary folder)
         assert pathlib.Path(path).resolve().parent != shipped_weights_folder().resolve()
@@ -355,7 +356,7 @@ def test_train_affordances_writes_to_the_user_cache_not_the_package(tmp_path, mo
     saved.clear()
     assert main(["train-affordances", "--folds", "2", "--quiet", "--out", str(tmp_path / "w")]) == 0
     assert {path.parent for path in saved} == {tmp_path / "w"}
-    assert folder != shipped_weights_folder()
+    assert {path: path.read_bytes() for path in shipped_weights_folder().iterdir()} == shipped
 
 
 def test_the_html_recording_is_written_whole_or_not_at_all(tmp_path):

@@ -78,6 +78,8 @@ def test_damaged_or_misshapen_answers_are_rebuilt(tmp_path, content):
     np.testing.assert_array_equal(
         answers.table, affordance_models.load_affordance_model("dmlp").predict_table()
     )
+    rewritten = json.loads(affordance_models.answers_path(weights).read_text())
+    assert rewritten["weights_sha256"] == digest
 
 
 def test_new_weights_get_their_own_answers(tmp_path):

@@ -41,12 +41,13 @@ import pstats
 import statistics
 import time
 
+import numpy as np
 from calibration import print_calibration
 from pydrake.common.value import Value
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import TrajectorySource
+from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from apprentice.diagrams.baxter_driver import BaxterDriver
@@ -114,47 +115,84 @@ class NoForces(LeafSystem):
         )
 
 
+def replay_segments(driver: BaxterDriver, began: float) -> list:
+    """The (start, end) simulated times of the station's run since ``began`` between the
+    RESETs that put its scene back: the bare plant replays each from the episode's start
+    state, as the station's RESET leaves it."""
+    boundaries = [began, *(t for t in driver.reset_times if t > began), driver.time]
+    return list(itertools.pairwise(boundaries))
+
+
+def logged_segment(log, began: float, ended: float) -> tuple:
+    """The samples of ``log`` (a VectorLog) after ``began`` up to ``ended``, held back to
+    ``began`` (a RESET at ``began`` put the scene back: what was logged before belongs to the
+    episode before)."""
+    times, data = log.sample_times(), log.data()
+    inside = (times > began) & (times <= ended)
+    times, data = times[inside], data[:, inside]
+    return np.concatenate([[began], times]), np.hstack([data[:, :1], data])
+
+
 def bare_plant_speed(
-    config, start_arm, log, python_source=False, python_forces=False, suction_log=None
+    config,
+    start_arm,
+    log,
+    segments,
+    python_source=False,
+    python_forces=False,
+    suction_log=None,
 ) -> tuple:
-    """(wall s, simulated s, CPU s) of the bare plant replaying the logged desired state;
-    ``python_source``, ``python_forces``, ``suction_log``: see ``--floor``."""
-    builder = DiagramBuilder()
-    physics = AddBaxterPlant(builder, config)
-    physics.set_start_as_default(config, start_arm)
-    times, values = log.sample_times(), log.data()
-    trajectory = PiecewisePolynomial.FirstOrderHold(times - times[0], values)
-    source = builder.AddSystem(
-        PythonTrajectorySource(trajectory) if python_source else TrajectorySource(trajectory)
-    )
-    builder.Connect(
-        source.get_output_port(), physics.plant.get_desired_state_input_port(physics.baxter)
-    )
-    if suction_log is not None:
-        switch = builder.AddSystem(
-            TrajectorySource(
-                PiecewisePolynomial.ZeroOrderHold(
-                    suction_log.sample_times() - times[0], suction_log.data()
+    """(wall s, simulated s, CPU s) of the bare plant replaying the logged desired state over
+    ``segments`` (``replay_segments``), each from the episode's start state; ``python_source``,
+    ``python_forces``, ``suction_log``: see ``--floor``. Only ``AdvanceTo`` is timed. With
+    the cup, also the share of the plant's steps in which it held an object (else None)."""
+    wall = simulated = cpu = 0.0
+    held = []
+    for began, ended in segments:
+        builder = DiagramBuilder()
+        physics = AddBaxterPlant(builder, config)
+        physics.set_start_as_default(config, start_arm)
+        trajectory = PiecewisePolynomial.FirstOrderHold(*logged_segment(log, began, ended))
+        source = builder.AddSystem(
+            PythonTrajectorySource(trajectory) if python_source else TrajectorySource(trajectory)
+        )
+        builder.Connect(
+            source.get_output_port(), physics.plant.get_desired_state_input_port(physics.baxter)
+        )
+        if suction_log is not None:
+            switch = builder.AddSystem(
+                TrajectorySource(
+                    PiecewisePolynomial.ZeroOrderHold(*logged_segment(suction_log, began, ended))
                 )
             )
-        )
-        cup = AddSuctionCup(builder, physics, config)
-        builder.Connect(switch.get_output_port(), cup.GetInputPort("suction_on"))
-    elif python_forces:
-        forces = builder.AddSystem(NoForces(physics.plant))
-        builder.Connect(physics.plant.get_state_output_port(), forces.get_input_port())
-        builder.Connect(
-            forces.get_output_port(), physics.plant.get_applied_spatial_force_input_port()
-        )
-    simulator = Simulator(builder.Build())
-    simulator.Initialize()
-    duration = float(times[-1] - times[0])
-    began, cpu = time.perf_counter(), time.process_time()
-    simulator.AdvanceTo(duration)
-    return time.perf_counter() - began, duration, time.process_time() - cpu
+            cup = AddSuctionCup(builder, physics, config)
+            builder.Connect(switch.get_output_port(), cup.GetInputPort("suction_on"))
+            held_log = LogVectorOutput(cup.GetOutputPort("held"), builder, config.time_step)
+        elif python_forces:
+            forces = builder.AddSystem(NoForces(physics.plant))
+            builder.Connect(physics.plant.get_state_output_port(), forces.get_input_port())
+            builder.Connect(
+                forces.get_output_port(), physics.plant.get_applied_spatial_force_input_port()
+            )
+        simulator = Simulator(builder.Build())
+        simulator.get_mutable_context().SetTime(began)
+        simulator.Initialize()
+        wall_start, cpu_start = time.perf_counter(), time.process_time()
+        simulator.AdvanceTo(ended)
+        wall += time.perf_counter() - wall_start
+        cpu += time.process_time() - cpu_start
+        simulated += ended - began
+        if suction_log is not None:
+            held.append(held_log.FindLog(simulator.get_context()).data()[0])
+    return wall, simulated, cpu, held_share(np.concatenate(held)) if held else None
 
 
-def print_floor(config, station, driver, station_rate: float) -> None:
+def held_share(held: np.ndarray) -> float:
+    """The share of logged steps in which the cup held an object (``held`` >= 0)."""
+    return float(np.mean(held >= 0))
+
+
+def print_floor(config, station, driver, segments, station_rate: float) -> None:
     """``--floor``: each variant's CPU-second rate against the bare plant's (best of 3 each,
     the variants alternating, none of them timed inside), the full station's
     (``station_rate``, simulated s per CPU s) against the bare plant with and without the cup,
@@ -171,10 +209,11 @@ def print_floor(config, station, driver, station_rate: float) -> None:
     best = dict.fromkeys(variants, 0.0)
     for _ in range(3):
         for label, kwargs in variants.items():
-            _, sim, cpu = bare_plant_speed(config, station.start_arm, log, **kwargs)
+            _, sim, cpu, _ = bare_plant_speed(config, station.start_arm, log, segments, **kwargs)
             best[label] = max(best[label], sim / cpu)
     bare = best["bare plant (C++ trajectory source)"]
     cup = best["bare plant with the suction cup, replaying its switch"]
+
     for label, rate in best.items():
         print(f"floor: {label}: {rate:.2f} simulated s per CPU s, {rate / bare:.2f} of the bare")
     print(
@@ -183,7 +222,7 @@ def print_floor(config, station, driver, station_rate: float) -> None:
         "plant with the suction cup"
     )
     with timed_suction_callbacks() as in_cup:
-        _, _, cpu = bare_plant_speed(config, station.start_arm, log, **with_cup)
+        _, _, cpu, _ = bare_plant_speed(config, station.start_arm, log, segments, **with_cup)
     share = in_cup[0] / cpu
     print(
         f"floor: in a further timed run, {100 * share:.0f} % of the cup variant's CPU time "
@@ -258,6 +297,7 @@ def main() -> None:
     station = MakeBaxterStation(config, log_period=LOG_PERIOD)
     driver = BaxterDriver(station)
     print(f"station built in {time.perf_counter() - began:.2f} s")
+    sim_began = driver.time
     results = run_episodes(driver, args.episodes)
     for episode, (wall, sim, cpu, succeeded, final) in enumerate(results, start=1):
         print(
@@ -266,19 +306,31 @@ def main() -> None:
             f"{sim / wall:.2f}"
         )
     wall, sim, cpu = (sum(r[i] for r in results) for i in range(3))
-    bare_wall, bare_sim, bare_cpu = bare_plant_speed(
-        config, station.start_arm, station.command_log.FindLog(driver.context)
+    segments = replay_segments(driver, sim_began)
+    log = station.command_log.FindLog(driver.context)
+    suction_log = station.suction_log.FindLog(driver.context)
+    bare_wall, bare_sim, bare_cpu, _ = bare_plant_speed(config, station.start_arm, log, segments)
+    cup_wall, cup_sim, cup_cpu, replay_held = bare_plant_speed(
+        config, station.start_arm, log, segments, suction_log=suction_log
     )
+    station_held = held_share(station.held_log.FindLog(driver.context).data()[0])
     print(
         f"real-time factor, simulated s per wall s (per CPU s): full station "
         f"{sim / wall:.2f} ({sim / cpu:.2f}) over {sim:.1f} s simulated; bare plant (same "
-        f"plant, controller, objects and arm motion) {bare_sim / bare_wall:.2f} "
-        f"({bare_sim / bare_cpu:.2f}) over {bare_sim:.1f} s; station / bare "
-        f"{(sim / wall) / (bare_sim / bare_wall):.2f} "
-        f"({(sim / cpu) / (bare_sim / bare_cpu):.2f})"
+        f"plant, controller, objects and arm motion, the objects left lying) "
+        f"{bare_sim / bare_wall:.2f} ({bare_sim / bare_cpu:.2f}); bare plant with the "
+        f"suction cup replaying its switch (the same manipulation) {cup_sim / cup_wall:.2f} "
+        f"({cup_sim / cup_cpu:.2f})"
+    )
+    print(
+        f"station / bare plant {(sim / wall) / (bare_sim / bare_wall):.2f} "
+        f"({(sim / cpu) / (bare_sim / bare_cpu):.2f}); station / bare plant with the cup "
+        f"{(sim / wall) / (cup_sim / cup_wall):.2f} ({(sim / cpu) / (cup_sim / cup_cpu):.2f}); "
+        f"the cup held an object in {100 * station_held:.1f} % of the station's plant steps "
+        f"and {100 * replay_held:.1f} % of the replay's"
     )
     if args.floor:
-        print_floor(config, station, driver, sim / cpu)
+        print_floor(config, station, driver, segments, sim / cpu)
     print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     times = planning_times(station, driver, args.repeats)
     print(

@@ -32,6 +32,9 @@ class BaxterDriver:
         self.simulator.set_target_realtime_rate(realtime_rate)
         self.context = self.simulator.get_mutable_context()
         self._sequence = 0
+        self.reset_times: list[float] = []
+        """The simulated times at which a RESET put the scene back (the speed benchmark replays
+        the arm's motion on the bare plant between them)."""
         station.GetInputPort("command").FixValue(self.context, ActionCommand.initial(1))
         self.station.reset(self.context)
         self.simulator.Initialize()
@@ -46,7 +49,8 @@ class BaxterDriver:
         while self.context.get_time() < time:
             status = self.simulator.AdvanceTo(time)
             if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
-                self.station.handle_termination(self.context)
+                if self.station.handle_termination(self.context):
+                    self.reset_times.append(self.time)
 
     def execute(self, action: int) -> bool:
         """Send ``action`` (an action code or RESET); True when it succeeded."""

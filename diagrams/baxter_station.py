@@ -47,8 +47,9 @@ class BaxterStation(Diagram):
         self, config, planner: ArmPlanner, key: int, meshcat=None, log_period: float | None = None
     ):
         """``log_period``: given, the arm's desired state (the switch's output) is logged at
-        that period into ``command_log``, and the suction switch at every plant step into
-        ``suction_log`` (the speed benchmark replays them on the bare plant)."""
+        that period into ``command_log``, and the suction switch and what the cup holds at
+        every plant step into ``suction_log`` and ``held_log`` (the speed benchmark replays
+        the first two on the bare plant and checks the replay against the third)."""
         super().__init__()
         self.config = config
         self.planner = planner
@@ -130,11 +131,14 @@ class BaxterStation(Diagram):
         builder.ExportInput(executor.GetInputPort("command"), "command")
         builder.ExportOutput(executor.GetOutputPort("observation"), "observation")
         builder.ExportOutput(executor.GetOutputPort("busy"), "busy")
-        self.command_log = self.suction_log = None
+        self.command_log = self.suction_log = self.held_log = None
         if log_period is not None:
             self.command_log = LogVectorOutput(switch.get_output_port(), builder, log_period)
             self.suction_log = LogVectorOutput(
                 executor.GetOutputPort("suction_on"), builder, plant.time_step()
+            )
+            self.held_log = LogVectorOutput(
+                suction.GetOutputPort("held"), builder, plant.time_step()
             )
         visualizer = None
         if meshcat is not None:

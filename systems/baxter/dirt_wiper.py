@@ -14,11 +14,12 @@ the remaining dirt in Meshcat (recorded into the Meshcat animation too).
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.geometry import Box, Rgba
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import ContactResults
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import EventStatus, LeafSystem
 
 from apprentice.models.drake_models import SPONGE_SIZE
+from apprentice.systems.baxter.free_body import FreeBodyReader
 
 ZONES = ("left", "right")
 PERIOD = 0.02
@@ -91,9 +92,7 @@ class DirtWiper(LeafSystem):
     def __init__(self, config, plant, sponge_body, table_body, meshcat=None):
         super().__init__()
         self.field = DirtField(config)
-        self._plant = plant
-        self._scratch = plant.CreateDefaultContext()
-        self._sponge = sponge_body
+        self._sponge = FreeBodyReader(plant, sponge_body)
         self._pair = {int(sponge_body.index()), int(table_body.index())}
         self._meshcat = meshcat
         self._shown = None
@@ -146,20 +145,26 @@ class DirtWiper(LeafSystem):
                 total += abs(float(info.contact_force() @ info.point_pair().nhat_BA_W))
         return total
 
-    def _update(self, context, state) -> None:
-        self._plant.SetPositionsAndVelocities(self._scratch, self._state_in.Eval(context))
-        X_WS = self._plant.EvalBodyPoseInWorld(self._scratch, self._sponge)
-        if X_WS.translation()[2] > self.field.table_top_z + NEAR_TABLE:
-            return
-        v = self._plant.EvalBodySpatialVelocityInWorld(self._scratch, self._sponge)
+    def _update(self, context, state) -> EventStatus:
+        """Rub the cells under a sponge pressed on the table and sliding. Most periods the
+        sponge is off the table or rubs nothing, and the event reports that it did nothing
+        (Drake keeps the dirt's state, and what depends on it stays valid)."""
+        x = self._state_in.Eval(context)
+        if self._sponge.position(x)[2] > self.field.table_top_z + NEAR_TABLE:
+            return EventStatus.DidNothing()
+        X_WS = RigidTransform(RotationMatrix(self._sponge.rotation(x)), self._sponge.position(x))
+        before = self.rubbed(context)
         rubbed = self.field.rub(
-            self.rubbed(context),
+            before,
             X_WS,
             float(self._press_force.Eval(context)[0]),
-            float(np.linalg.norm(v.translational()[:2])),
+            float(np.linalg.norm(self._sponge.velocity(x)[:2])),
             PERIOD,
         )
+        if rubbed is before:
+            return EventStatus.DidNothing()
         state.get_mutable_abstract_state(self._state).set_value(rubbed)
+        return EventStatus.Succeeded()
 
     def _calc_fraction(self, context, output) -> None:
         output.SetFromVector(self.field.fractions(self.rubbed(context)))

@@ -241,27 +241,31 @@ class SkillExecutor(LeafSystem):
         )
 
     # --- the state machine ----------------------------------------------------------------
-    def _update(self, context, state):
+    def _update(self, context, state) -> EventStatus:
+        """One period of the state machine. While a step runs on (the arm still following its
+        trajectory or line, a settle not over) or nothing is commanded, the event reports that
+        it did nothing: Drake then keeps the state, and the outputs computed from it stay
+        valid."""
         time = context.get_time()
         self.latest_time = time
         s = copy.copy(self.state(context))
         if s.reset_pending:
             return EventStatus.DidNothing()
         if s.busy:
-            self._walk(context, s, time)
+            if not self._walk(context, s, time):
+                return EventStatus.DidNothing()
         else:
             command = self._command.Eval(context)
             sequence = int(command.sequence[0])
-            if sequence > s.sequence:
-                s.sequence = sequence
-                action = int(command.action[0])
-                if action == RESET:
-                    s.reset_pending = True
-                    state.get_mutable_abstract_state(self._state).set_value(s)
-                    return EventStatus.ReachedTermination(
-                        self, "RESET: the driver puts the scene back"
-                    )
-                self._start_action(context, s, action, time)
+            if sequence <= s.sequence:
+                return EventStatus.DidNothing()
+            s.sequence = sequence
+            action = int(command.action[0])
+            if action == RESET:
+                s.reset_pending = True
+                state.get_mutable_abstract_state(self._state).set_value(s)
+                return EventStatus.ReachedTermination(self, "RESET: the driver puts the scene back")
+            self._start_action(context, s, action, time)
         state.get_mutable_abstract_state(self._state).set_value(s)
         return EventStatus.Succeeded()
 
@@ -324,10 +328,13 @@ class SkillExecutor(LeafSystem):
                 s.failure = f"the suction cup did not seal on the {step.name}"
                 s.suction_on = False
 
-    def _walk(self, context, s: ExecutorState, time: float) -> None:
+    def _walk(self, context, s: ExecutorState, time: float) -> bool:
+        """Advance the current step by one period; returns whether ``s`` changed (pressing
+        and stroking change it every period, waiting for a step's end does not)."""
         step = s.steps[s.index]
         elapsed = time - s.step_start
-        if step.kind in ("press", "stroke"):
+        pressing = step.kind in ("press", "stroke")
+        if pressing:
             force = float(self._press_force.Eval(context)[0])
             self._regulate_force(s, force, step.force)
         if step.kind == "stroke":
@@ -343,19 +350,20 @@ class SkillExecutor(LeafSystem):
                     f"baxter.press_depth of its resting height"
                 )
             else:
-                return
+                return pressing
         elif step.kind == "joints":
             if elapsed < step.trajectory.end_time() + step.settle:
-                return
+                return pressing
             s.hold_q = step.trajectory.value(step.trajectory.end_time()).ravel()
             s.trajectory = None
         elif step.kind in ("line", "stroke"):
             if elapsed < s.line_duration + step.settle:
-                return
+                return pressing
         elif elapsed < step.settle:
-            return
+            return pressing
         s.index += 1
         self._begin_step(context, s, time)
+        return True
 
     @staticmethod
     def _regulate_force(s: ExecutorState, force: float, target: float) -> None:

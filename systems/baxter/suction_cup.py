@@ -32,7 +32,7 @@ from pydrake.common.value import Value
 from pydrake.math import RigidTransform
 from pydrake.multibody.math import SpatialForce
 from pydrake.multibody.plant import ExternallyAppliedSpatialForce
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import EventStatus, LeafSystem
 
 from apprentice.models.drake_models import (
     SUCTION_CUP_RADIUS,
@@ -127,6 +127,18 @@ class Grip:
         return self  # immutable (its array is never written), so a copy may share it
 
 
+def _applied_force_pair(body, p_BG: np.ndarray, tip_body) -> tuple:
+    """The two applied forces of a hold on ``body`` at its grasp point ``p_BG``: on the object
+    and on the gripper. Each step only their forces (and the gripper's point) change; the
+    output copies them, so one pair per object serves every step and every context."""
+    on_object = ExternallyAppliedSpatialForce()
+    on_object.body_index = body.index()
+    on_object.p_BoBq_B = p_BG
+    on_gripper = ExternallyAppliedSpatialForce()
+    on_gripper.body_index = tip_body.index()
+    return on_object, on_gripper
+
+
 class SuctionCup(LeafSystem):
     """Inputs ``plant_state`` (the plant's full state) and ``suction_on`` (1 = on); outputs
     ``applied_forces`` (to the plant's applied spatial force input) and ``held``."""
@@ -148,12 +160,14 @@ class SuctionCup(LeafSystem):
         self._force_limit = suction_cup_force_limit()
         self._omega = min(NATURAL_FREQUENCY, 0.4 / plant.time_step())
         self._M_G = []  # each object's spatial inertia about its grasp point, in its frame
-        self._mass, self._p_GCm = [], []
+        self._weight, self._p_GCm = [], []
+        self._applied = []  # per object: the force on it and the reaction on the gripper
         for body, X_OG in zip(self._bodies, self._X_OG):
             M = body.default_spatial_inertia().Shift(X_OG.translation())
             self._M_G.append(M.CopyToFullMatrix6())
-            self._mass.append(body.default_mass())
+            self._weight.append(body.default_mass() * GRAVITY)
             self._p_GCm.append(body.default_com() - X_OG.translation())
+            self._applied.append(_applied_force_pair(body, X_OG.translation(), tip_body))
         self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._on = self.DeclareVectorInputPort("suction_on", 1)
         self._grip = self.DeclareAbstractState(Value(Grip()))
@@ -179,30 +193,36 @@ class SuctionCup(LeafSystem):
         self._plant.SetPositionsAndVelocities(self._scratch, self._state_in.Eval(context))
         return self._scratch
 
-    def _poses(self, scratch, index: int):
+    def _poses(self, scratch, index: int) -> tuple:
+        """The lip's pose and the grasp face's of object ``index``, in the world."""
         X_WT = self._plant.EvalBodyPoseInWorld(scratch, self._tip)
         X_WO = self._plant.EvalBodyPoseInWorld(scratch, self._bodies[index])
         return X_WT, X_WO @ self._X_OG[index]
 
-    def _update(self, context, state) -> None:
+    def _update(self, context, state) -> EventStatus:
+        """Seal or let go; most periods neither happens, and the event then reports that it
+        did nothing (Drake keeps the state, and what depends on it stays valid)."""
         grip = self.grip(context)
         on = self._on.Eval(context)[0] > 0.5
         if not on:
-            if grip.held >= 0:
-                state.get_mutable_abstract_state(self._grip).set_value(Grip())
-            return
+            if grip.held < 0:
+                return EventStatus.DidNothing()
+            state.get_mutable_abstract_state(self._grip).set_value(Grip())
+            return EventStatus.Succeeded()
         scratch = self._kinematics(context)
         if grip.held >= 0:
             X_WT, X_WG = self._poses(scratch, grip.held)
-            if np.linalg.norm(X_WG.translation() - X_WT.translation()) > SUCTION_SEAL_STRETCH:
-                state.get_mutable_abstract_state(self._grip).set_value(Grip())
-            return
+            if np.linalg.norm(X_WG.translation() - X_WT.translation()) <= SUCTION_SEAL_STRETCH:
+                return EventStatus.DidNothing()
+            state.get_mutable_abstract_state(self._grip).set_value(Grip())
+            return EventStatus.Succeeded()
         for index in range(len(self._bodies)):
             X_WT, X_WG = self._poses(scratch, index)
             if not seal_failure(X_WT, X_WG, self._range, self._tolerance):
                 R_TG = (X_WT.rotation().inverse() @ X_WG.rotation()).matrix()
                 state.get_mutable_abstract_state(self._grip).set_value(Grip(index, R_TG))
-                return
+                return EventStatus.Succeeded()
+        return EventStatus.DidNothing()
 
     def _calc_held(self, context, output) -> None:
         output.SetAtIndex(0, self.grip(context).held)
@@ -221,14 +241,13 @@ class SuctionCup(LeafSystem):
         V_WO = plant.EvalBodySpatialVelocityInWorld(scratch, self._bodies[i]).get_coeffs()
         R_WT, p_WT = X_WT.rotation().matrix(), X_WT.translation()
         R_WO, p_WO = X_WO.rotation().matrix(), X_WO.translation()
-        p_OG = self._X_OG[i].translation()
-        p_WG = p_WO + R_WO @ p_OG
-        R_WG = R_WO @ self._R_OG[i]
-        error = np.concatenate([_log_rotation(R_WT @ grip.R_TG @ R_WG.T), p_WT - p_WG])
+        p_WG = p_WO + R_WO @ self._X_OG[i].translation()
+        rotation_error = _log_rotation(R_WT @ grip.R_TG @ self._R_OG[i].T @ R_WO.T)
         v_G = V_WO[3:] + _cross(V_WO[:3], p_WG - p_WO)
         v_T = V_WT[3:] + _cross(V_WT[:3], p_WG - p_WT)
+        error = np.concatenate([rotation_error, p_WT - p_WG])
         error_rate = np.concatenate([V_WT[:3] - V_WO[:3], v_T - v_G])
-        weight = self._mass[i] * GRAVITY
+        weight = self._weight[i]
         F = hold_wrench(
             _spatial_inertia_matrix(self._M_G[i], R_WO),
             error,
@@ -237,12 +256,8 @@ class SuctionCup(LeafSystem):
             self._omega,
             self._force_limit,
         )
-        on_object = ExternallyAppliedSpatialForce()
-        on_object.body_index = self._bodies[i].index()
-        on_object.p_BoBq_B = p_OG
+        on_object, on_gripper = self._applied[i]
         on_object.F_Bq_W = SpatialForce(F[:3], F[3:])
-        on_gripper = ExternallyAppliedSpatialForce()
-        on_gripper.body_index = self._tip.index()
         on_gripper.p_BoBq_B = R_WT.T @ (p_WG - p_WT)
         on_gripper.F_Bq_W = SpatialForce(-F[:3], -F[3:])
         output.set_value([on_object, on_gripper])

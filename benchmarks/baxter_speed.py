@@ -2,14 +2,21 @@
 
 Goals (issue 10): the full station's real-time factor at least 0.7 of the bare plant's (the same
 plant, controller and objects, without the skill executor, differential IK, suction cup, dirt
-and estimator) and at least 2; OMPL time per ``go`` with a median of at most 50 ms; one optimal
-episode in at most 30 s of wall time.
+and estimator; measured both with the objects left lying and doing the same manipulation
+through the suction cup) and at least 2; OMPL time per ``go`` with a median of at most 50 ms;
+one optimal episode in at most 30 s of wall time.
 
-- episodes: ``--episodes`` optimal episodes (13 actions and a RESET each) on the full station
-  (``BaxterDriver``), timed whole: simulated seconds over wall seconds, planning included. The
-  arm's desired state is logged every 20 ms.
-- bare plant: the plant with gravity compensation and PD joint control, the sponge and the cup,
-  replaying the logged desired state (a C++ trajectory source), over the same simulated time.
+- rounds: ``--rounds`` times, a fresh station runs ``--episodes`` optimal episodes (13 actions
+  and a RESET each, ``BaxterDriver``), timed whole: simulated seconds over wall and CPU
+  seconds, planning included. The arm's desired state is logged every 20 ms, the suction
+  switch and what the cup holds every plant step. Then, in the same round, the bare plant (the
+  plant with gravity compensation and PD joint control, the sponge and the cup) replays the
+  logged desired state (a C++ trajectory source), each episode from its start state as the
+  station's RESET leaves it; and so does the bare plant with the station's suction cup
+  replaying the logged switch, which picks up, carries and presses the objects as the station
+  does (it must hold in as many steps as the station's cup did: printed). The rounds
+  alternate the three, and the ratios are of the best rates (simulated s per CPU s) over the
+  rounds, each round's printed too: the machine is shared and noisy.
 - planning: every ``go`` between the three spots, with nothing / the sponge / the cup held
   (the other objects standing at their start places), ``--repeats`` times each, each plan
   seeded as the executor seeds it (RRTConnect, simplification and dense re-check included).
@@ -29,7 +36,8 @@ average between the parts: the machine is shared. Beside each wall-clock real-ti
 prints the same per CPU second of this process (what the run would take on a core of its own,
 whatever the other load).
 
-    python benchmarks/baxter_speed.py [--episodes 3] [--repeats 10] [--profile]
+    python benchmarks/baxter_speed.py [--episodes 2] [--rounds 3] [--repeats 10] [--floor]
+        [--profile]
 """
 
 import argparse
@@ -276,9 +284,48 @@ def planning_times(station, driver, repeats: int) -> list:
     return sorted(times)
 
 
+def measure_round(config, episodes: int) -> tuple:
+    """One round: a fresh station runs ``episodes`` optimal episodes, then the bare plant
+    and the bare plant with the cup replay its motion. Returns the station and its driver
+    (for what follows), the replay's segments and the simulated seconds per CPU second of
+    the three."""
+    began = time.perf_counter()
+    station = MakeBaxterStation(config, log_period=LOG_PERIOD)
+    driver = BaxterDriver(station)
+    print(f"station built in {time.perf_counter() - began:.2f} s")
+    sim_began = driver.time
+    results = run_episodes(driver, episodes)
+    for episode, (wall, sim, cpu, succeeded, final) in enumerate(results, start=1):
+        print(
+                f"optimal episode {episode}: {succeeded}/13 actions succeeded, final {final}; "
+                f"wall {wall:.2f} s (CPU {cpu:.2f} s), simulated {sim:.1f} s, real-time "
+                f"factor {sim / wall:.2f}"
+            )
+    wall, sim, cpu = (sum(r[i] for r in results) for i in range(3))
+    segments = replay_segments(driver, sim_began)
+    log = station.command_log.FindLog(driver.context)
+    suction_log = station.suction_log.FindLog(driver.context)
+    _, bare_sim, bare_cpu, _ = bare_plant_speed(config, station.start_arm, log, segments)
+    _, cup_sim, cup_cpu, replay_held = bare_plant_speed(
+        config, station.start_arm, log, segments, suction_log=suction_log
+    )
+    station_held = held_share(station.held_log.FindLog(driver.context).data()[0])
+    rates = (sim / cpu, bare_sim / bare_cpu, cup_sim / cup_cpu)
+    print(
+        f"round: simulated s per CPU s: full station {rates[0]:.2f} (real-time factor "
+        f"{sim / wall:.2f} over {sim:.1f} s), bare plant {rates[1]:.2f}, bare plant with the "
+        f"cup {rates[2]:.2f}; station / bare {rates[0] / rates[1]:.2f}, station / bare with "
+        f"the cup {rates[0] / rates[2]:.2f}; the cup held an object in "
+        f"{100 * station_held:.1f} % of the station's plant steps and "
+        f"{100 * replay_held:.1f} % of the replay's"
+    )
+    return station, driver, segments, rates
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--episodes", type=int, default=3)
+    parser.add_argument("--episodes", type=int, default=2)
+    parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--repeats", type=int, default=10)
     parser.add_argument(
         "--floor",
@@ -293,44 +340,19 @@ def main() -> None:
     args = parser.parse_args()
     print_calibration()
     config = ExperimentConfig().baxter
-    began = time.perf_counter()
-    station = MakeBaxterStation(config, log_period=LOG_PERIOD)
-    driver = BaxterDriver(station)
-    print(f"station built in {time.perf_counter() - began:.2f} s")
-    sim_began = driver.time
-    results = run_episodes(driver, args.episodes)
-    for episode, (wall, sim, cpu, succeeded, final) in enumerate(results, start=1):
-        print(
-            f"optimal episode {episode}: {succeeded}/13 actions succeeded, final {final}; "
-            f"wall {wall:.2f} s (CPU {cpu:.2f} s), simulated {sim:.1f} s, real-time factor "
-            f"{sim / wall:.2f}"
-        )
-    wall, sim, cpu = (sum(r[i] for r in results) for i in range(3))
-    segments = replay_segments(driver, sim_began)
-    log = station.command_log.FindLog(driver.context)
-    suction_log = station.suction_log.FindLog(driver.context)
-    bare_wall, bare_sim, bare_cpu, _ = bare_plant_speed(config, station.start_arm, log, segments)
-    cup_wall, cup_sim, cup_cpu, replay_held = bare_plant_speed(
-        config, station.start_arm, log, segments, suction_log=suction_log
-    )
-    station_held = held_share(station.held_log.FindLog(driver.context).data()[0])
+    rounds = []
+    for _ in range(args.rounds):
+        station, driver, segments, rates = measure_round(config, args.episodes)
+        rounds.append(rates)
+    best = [max(r[i] for r in rounds) for i in range(3)]
     print(
-        f"real-time factor, simulated s per wall s (per CPU s): full station "
-        f"{sim / wall:.2f} ({sim / cpu:.2f}) over {sim:.1f} s simulated; bare plant (same "
-        f"plant, controller, objects and arm motion, the objects left lying) "
-        f"{bare_sim / bare_wall:.2f} ({bare_sim / bare_cpu:.2f}); bare plant with the "
-        f"suction cup replaying its switch (the same manipulation) {cup_sim / cup_wall:.2f} "
-        f"({cup_sim / cup_cpu:.2f})"
-    )
-    print(
-        f"station / bare plant {(sim / wall) / (bare_sim / bare_wall):.2f} "
-        f"({(sim / cpu) / (bare_sim / bare_cpu):.2f}); station / bare plant with the cup "
-        f"{(sim / wall) / (cup_sim / cup_wall):.2f} ({(sim / cpu) / (cup_sim / cup_cpu):.2f}); "
-        f"the cup held an object in {100 * station_held:.1f} % of the station's plant steps "
-        f"and {100 * replay_held:.1f} % of the replay's"
+        f"best of {len(rounds)} rounds, simulated s per CPU s: full station {best[0]:.2f}, "
+        f"bare plant {best[1]:.2f}, bare plant with the cup {best[2]:.2f}; station / bare "
+        f"{best[0] / best[1]:.2f}, station / bare with the cup {best[0] / best[2]:.2f} "
+        f"(per round {', '.join(f'{r[0] / r[2]:.2f}' for r in rounds)})"
     )
     if args.floor:
-        print_floor(config, station, driver, segments, sim / cpu)
+        print_floor(config, station, driver, segments, best[0])
     print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     times = planning_times(station, driver, args.repeats)
     print(

@@ -147,19 +147,17 @@ class DirtWiper(LeafSystem):
 
     def _update(self, context, state) -> EventStatus:
         """Rub the cells under a sponge pressed on the table and sliding. Most periods the
-        sponge is off the table or rubs nothing, and the event reports that it did nothing
-        (Drake keeps the dirt's state, and what depends on it stays valid)."""
+        sponge is lifted, or lies still, and the event reports that it did nothing (its
+        state stays; the contact forces are not even read)."""
         x = self._state_in.Eval(context)
-        if self._sponge.position(x)[2] > self.field.table_top_z + NEAR_TABLE:
+        sliding_speed = float(np.linalg.norm(self._sponge.velocity(x)[:2]))
+        near_table = self._sponge.position(x)[2] <= self.field.table_top_z + NEAR_TABLE
+        if not near_table or sliding_speed < self.field.wipe_speed:
             return EventStatus.DidNothing()
         X_WS = RigidTransform(RotationMatrix(self._sponge.rotation(x)), self._sponge.position(x))
         before = self.rubbed(context)
         rubbed = self.field.rub(
-            before,
-            X_WS,
-            float(self._press_force.Eval(context)[0]),
-            float(np.linalg.norm(self._sponge.velocity(x)[:2])),
-            PERIOD,
+            before, X_WS, float(self._press_force.Eval(context)[0]), sliding_speed, PERIOD
         )
         if rubbed is before:
             return EventStatus.DidNothing()

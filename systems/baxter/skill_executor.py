@@ -163,10 +163,12 @@ class SkillExecutor(LeafSystem):
             self._calc_tip_command,
             prerequisites_of_calc={self.time_ticket(), *xa},
         )
-        self.DeclareAbstractOutputPort(
-            "arm_mode", lambda: Value(joint_port), self._calc_arm_mode, prerequisites_of_calc=xa
-        )
-        self.DeclareVectorOutputPort("suction_on", 1, self._calc_suction, prerequisites_of_calc=xa)
+        # The switch's selector and the cup's switch are read every plant step and change only
+        # at a step's start: state of their own, output by Drake without a Python call.
+        self._mode = self.DeclareAbstractState(Value(joint_port))
+        self._suction = self.DeclareDiscreteState(1)
+        self.DeclareStateOutputPort("arm_mode", self._mode)
+        self.DeclareStateOutputPort("suction_on", self._suction)
         self.DeclareVectorOutputPort("busy", 1, self._calc_busy, prerequisites_of_calc=xa)
         self.DeclareAbstractOutputPort(
             "observation",
@@ -178,6 +180,11 @@ class SkillExecutor(LeafSystem):
     # --- reading ---------------------------------------------------------------------------
     def state(self, context) -> ExecutorState:
         return context.get_abstract_state(self._state).get_value()
+
+    def set_state(self, context, s: ExecutorState) -> None:
+        """Replace the executor's state by hand (tests that place the arm or switch the cup
+        directly), with the arm's mode and the suction switch that ``s`` implies."""
+        self._store(context.get_mutable_state(), s)
 
     def last_failure(self, context) -> str:
         """Why the last action failed ("" when it succeeded)."""
@@ -231,21 +238,28 @@ class SkillExecutor(LeafSystem):
             succeeded=np.array([True]),
             step=s.observation.step + 1,
         )
-        context.get_mutable_abstract_state(self._state).set_value(
+        self.set_state(
+            context,
             ExecutorState(
                 observation=observation,
                 sequence=s.sequence,
                 hold_q=self._start_arm,
                 trajectory_start=context.get_time(),
-            )
+            ),
         )
+
+    def _store(self, state, s: ExecutorState) -> None:
+        """Write ``s`` into ``state`` (the executor's), with the arm's mode and the suction
+        switch it implies."""
+        state.get_mutable_abstract_state(self._state).set_value(s)
+        state.get_mutable_abstract_state(self._mode).set_value(self._ports[int(s.pose_mode)])
+        state.get_mutable_discrete_state(self._suction).SetAtIndex(0, float(s.suction_on))
 
     # --- the state machine ----------------------------------------------------------------
     def _update(self, context, state) -> EventStatus:
         """One period of the state machine. While a step runs on (the arm still following its
-        trajectory or line, a settle not over) or nothing is commanded, the event reports that
-        it did nothing: Drake then keeps the state, and the outputs computed from it stay
-        valid."""
+        trajectory or line, a settle not over) or nothing is commanded, it writes nothing and
+        reports that it did nothing."""
         time = context.get_time()
         self.latest_time = time
         s = copy.copy(self.state(context))
@@ -263,10 +277,10 @@ class SkillExecutor(LeafSystem):
             action = int(command.action[0])
             if action == RESET:
                 s.reset_pending = True
-                state.get_mutable_abstract_state(self._state).set_value(s)
+                self._store(state, s)
                 return EventStatus.ReachedTermination(self, "RESET: the driver puts the scene back")
             self._start_action(context, s, action, time)
-        state.get_mutable_abstract_state(self._state).set_value(s)
+        self._store(state, s)
         return EventStatus.Succeeded()
 
     def _start_action(self, context, s: ExecutorState, action: int, time: float) -> None:
@@ -411,12 +425,6 @@ class SkillExecutor(LeafSystem):
             return
         X_WT, V_WT = self._line_pose(s, context.get_time())
         output.set_value(TipCommand(X_WT=X_WT, V_WT=V_WT))
-
-    def _calc_arm_mode(self, context, output) -> None:
-        output.set_value(self._ports[1] if self.state(context).pose_mode else self._ports[0])
-
-    def _calc_suction(self, context, output) -> None:
-        output.SetAtIndex(0, 1.0 if self.state(context).suction_on else 0.0)
 
     def _calc_busy(self, context, output) -> None:
         output.SetAtIndex(0, 1.0 if self.state(context).busy else 0.0)

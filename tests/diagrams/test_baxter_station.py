@@ -67,8 +67,7 @@ def _switch_suction(driver, on: bool) -> None:
     """Switch the cup by hand (the executor's output), wherever the arm is."""
     executor = driver.station.executor
     context = executor.GetMyMutableContextFromRoot(driver.context)
-    state = dataclasses.replace(executor.state(context), suction_on=on)
-    context.get_mutable_abstract_state(0).set_value(state)
+    executor.set_state(context, dataclasses.replace(executor.state(context), suction_on=on))
 
 
 def _place_arm(driver, X_WT: RigidTransform) -> None:
@@ -81,9 +80,7 @@ def _place_arm(driver, X_WT: RigidTransform) -> None:
     station.plant.SetPositions(plant_context, station.physics.baxter, full)
     executor = station.executor
     context = executor.GetMyMutableContextFromRoot(driver.context)
-    context.get_mutable_abstract_state(0).set_value(
-        dataclasses.replace(executor.state(context), hold_q=q)
-    )
+    executor.set_state(context, dataclasses.replace(executor.state(context), hold_q=q))
     station.diff_ik.set_arm(station.diff_ik.GetMyMutableContextFromRoot(driver.context), q)
 
 

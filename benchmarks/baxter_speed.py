@@ -9,14 +9,15 @@ one optimal episode in at most 30 s of wall time.
 - rounds: ``--rounds`` times, a fresh station runs ``--episodes`` optimal episodes (13 actions
   and a RESET each, ``BaxterDriver``), timed whole: simulated seconds over wall and CPU
   seconds, planning included. The arm's desired state is logged every 20 ms, the suction
-  switch and what the cup holds every plant step. Then, in the same round, the bare plant (the
-  plant with gravity compensation and PD joint control, the sponge and the cup) replays the
-  logged desired state (a C++ trajectory source), each episode from its start state as the
-  station's RESET leaves it; and so does the bare plant with the station's suction cup
-  replaying the logged switch, which picks up, carries and presses the objects as the station
-  does (it must hold in as many steps as the station's cup did: printed). The rounds
-  alternate the three, and the ratios are of the best rates (simulated s per CPU s) over the
-  rounds, each round's printed too: the machine is shared and noisy.
+  switch and what the cup holds at their systems' period (12 ms; they change only then).
+  Then, in the same round, the bare plant (the plant with gravity compensation and PD joint
+  control, the sponge and the cup) replays the logged desired state (a C++ trajectory
+  source), each episode from its start state as the station's RESET leaves it; and so does
+  the bare plant with the station's suction cup replaying the logged switch, which picks up,
+  carries and presses the objects as the station does (it must hold in as many samples as
+  the station's cup did: printed). The rounds alternate the three, and the ratios are of the
+  best rates (simulated s per CPU s) over the rounds, each round's printed too: the machine
+  is shared and noisy.
 - planning: every ``go`` between the three spots, with nothing / the sponge / the cup held
   (the other objects standing at their start places), ``--repeats`` times each, each plan
   seeded as the executor seeds it (RRTConnect, simplification and dense re-check included).
@@ -63,6 +64,7 @@ from apprentice.diagrams.baxter_plant import AddBaxterPlant
 from apprentice.diagrams.baxter_station import AddSuctionCup, MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.baxter.skill_executor import plan_seed
+from apprentice.systems.baxter.suction_cup import PERIOD as CUP_PERIOD
 from apprentice.systems.baxter.suction_cup import SuctionCup
 from apprentice.systems.task.messages import RESET
 from apprentice.systems.task.task_model import CLEAN, GET_SPONGE, GO_RIGHT, optimal_plan
@@ -175,7 +177,7 @@ def bare_plant_speed(
             )
             cup = AddSuctionCup(builder, physics, config)
             builder.Connect(switch.get_output_port(), cup.GetInputPort("suction_on"))
-            held_log = LogVectorOutput(cup.GetOutputPort("held"), builder, config.time_step)
+            held_log = LogVectorOutput(cup.GetOutputPort("held"), builder, CUP_PERIOD)
         elif python_forces:
             forces = builder.AddSystem(NoForces(physics.plant))
             builder.Connect(physics.plant.get_state_output_port(), forces.get_input_port())
@@ -196,7 +198,7 @@ def bare_plant_speed(
 
 
 def held_share(held: np.ndarray) -> float:
-    """The share of logged steps in which the cup held an object (``held`` >= 0)."""
+    """The share of logged samples in which the cup held an object (``held`` >= 0)."""
     return float(np.mean(held >= 0))
 
 
@@ -297,10 +299,10 @@ def measure_round(config, episodes: int) -> tuple:
     results = run_episodes(driver, episodes)
     for episode, (wall, sim, cpu, succeeded, final) in enumerate(results, start=1):
         print(
-                f"optimal episode {episode}: {succeeded}/13 actions succeeded, final {final}; "
-                f"wall {wall:.2f} s (CPU {cpu:.2f} s), simulated {sim:.1f} s, real-time "
-                f"factor {sim / wall:.2f}"
-            )
+            f"optimal episode {episode}: {succeeded}/13 actions succeeded, final {final}; "
+            f"wall {wall:.2f} s (CPU {cpu:.2f} s), simulated {sim:.1f} s, real-time "
+            f"factor {sim / wall:.2f}"
+        )
     wall, sim, cpu = (sum(r[i] for r in results) for i in range(3))
     segments = replay_segments(driver, sim_began)
     log = station.command_log.FindLog(driver.context)
@@ -316,7 +318,7 @@ def measure_round(config, episodes: int) -> tuple:
         f"{sim / wall:.2f} over {sim:.1f} s), bare plant {rates[1]:.2f}, bare plant with the "
         f"cup {rates[2]:.2f}; station / bare {rates[0] / rates[1]:.2f}, station / bare with "
         f"the cup {rates[0] / rates[2]:.2f}; the cup held an object in "
-        f"{100 * station_held:.1f} % of the station's plant steps and "
+        f"{100 * station_held:.1f} % of the station's samples and "
         f"{100 * replay_held:.1f} % of the replay's"
     )
     return station, driver, segments, rates

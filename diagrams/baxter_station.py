@@ -31,8 +31,10 @@ from apprentice.models.drake_models import GRASP_HEIGHTS
 from apprentice.systems.baxter.arm_planner import ARM_DOF, ArmPlanner, PlanningError
 from apprentice.systems.baxter.differential_ik import DifferentialIK
 from apprentice.systems.baxter.dirt_wiper import DirtWiper
+from apprentice.systems.baxter.skill_executor import PERIOD as EXECUTOR_PERIOD
 from apprentice.systems.baxter.skill_executor import SkillExecutor
 from apprentice.systems.baxter.skills import SkillPlanner
+from apprentice.systems.baxter.suction_cup import PERIOD as CUP_PERIOD
 from apprentice.systems.baxter.suction_cup import SuctionCup
 from apprentice.systems.baxter.task_state_estimator import TaskStateEstimator
 
@@ -47,9 +49,9 @@ class BaxterStation(Diagram):
         self, config, planner: ArmPlanner, key: int, meshcat=None, log_period: float | None = None
     ):
         """``log_period``: given, the arm's desired state (the switch's output) is logged at
-        that period into ``command_log``, and the suction switch and what the cup holds at
-        every plant step into ``suction_log`` and ``held_log`` (the speed benchmark replays
-        the first two on the bare plant and checks the replay against the third)."""
+        that period into ``command_log``, and the suction switch and what the cup holds into
+        ``suction_log`` and ``held_log`` (the speed benchmark replays the first two on the
+        bare plant and checks the replay against the third)."""
         super().__init__()
         self.config = config
         self.planner = planner
@@ -70,7 +72,13 @@ class BaxterStation(Diagram):
 
         diff_ik = builder.AddNamedSystem(
             "differential_ik",
-            DifferentialIK(physics.control_plant, pose_port, planner.velocity_limits, start_arm),
+            DifferentialIK(
+                physics.control_plant,
+                pose_port,
+                planner.velocity_limits,
+                start_arm,
+                plant.time_step(),
+            ),
         )
         builder.Connect(
             plant.get_state_output_port(physics.baxter), diff_ik.GetInputPort("robot_state")
@@ -134,12 +142,11 @@ class BaxterStation(Diagram):
         self.command_log = self.suction_log = self.held_log = None
         if log_period is not None:
             self.command_log = LogVectorOutput(switch.get_output_port(), builder, log_period)
+            # Each changes only at its system's events: logged at their period, it is exact.
             self.suction_log = LogVectorOutput(
-                executor.GetOutputPort("suction_on"), builder, plant.time_step()
+                executor.GetOutputPort("suction_on"), builder, EXECUTOR_PERIOD
             )
-            self.held_log = LogVectorOutput(
-                suction.GetOutputPort("held"), builder, plant.time_step()
-            )
+            self.held_log = LogVectorOutput(suction.GetOutputPort("held"), builder, CUP_PERIOD)
         visualizer = None
         if meshcat is not None:
             visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat)

@@ -72,13 +72,7 @@ class BaxterStation(Diagram):
 
         diff_ik = builder.AddNamedSystem(
             "differential_ik",
-            DifferentialIK(
-                physics.control_plant,
-                pose_port,
-                planner.velocity_limits,
-                start_arm,
-                plant.time_step(),
-            ),
+            DifferentialIK(physics.control_plant, pose_port, planner.velocity_limits, start_arm),
         )
         builder.Connect(
             plant.get_state_output_port(physics.baxter), diff_ik.GetInputPort("robot_state")

@@ -19,6 +19,7 @@ MARKERS_BY_PATH = {
     "diagrams/test_baxter": ("baxter",),
     "diagrams/test_speech_hearing.py": ("speech",),
     "models/test_baxter_model.py": ("baxter",),
+    "benchmarks/test_baxter_replay.py": ("baxter",),
     "app/test_speech_commands.py": ("speech",),
     "app/test_simulate.py": ("baxter",),
     "app/test_notebooks.py": ("notebook", "slow"),

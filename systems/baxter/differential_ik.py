@@ -25,6 +25,7 @@ from pydrake.systems.framework import BasicVector, InputPortIndex, LeafSystem
 
 from apprentice.systems.baxter.arm_planner import ARM_DOF, IK_SEED, LEFT_ARM_PARK
 from apprentice.systems.baxter.tip_command import TipCommand
+from apprentice.systems.baxter.vector_math import log_rotation
 
 PERIOD = 0.02
 """The QP's period (s): 50 Hz, as the offline integrator of the old design stepped."""
@@ -32,10 +33,8 @@ PERIOD = 0.02
 
 def _pose_error(X_desired: RigidTransform, X_now: RigidTransform) -> np.ndarray:
     """[rotation vector; translation] taking ``X_now`` to ``X_desired``, in the world frame."""
-    angle_axis = (X_desired.rotation() @ X_now.rotation().inverse()).ToAngleAxis()
-    return np.concatenate(
-        [angle_axis.axis() * angle_axis.angle(), X_desired.translation() - X_now.translation()]
-    )
+    R_error = X_desired.rotation().matrix() @ X_now.rotation().matrix().T
+    return np.concatenate([log_rotation(R_error), X_desired.translation() - X_now.translation()])
 
 
 class DifferentialIK(LeafSystem):

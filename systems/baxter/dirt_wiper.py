@@ -93,7 +93,7 @@ class DirtWiper(LeafSystem):
         super().__init__()
         self.field = DirtField(config)
         self._sponge = FreeBodyReader(plant, sponge_body)
-        self._pair = {int(sponge_body.index()), int(table_body.index())}
+        self._pair = (int(sponge_body.index()), int(table_body.index()))
         self._meshcat = meshcat
         self._shown = None
         self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
@@ -138,10 +138,12 @@ class DirtWiper(LeafSystem):
     def normal_force(self, context) -> float:
         """The sponge's normal force (N) on the table, from the plant's contact results."""
         contacts = self._contacts.Eval(context)
+        sponge, table = self._pair
         total = 0.0
         for i in range(contacts.num_point_pair_contacts()):
             info = contacts.point_pair_contact_info(i)
-            if {int(info.bodyA_index()), int(info.bodyB_index())} == self._pair:
+            a, b = int(info.bodyA_index()), int(info.bodyB_index())
+            if (a == sponge and b == table) or (a == table and b == sponge):
                 total += abs(float(info.contact_force() @ info.point_pair().nhat_BA_W))
         return total
 

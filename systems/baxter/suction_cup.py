@@ -40,6 +40,7 @@ from apprentice.models.drake_models import (
     SUCTION_SEAL_STRETCH,
     suction_cup_force_limit,
 )
+from apprentice.systems.baxter.vector_math import cross, log_rotation
 
 NATURAL_FREQUENCY = 80.0
 """rad/s of the hold's spring-damper (60-120 held within 0.2-0.6 mm at 4 ms, SPEC 6.1)."""
@@ -68,22 +69,6 @@ def seal_failure(
     if angle > SUCTION_SEAL_ANGLE:
         return f"the cup meets the face at {np.degrees(angle):.0f} degrees"
     return ""
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for 3-vectors (numpy's ``cross`` costs tens of microseconds a call)."""
-    return np.array(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
-
-
-def _log_rotation(R: np.ndarray) -> np.ndarray:
-    """The rotation vector (axis times angle) of a 3x3 rotation matrix, for angles below pi."""
-    w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    sine = float(np.sqrt(w @ w))
-    if sine < 1e-12:
-        return w
-    return w * (np.arctan2(sine, 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)) / sine)
 
 
 def _spatial_inertia_matrix(M_BG_B: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
@@ -242,9 +227,9 @@ class SuctionCup(LeafSystem):
         R_WT, p_WT = X_WT.rotation().matrix(), X_WT.translation()
         R_WO, p_WO = X_WO.rotation().matrix(), X_WO.translation()
         p_WG = p_WO + R_WO @ self._X_OG[i].translation()
-        rotation_error = _log_rotation(R_WT @ grip.R_TG @ self._R_OG[i].T @ R_WO.T)
-        v_G = V_WO[3:] + _cross(V_WO[:3], p_WG - p_WO)
-        v_T = V_WT[3:] + _cross(V_WT[:3], p_WG - p_WT)
+        rotation_error = log_rotation(R_WT @ grip.R_TG @ self._R_OG[i].T @ R_WO.T)
+        v_G = V_WO[3:] + cross(V_WO[:3], p_WG - p_WO)
+        v_T = V_WT[3:] + cross(V_WT[:3], p_WG - p_WT)
         error = np.concatenate([rotation_error, p_WT - p_WG])
         error_rate = np.concatenate([V_WT[:3] - V_WO[:3], v_T - v_G])
         weight = self._weight[i]
@@ -252,7 +237,7 @@ class SuctionCup(LeafSystem):
             _spatial_inertia_matrix(self._M_G[i], R_WO),
             error,
             error_rate,
-            np.concatenate([_cross(R_WO @ self._p_GCm[i], weight), weight]),
+            np.concatenate([cross(R_WO @ self._p_GCm[i], weight), weight]),
             self._omega,
             self._force_limit,
         )

@@ -5,5 +5,7 @@ observation out), ``skills`` (each action's steps), ``arm_planner`` (IK goals, O
 ``differential_ik`` (tip poses to joint commands, in the loop), ``suction_cup`` (the vacuum cup
 on the plant's applied-force port), ``dirt_wiper`` (dirt on the zones, wiped by a pressed,
 sliding sponge), ``task_state_estimator`` (the scene read back into the symbolic state the
-learner sees), ``tip_command`` (the executor's pose message).
+learner sees), ``tip_command`` (the executor's pose message), ``free_body`` (an object's
+pose and velocity read from the plant's state), ``vector_math`` (plain-numpy rotation and
+cross-product helpers for the per-step code).
 """

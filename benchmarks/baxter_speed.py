@@ -152,10 +152,11 @@ def bare_plant_speed(
     python_forces=False,
     suction_log=None,
 ) -> tuple:
-    """(wall s, simulated s, CPU s) of the bare plant replaying the logged desired state over
-    ``segments`` (``replay_segments``), each from the episode's start state; ``python_source``,
-    ``python_forces``, ``suction_log``: see ``--floor``. Only ``AdvanceTo`` is timed. With
-    the cup, also the share of the plant's steps in which it held an object (else None)."""
+    """(wall s, simulated s, CPU s, held share) of the bare plant replaying the logged desired
+    state over ``segments`` (``replay_segments``), each from the episode's start state;
+    ``python_source``, ``python_forces``, ``suction_log``: see ``--floor``. Only ``AdvanceTo``
+    is timed. The held share: with the cup, the share of its logged samples in which it held
+    an object (``held_share``); else None."""
     wall = simulated = cpu = 0.0
     held = []
     for began, ended in segments:
@@ -223,7 +224,6 @@ def print_floor(config, station, driver, segments, station_rate: float) -> None:
             best[label] = max(best[label], sim / cpu)
     bare = best["bare plant (C++ trajectory source)"]
     cup = best["bare plant with the suction cup, replaying its switch"]
-
     for label, rate in best.items():
         print(f"floor: {label}: {rate:.2f} simulated s per CPU s, {rate / bare:.2f} of the bare")
     print(

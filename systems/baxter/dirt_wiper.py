@@ -14,7 +14,7 @@ the remaining dirt in Meshcat (recorded into the Meshcat animation too).
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.geometry import Box, Rgba
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import EventStatus, LeafSystem
 
@@ -156,7 +156,7 @@ class DirtWiper(LeafSystem):
         near_table = self._sponge.position(x)[2] <= self.field.table_top_z + NEAR_TABLE
         if not near_table or sliding_speed < self.field.wipe_speed:
             return EventStatus.DidNothing()
-        X_WS = RigidTransform(RotationMatrix(self._sponge.rotation(x)), self._sponge.position(x))
+        X_WS = self._sponge.pose(x)
         before = self.rubbed(context)
         rubbed = self.field.rub(
             before, X_WS, float(self._press_force.Eval(context)[0]), sliding_speed, PERIOD

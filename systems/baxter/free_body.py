@@ -10,6 +10,7 @@ milliseconds of simulated time.
 """
 
 import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
 
 
 class FreeBodyReader:
@@ -36,6 +37,10 @@ class FreeBodyReader:
                 [2 * (a * c - b * w), 2 * (b * c + a * w), 1 - 2 * (a * a + b * b)],
             ]
         )
+
+    def pose(self, x: np.ndarray) -> RigidTransform:
+        """The body's pose in the world."""
+        return RigidTransform(RotationMatrix(self.rotation(x)), self.position(x))
 
     def angular_velocity(self, x: np.ndarray) -> np.ndarray:
         """The body's angular velocity in the world frame."""

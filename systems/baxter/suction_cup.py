@@ -185,8 +185,8 @@ class SuctionCup(LeafSystem):
         return X_WT, X_WO @ self._X_OG[index]
 
     def _update(self, context, state) -> EventStatus:
-        """Seal or let go; most periods neither happens, and the event then reports that it
-        did nothing (Drake keeps the state, and what depends on it stays valid)."""
+        """Seal or let go; most periods neither happens, and the event then writes nothing and
+        reports that it did nothing."""
         grip = self.grip(context)
         on = self._on.Eval(context)[0] > 0.5
         if not on:

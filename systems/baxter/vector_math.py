@@ -1,8 +1,8 @@
 """Small 3-vector and rotation helpers in plain numpy, for code that runs every few plant steps.
 
-Each pydrake call from Python (``RotationMatrix``, ``AngleAxis``, numpy's ``cross``) costs
-microseconds; the suction cup's force (every plant step) and the differential IK's pose error
-(every solve) use these instead.
+A pydrake object built from Python (``RotationMatrix``, ``AngleAxis``) or a call of numpy's
+``cross`` costs microseconds; the suction cup's force (every plant step) and the differential
+IK's pose error (every solve) use these instead.
 """
 
 import numpy as np

@@ -35,6 +35,7 @@ def test_pose_and_velocity_read_from_the_state_match_drakes_kinematics():
         V_WB = plant.EvalBodySpatialVelocityInWorld(context, body)
         np.testing.assert_allclose(reader.rotation(x), X_WB.rotation().matrix(), atol=1e-12)
         np.testing.assert_allclose(reader.position(x), X_WB.translation(), atol=1e-12)
+        np.testing.assert_allclose(reader.pose(x).GetAsMatrix4(), X_WB.GetAsMatrix4(), atol=1e-12)
         np.testing.assert_allclose(reader.angular_velocity(x), V_WB.rotational(), atol=1e-12)
         np.testing.assert_allclose(reader.velocity(x), V_WB.translational(), atol=1e-12)
 

@@ -4,7 +4,8 @@
      Robotics' published description (BSD-3) as tabulated in SPEC 5: every joint rotates about
      its local +z; frame "base" is the torso frame, the pedestal's bottom is at z = -0.924.
      Link geometry: cylinders between successive joint origins (radius about 0.06 m), with a
-     sphere at each joint; inertias are those of the solid cylinders. The right hand carries a
+     sphere at each joint. The arm links' centres of mass and inertia tensors (about the centre
+     of mass, in the link frame) are Rethink's published values; the masses are SPEC 5's. The right hand carries a
      suction gripper whose tip frame is right_suction_tip (0.08 m along the hand's z).
      The torso box is narrower than the real torso (y -0.2..0.2, x -0.22..0.12) so that the
      upper elbows, which sit against the real torso's shell, are not always in collision. -->
@@ -43,9 +44,9 @@
   </joint>
   <link name="right_upper_shoulder">
     <inertial>
-      <origin xyz="0.0345 0 0.135175" rpy="0 0 0"/>
+      <origin xyz="0.01783 0.00086 0.19127" rpy="0 0 0"/>
       <mass value="5.7"/>
-      <inertia ixx="0.0401611" ixy="0" ixz="-0.00763149" iyy="0.0421088" iyz="0" izz="0.0122077"/>
+      <inertia ixx="0.047091023" ixy="0.00012787556" ixz="0.0061487004" iyy="0.037669765" iyz="0.00078086899" izz="0.035959885"/>
     </inertial>
     <visual><origin xyz="0.0345 0 0.135175" rpy="0 0.24989 0"/><geometry><cylinder radius="0.06" length="0.279016"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
@@ -66,9 +67,9 @@
   </transmission>
   <link name="right_lower_shoulder">
     <inertial>
-      <origin xyz="0.051 0 0" rpy="0 0 0"/>
+      <origin xyz="0.06845 0.00269 -0.00529" rpy="0 0 0"/>
       <mass value="3.23"/>
-      <inertia ixx="0.005814" ixy="0" ixz="0" iyy="0.00570741" iyz="0" izz="0.00570741"/>
+      <inertia ixx="0.011752094" ixy="-0.00030096398" ixz="0.0020767576" iyy="0.027885975" iyz="-0.00018821993" izz="0.020787493"/>
     </inertial>
     <visual><origin xyz="0.051 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.06" length="0.102000"/></geometry><material name="dark"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="dark"/></visual>
@@ -89,9 +90,9 @@
   </transmission>
   <link name="right_upper_elbow">
     <inertial>
-      <origin xyz="0.0345 0 0.13121" rpy="0 0 0"/>
+      <origin xyz="-0.00276 0.00132 0.18086" rpy="0 0 0"/>
       <mass value="4.31"/>
-      <inertia ixx="0.0288636" ixy="0" ixz="-0.00554944" iyy="0.0303227" iyz="0" izz="0.00921716"/>
+      <inertia ixx="0.026617336" ixy="0.00029270634" ixz="0.0039218989" iyy="0.028443552" iyz="0.0010838933" izz="0.012480083"/>
     </inertial>
     <visual><origin xyz="0.0345 0 0.13121" rpy="0 0.257117 0"/><geometry><cylinder radius="0.06" length="0.271340"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
@@ -112,9 +113,9 @@
   </transmission>
   <link name="right_lower_elbow">
     <inertial>
-      <origin xyz="0.051795 0 0" rpy="0 0 0"/>
+      <origin xyz="0.02611 0.00159 -0.01117" rpy="0 0 0"/>
       <mass value="2.07"/>
-      <inertia ixx="0.00313087" ixy="0" ixz="0" iyy="0.00341652" iyz="0" izz="0.00341652"/>
+      <inertia ixx="0.0071158269" ixy="0.00036036173" ixz="0.0007459496" iyy="0.013182279" iyz="-0.00019663418" izz="0.0092685206"/>
     </inertial>
     <visual><origin xyz="0.051795 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.055" length="0.103590"/></geometry><material name="dark"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.055"/></geometry><material name="dark"/></visual>
@@ -135,9 +136,9 @@
   </transmission>
   <link name="right_upper_forearm">
     <inertial>
-      <origin xyz="0.005 0 0.13535" rpy="0 0 0"/>
+      <origin xyz="-0.00168 0.0046 0.13952" rpy="0 0 0"/>
       <mass value="2.25"/>
-      <inertia ixx="0.0151479" ixy="0" ixz="-0.000455685" iyy="0.0151647" iyz="0" izz="0.00282933"/>
+      <inertia ixx="0.016677428" ixy="0.00018403705" ixz="0.00018657629" iyy="0.016754573" iyz="-0.00064732352" izz="0.0037463115"/>
     </inertial>
     <visual><origin xyz="0.005 0 0.13535" rpy="0 0.0369245 0"/><geometry><cylinder radius="0.05" length="0.270885"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="red"/></visual>
@@ -158,9 +159,9 @@
   </transmission>
   <link name="right_lower_forearm">
     <inertial>
-      <origin xyz="0.0579875 0 0" rpy="0 0 0"/>
+      <origin xyz="0.06041 0.00697 0.006" rpy="0 0 0"/>
       <mass value="1.61"/>
-      <inertia ixx="0.0020125" ixy="0" ixz="0" iyy="0.00281082" iyz="0" izz="0.00281082"/>
+      <inertia ixx="0.0038760715" ixy="-0.00044384784" ixz="-0.00021115038" iyy="0.0070053791" iyz="0.00015348067" izz="0.0055275524"/>
     </inertial>
     <visual><origin xyz="0.0579875 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.115975"/></geometry><material name="dark"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="dark"/></visual>
@@ -181,9 +182,9 @@
   </transmission>
   <link name="right_wrist">
     <inertial>
-      <origin xyz="0 0 0.056775" rpy="0 0 0"/>
+      <origin xyz="0.00198 0.00125 0.01855" rpy="0 0 0"/>
       <mass value="0.35"/>
-      <inertia ixx="0.000553251" ixy="0" ixz="0" iyy="0.000553251" iyz="0" izz="0.000354375"/>
+      <inertia ixx="0.00025289155" ixy="5.75311e-06" ixz="-1.59345e-06" iyy="0.0002688601" iyz="-5.19818e-06" izz="0.0003074118"/>
     </inertial>
     <visual><origin xyz="0 0 0.056775" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.113550"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.045"/></geometry><material name="red"/></visual>
@@ -204,9 +205,9 @@
   </transmission>
   <link name="right_hand">
     <inertial>
-      <origin xyz="0 0 0.01" rpy="0 0 0"/>
+      <origin xyz="0.01093 0.00042 -0.01532" rpy="0 0 0"/>
       <mass value="0.19"/>
-      <inertia ixx="8.23333e-05" ixy="0" ixz="0" iyy="8.23333e-05" iyz="0" izz="0.000152"/>
+      <inertia ixx="0.00017588" ixy="1.47073e-06" ixz="2.43633e-05" iyy="0.00021166377" iyz="1.72689e-06" izz="0.00023745397"/>
     </inertial>
     <visual><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry><material name="grey"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.04"/></geometry><material name="grey"/></visual>
@@ -226,9 +227,9 @@
   </joint>
   <link name="left_upper_shoulder">
     <inertial>
-      <origin xyz="0.0345 0 0.135175" rpy="0 0 0"/>
+      <origin xyz="0.01783 0.00086 0.19127" rpy="0 0 0"/>
       <mass value="5.7"/>
-      <inertia ixx="0.0401611" ixy="0" ixz="-0.00763149" iyy="0.0421088" iyz="0" izz="0.0122077"/>
+      <inertia ixx="0.047091023" ixy="0.00012787556" ixz="0.0061487004" iyy="0.037669765" iyz="0.00078086899" izz="0.035959885"/>
     </inertial>
     <visual><origin xyz="0.0345 0 0.135175" rpy="0 0.24989 0"/><geometry><cylinder radius="0.06" length="0.279016"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
@@ -249,9 +250,9 @@
   </transmission>
   <link name="left_lower_shoulder">
     <inertial>
-      <origin xyz="0.051 0 0" rpy="0 0 0"/>
+      <origin xyz="0.06845 0.00269 -0.00529" rpy="0 0 0"/>
       <mass value="3.23"/>
-      <inertia ixx="0.005814" ixy="0" ixz="0" iyy="0.00570741" iyz="0" izz="0.00570741"/>
+      <inertia ixx="0.011752094" ixy="-0.00030096398" ixz="0.0020767576" iyy="0.027885975" iyz="-0.00018821993" izz="0.020787493"/>
     </inertial>
     <visual><origin xyz="0.051 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.06" length="0.102000"/></geometry><material name="dark"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="dark"/></visual>
@@ -272,9 +273,9 @@
   </transmission>
   <link name="left_upper_elbow">
     <inertial>
-      <origin xyz="0.0345 0 0.13121" rpy="0 0 0"/>
+      <origin xyz="-0.00276 0.00132 0.18086" rpy="0 0 0"/>
       <mass value="4.31"/>
-      <inertia ixx="0.0288636" ixy="0" ixz="-0.00554944" iyy="0.0303227" iyz="0" izz="0.00921716"/>
+      <inertia ixx="0.026617336" ixy="0.00029270634" ixz="0.0039218989" iyy="0.028443552" iyz="0.0010838933" izz="0.012480083"/>
     </inertial>
     <visual><origin xyz="0.0345 0 0.13121" rpy="0 0.257117 0"/><geometry><cylinder radius="0.06" length="0.271340"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="red"/></visual>
@@ -295,9 +296,9 @@
   </transmission>
   <link name="left_lower_elbow">
     <inertial>
-      <origin xyz="0.051795 0 0" rpy="0 0 0"/>
+      <origin xyz="0.02611 0.00159 -0.01117" rpy="0 0 0"/>
       <mass value="2.07"/>
-      <inertia ixx="0.00313087" ixy="0" ixz="0" iyy="0.00341652" iyz="0" izz="0.00341652"/>
+      <inertia ixx="0.0071158269" ixy="0.00036036173" ixz="0.0007459496" iyy="0.013182279" iyz="-0.00019663418" izz="0.0092685206"/>
     </inertial>
     <visual><origin xyz="0.051795 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.055" length="0.103590"/></geometry><material name="dark"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.055"/></geometry><material name="dark"/></visual>
@@ -318,9 +319,9 @@
   </transmission>
   <link name="left_upper_forearm">
     <inertial>
-      <origin xyz="0.005 0 0.13535" rpy="0 0 0"/>
+      <origin xyz="-0.00168 0.0046 0.13952" rpy="0 0 0"/>
       <mass value="2.25"/>
-      <inertia ixx="0.0151479" ixy="0" ixz="-0.000455685" iyy="0.0151647" iyz="0" izz="0.00282933"/>
+      <inertia ixx="0.016677428" ixy="0.00018403705" ixz="0.00018657629" iyy="0.016754573" iyz="-0.00064732352" izz="0.0037463115"/>
     </inertial>
     <visual><origin xyz="0.005 0 0.13535" rpy="0 0.0369245 0"/><geometry><cylinder radius="0.05" length="0.270885"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="red"/></visual>
@@ -341,9 +342,9 @@
   </transmission>
   <link name="left_lower_forearm">
     <inertial>
-      <origin xyz="0.0579875 0 0" rpy="0 0 0"/>
+      <origin xyz="0.06041 0.00697 0.006" rpy="0 0 0"/>
       <mass value="1.61"/>
-      <inertia ixx="0.0020125" ixy="0" ixz="0" iyy="0.00281082" iyz="0" izz="0.00281082"/>
+      <inertia ixx="0.0038760715" ixy="-0.00044384784" ixz="-0.00021115038" iyy="0.0070053791" iyz="0.00015348067" izz="0.0055275524"/>
     </inertial>
     <visual><origin xyz="0.0579875 0 0" rpy="0 1.5708 0"/><geometry><cylinder radius="0.05" length="0.115975"/></geometry><material name="dark"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="dark"/></visual>
@@ -364,9 +365,9 @@
   </transmission>
   <link name="left_wrist">
     <inertial>
-      <origin xyz="0 0 0.056775" rpy="0 0 0"/>
+      <origin xyz="0.00198 0.00125 0.01855" rpy="0 0 0"/>
       <mass value="0.35"/>
-      <inertia ixx="0.000553251" ixy="0" ixz="0" iyy="0.000553251" iyz="0" izz="0.000354375"/>
+      <inertia ixx="0.00025289155" ixy="5.75311e-06" ixz="-1.59345e-06" iyy="0.0002688601" iyz="-5.19818e-06" izz="0.0003074118"/>
     </inertial>
     <visual><origin xyz="0 0 0.056775" rpy="0 0 0"/><geometry><cylinder radius="0.045" length="0.113550"/></geometry><material name="red"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.045"/></geometry><material name="red"/></visual>
@@ -387,9 +388,9 @@
   </transmission>
   <link name="left_hand">
     <inertial>
-      <origin xyz="0 0 0.01" rpy="0 0 0"/>
+      <origin xyz="0.01093 0.00042 -0.01532" rpy="0 0 0"/>
       <mass value="0.19"/>
-      <inertia ixx="8.23333e-05" ixy="0" ixz="0" iyy="8.23333e-05" iyz="0" izz="0.000152"/>
+      <inertia ixx="0.00017588" ixy="1.47073e-06" ixz="2.43633e-05" iyy="0.00021166377" iyz="1.72689e-06" izz="0.00023745397"/>
     </inertial>
     <visual><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry><material name="grey"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.04"/></geometry><material name="grey"/></visual>

@@ -172,3 +172,52 @@ def test_object_dimensions_match_the_scene_files():
     assert float(cylinder.find("length").text) == pytest.approx(CUP_HEIGHT)
     top = ET.parse(scene / "table.sdf").getroot().find(".//collision/geometry/box/size")
     assert [float(v) for v in top.text.split()[:2]] == pytest.approx(list(TABLE_SIZE))
+
+
+def test_arm_link_inertias_are_rethinks_not_solid_cylinders(baxter):
+    """Stated facts of Rethink's description: the upper shoulder's centre of mass lies 0.191 m
+    up its link (a solid cylinder puts it at 0.135 m) and its Izz is 36 g m^2 (a cylinder's
+    12); the wrist's centre of mass is 19 mm along its z."""
+    plant, _, _ = baxter
+    shoulder = plant.GetBodyByName("right_upper_shoulder").default_spatial_inertia()
+    assert shoulder.get_com()[2] == pytest.approx(0.19127)
+    about_com = shoulder.Shift(shoulder.get_com()).CopyToFullMatrix6()[:3, :3]
+    assert about_com[2, 2] == pytest.approx(0.0360, abs=2e-4)
+    wrist = plant.GetBodyByName("left_wrist").default_spatial_inertia()
+    assert wrist.get_com()[2] == pytest.approx(0.01855)
+
+
+@pytest.mark.skipif(not REFERENCE.is_file(), reason="reference Baxter description absent")
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_arm_link_inertias_match_reference(baxter, side):
+    """Every arm link's centre of mass and rotational inertia about it equal the reference
+    description's (our masses are theirs rounded to 10 g)."""
+    plant, _, _ = baxter
+    root = ET.parse(REFERENCE).getroot()
+    for link in (
+        "upper_shoulder",
+        "lower_shoulder",
+        "upper_elbow",
+        "lower_elbow",
+        "upper_forearm",
+        "lower_forearm",
+        "wrist",
+        "hand",
+    ):
+        name = f"{side}_{link}"
+        inertial = root.find(f"link[@name='{name}']/inertial")
+        com = [float(v) for v in inertial.find("origin").get("xyz").split()]
+        mass = float(inertial.find("mass").get("value"))
+        i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
+        theirs = np.array(
+            [
+                [i["ixx"], i["ixy"], i["ixz"]],
+                [i["ixy"], i["iyy"], i["iyz"]],
+                [i["ixz"], i["iyz"], i["izz"]],
+            ]
+        )
+        ours = plant.GetBodyByName(name).default_spatial_inertia()
+        np.testing.assert_allclose(ours.get_com(), com, atol=1e-9, err_msg=name)
+        about_com = ours.Shift(ours.get_com()).CopyToFullMatrix6()[:3, :3]
+        np.testing.assert_allclose(about_com, theirs, rtol=1e-6, atol=1e-10, err_msg=name)
+        assert ours.get_mass() == pytest.approx(mass, abs=0.005)

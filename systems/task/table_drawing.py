@@ -127,7 +127,6 @@ class TableDrawing(LeafSystem):
 
     def __init__(self, meshcat, period: float, offset: float):
         super().__init__()
-        self.set_name("table_drawing")
         self.scene = TableScene(meshcat)
         self.scene.Draw(STATES[START])
         self._drawn_step = -1

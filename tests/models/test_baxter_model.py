@@ -1,25 +1,22 @@
-"""Our Baxter model against SPEC 5: forward-kinematics oracles, masses, limits, and the
-reference description (parsed here with a few lines of XML + numpy, never loaded as a model)."""
+"""Our Baxter model: forward-kinematics oracles, masses, limits, and Rethink's
+published description, through its facts carried in ``baxter_reference/reference_values.json``
+(joint angles and the hand poses they give, joint limits, link inertials; written once from the
+description by ``baxter_reference/extract_reference.py``), so the check runs in every clone."""
 
+import importlib.util
+import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pytest
-from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
 from apprentice.models.drake_models import BAXTER_URL, register_models
 
-REFERENCE = (
-    Path(__file__).resolve().parents[2]
-    / ".."
-    / "shared"
-    / "reference"
-    / "baxter_description"
-    / "baxter.urdf"
-)
+EXTRACTOR = Path(__file__).resolve().parent / "baxter_reference" / "extract_reference.py"
+REFERENCE = json.loads((EXTRACTOR.parent / "reference_values.json").read_text())
 ARM_JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 
 
@@ -87,57 +84,41 @@ def test_masses_and_limits(baxter):
     assert s1.default_damping() == pytest.approx(0.7)
 
 
-def _reference_chain(end_link):
-    """Joint origins (and axes) from the reference file, walked from ``base`` to ``end_link``."""
-    root = ET.parse(REFERENCE).getroot()
-    by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
-    chain, link = [], end_link
-    while link in by_child:
-        joint = by_child[link]
-        chain.append(joint)
-        link = joint.find("parent").get("link")
-    assert link == "base"
-    return chain[::-1]
-
-
-def _reference_pose(chain, q_by_name):
-    X = np.eye(4)
-    for joint in chain:
-        origin = joint.find("origin")
-        xyz = [float(v) for v in origin.get("xyz").split()]
-        rpy = [float(v) for v in origin.get("rpy").split()]
-        T = np.eye(4)
-        T[:3, :3] = RotationMatrix(RollPitchYaw(rpy)).matrix()
-        T[:3, 3] = xyz
-        X = X @ T
-        if joint.get("type") == "revolute":
-            axis = [float(v) for v in joint.find("axis").get("xyz").split()]
-            assert axis == [0, 0, 1]
-            R = np.eye(4)
-            R[:3, :3] = RotationMatrix.MakeZRotation(q_by_name[joint.get("name")]).matrix()
-            X = X @ R
-    return X
-
-
-@pytest.mark.skipif(not REFERENCE.is_file(), reason="reference Baxter description absent")
 @pytest.mark.parametrize("side", ["right", "left"])
 def test_matches_reference_for_random_joints(baxter, side):
     plant, _, context = baxter
-    chain = _reference_chain(f"{side}_hand")
-    rng = np.random.default_rng(7)
-    lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-    for _ in range(20):
-        q = rng.uniform(lower, upper)
+    samples = REFERENCE["poses"][side]
+    assert len(samples) == 20
+    for sample in samples:
+        q = np.zeros(plant.num_positions())
+        for name, angle in sample["q"].items():
+            q[plant.GetJointByName(name).position_start()] = angle
         plant.SetPositions(context, q)
         ours = plant.GetFrameByName(f"{side}_hand").CalcPoseInWorld(context).GetAsMatrix4()
-        names = {
-            f"{s}_{j}": q[i * 7 + k]
-            for i, s in enumerate(("right", "left"))
-            for k, j in enumerate(ARM_JOINTS)
-        }
-        theirs = _reference_pose(chain, names)
+        theirs = np.array(sample["X_base_hand"])
         np.testing.assert_allclose(ours[:3, 3], theirs[:3, 3], atol=1e-6)
         np.testing.assert_allclose(ours[:3, :3], theirs[:3, :3], atol=1e-6)
+
+
+def test_the_carried_values_are_the_descriptions_where_it_is_present():
+    spec = importlib.util.spec_from_file_location("extract_reference", EXTRACTOR)
+    extractor = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(extractor)
+    if not extractor.DEFAULT_URDF.is_file():
+        pytest.skip("the reference description is not beside this clone (the JSON is used)")
+    assert json.loads(json.dumps(extractor.extract(extractor.DEFAULT_URDF))) == REFERENCE
+
+
+def test_joint_limits_match_reference(baxter):
+    plant, _, _ = baxter
+    assert len(REFERENCE["limits"]) == 14
+    for name, limit in REFERENCE["limits"].items():
+        joint = plant.GetJointByName(name)
+        assert joint.position_lower_limits()[0] == pytest.approx(limit["lower"]), name
+        assert joint.position_upper_limits()[0] == pytest.approx(limit["upper"]), name
+        assert joint.velocity_upper_limits()[0] == pytest.approx(limit["velocity"]), name
+        effort = plant.GetJointActuatorByName(f"{name}_motor").effort_limit()
+        assert effort == pytest.approx(limit["effort"]), name
 
 
 def test_object_dimensions_match_the_scene_files():
@@ -187,13 +168,11 @@ def test_arm_link_inertias_are_rethinks_not_solid_cylinders(baxter):
     assert wrist.get_com()[2] == pytest.approx(0.01855)
 
 
-@pytest.mark.skipif(not REFERENCE.is_file(), reason="reference Baxter description absent")
 @pytest.mark.parametrize("side", ["right", "left"])
 def test_arm_link_inertias_match_reference(baxter, side):
     """Every arm link's centre of mass and rotational inertia about it equal the reference
     description's (our masses are theirs rounded to 10 g)."""
     plant, _, _ = baxter
-    root = ET.parse(REFERENCE).getroot()
     for link in (
         "upper_shoulder",
         "lower_shoulder",
@@ -205,10 +184,8 @@ def test_arm_link_inertias_match_reference(baxter, side):
         "hand",
     ):
         name = f"{side}_{link}"
-        inertial = root.find(f"link[@name='{name}']/inertial")
-        com = [float(v) for v in inertial.find("origin").get("xyz").split()]
-        mass = float(inertial.find("mass").get("value"))
-        i = {k: float(v) for k, v in inertial.find("inertia").attrib.items()}
+        inertial = REFERENCE["inertials"][name]
+        com, mass, i = inertial["com"], inertial["mass"], inertial["inertia"]
         theirs = np.array(
             [
                 [i["ixx"], i["ixy"], i["ixz"]],

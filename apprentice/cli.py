@@ -11,6 +11,7 @@ import argparse
 import importlib
 import sys
 
+from apprentice.folder_lock import forget_unused_folders
 from apprentice.systems.errors import ApprenticeError
 
 COMMAND_MODULES = {
@@ -56,6 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(_load(args._module).run(args) or 0)
     except ApprenticeError as error:
+        forget_unused_folders()  # a command refused at its start leaves no new folder behind
         print(f"apprentice {args.command}: error: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as interrupt:

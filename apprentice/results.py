@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from apprentice.folder_lock import LOCK_FILE, forget_unused_folders, lock_folder, make_folder
 from apprentice.systems.atomic_file import is_temporary_name, write_atomically
 from apprentice.systems.errors import UsageError
 
@@ -73,16 +74,41 @@ class RunFolder:
         self.root = Path(root)
         self.command = command
 
-    def claim(self, config_text: str) -> None:
+    def claim(self, config_text: str, lock: bool = True) -> None:
         """Make the folder ours: create it with ``config_text``, or check that it is this
-        command's and that its config matches.
+        command's and that its config matches; then hold its lock (``folder_lock``) for the
+        rest of the process, unless ``lock`` is False (a folder inside one already held).
 
         Raises UsageError, touching nothing, when the folder belongs to another command, holds
-        results of another config, or cannot be created.
+        results of another config, is in use by another process, or cannot be created.
         """
-        config_path = self.root / CONFIG_FILE
         if self.root.exists() and not self.root.is_dir():
             raise UsageError(f"--out {self.root} is a file, not a folder; choose another --out")
+        self._check(config_text)  # before the lock, so a refused folder is not touched
+        new = not self.root.exists()
+        if lock:
+            self._create()
+            try:
+                lock_folder(self.root, self.command)
+                if not new:
+                    self._check(config_text)  # again: another process may have written since
+            except UsageError:
+                if new:
+                    forget_unused_folders()
+                raise
+        if (self.root / CONFIG_FILE).exists():
+            self._remove_stale_temporaries()
+            return
+        self._create()
+        # The owner first: a kill between the two writes leaves a folder this command resumes.
+        write_atomically(self.root / COMMAND_FILE, f"{self.command}\n")
+        write_atomically(self.root / CONFIG_FILE, config_text)
+
+    def _check(self, config_text: str) -> None:
+        """Refuse, in one line, a folder this command must not write (see ``claim``)."""
+        if not self.root.is_dir():
+            return
+        config_path = self.root / CONFIG_FILE
         owner = self.owner()
         if owner is not None and owner != self.command:
             raise UsageError(
@@ -104,17 +130,12 @@ class RunFolder:
                     f"({_first_difference(existing, config_text)}); use another --out, or "
                     f"delete {self.root} to start afresh"
                 )
-            self._remove_stale_temporaries()
             return
-        if self.root.exists() and {path.name for path in self.root.iterdir()} - {COMMAND_FILE}:
+        if {path.name for path in self.root.iterdir()} - {COMMAND_FILE, LOCK_FILE}:
             raise UsageError(
                 f"--out {self.root} is not empty and holds no {CONFIG_FILE}; "
                 f"use an empty or new folder"
             )
-        self._create()
-        # The owner first: a kill between the two writes leaves a folder this command resumes.
-        write_atomically(self.root / COMMAND_FILE, f"{self.command}\n")
-        write_atomically(config_path, config_text)
 
     def owner(self) -> str | None:
         """The command named in the folder's ``command.txt``, or None when there is none (or it
@@ -127,7 +148,7 @@ class RunFolder:
     def _create(self) -> None:
         """Create the folder, or say in one line why it cannot be."""
         try:
-            self.root.mkdir(parents=True, exist_ok=True)
+            make_folder(self.root)
         except OSError as error:
             existing = next(p for p in (self.root, *self.root.parents) if p.exists())
             why = (

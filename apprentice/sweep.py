@@ -35,6 +35,7 @@ from tqdm import tqdm
 
 from apprentice.backends import Backend, Failure, Job, run_jobs
 from apprentice.diagrams.config import ExperimentConfig, dump_config
+from apprentice.folder_lock import LOCK_FILE
 from apprentice.grid import Grid, Point, format_value
 from apprentice.results import COMMAND_FILE, CONFIG_FILE, RunFolder
 from apprentice.runner import plan_tasks
@@ -86,7 +87,9 @@ def claim_folder(
             )
     else:
         others = sorted(
-            path.name for path in top.root.iterdir() if path.name not in (CONFIG_FILE, COMMAND_FILE)
+            path.name
+            for path in top.root.iterdir()
+            if path.name not in (CONFIG_FILE, COMMAND_FILE, LOCK_FILE)
         )
         if others:
             raise UsageError(
@@ -97,7 +100,7 @@ def claim_folder(
     folders = {}
     for point in points:
         folders[point.index] = RunFolder(top.root / "points" / f"{point.index:03d}", "sweep")
-        folders[point.index].claim(point.config_text)
+        folders[point.index].claim(point.config_text, lock=False)  # under the top's lock
     return folders
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from apprentice.diagrams.cleaning_diagram import (
     advise_parameters,
     channel_accuracy,
+    learning_rule,
     sarsa_parameters,
     setup_run_keys,
 )
@@ -36,7 +37,7 @@ def RunReferenceLoop(
     recognition channel, or the speech path's cores)."""
     setup = config.setup(setup_name)
     keys = setup_run_keys(config, setup, run_indices)
-    params = sarsa_parameters(config)
+    params, rule = sarsa_parameters(config), learning_rule(config)
     teacher = advise_parameters(config, setup)
     if config.hearing.mode == "speech" and setup.teacher:
         from apprentice.diagrams.speech_hearing import PlainSpeechHearing
@@ -57,5 +58,5 @@ def RunReferenceLoop(
         nxt = predicted_next[observation.state]
         affordances = AffordanceMask(afforded=nxt >= 0, predicted_next=nxt)
         heard = hear(advise(teacher, keys, observation))
-        sarsa_decide(learner, params, observation, affordances, heard)
+        sarsa_decide(learner, params, observation, affordances, heard, rule)
     return learner

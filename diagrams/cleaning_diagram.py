@@ -25,6 +25,7 @@ from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.affordance.predictor import AffordancePredictor
 from apprentice.systems.learning.advise import AdviseParameters
 from apprentice.systems.learning.learner import Learner
+from apprentice.systems.learning.learning_rules import LearningRule, MakeLearningRule
 from apprentice.systems.learning.sarsa import SarsaParameters, SarsaState
 from apprentice.systems.learning.teacher import Teacher
 from apprentice.systems.speech.recognition_channel import RecognitionChannel
@@ -59,6 +60,11 @@ def sarsa_parameters(config: ExperimentConfig) -> SarsaParameters:
         episodes=config.episodes,
         max_actions=config.max_actions_per_episode,
     )
+
+
+def learning_rule(config: ExperimentConfig) -> LearningRule:
+    """The learner's rule named by ``learner.algorithm``."""
+    return MakeLearningRule(config.learner.algorithm)
 
 
 def advise_parameters(config: ExperimentConfig, setup: SetupConfig) -> AdviseParameters:
@@ -196,6 +202,7 @@ def MakeCleaningDiagram(
             period=period,
             offset=period / 2,
             ends_simulation=not taught_by_a_person,
+            rule=learning_rule(config),
         ),
     )
     if taught_by_a_person:

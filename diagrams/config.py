@@ -23,6 +23,7 @@ from apprentice.models.paper_numbers import (
 )
 from apprentice.systems.errors import ApprenticeError
 from apprentice.systems.learning.advise import READINGS
+from apprentice.systems.learning.learning_rules import LEARNING_RULES
 from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS
 from apprentice.systems.speech.voices import ENGINES as VOICE_ENGINES
 from apprentice.systems.speech.voices import is_voice_name
@@ -38,11 +39,18 @@ class ConfigError(ApprenticeError, ValueError):
 
 @dataclasses.dataclass
 class LearnerConfig:
-    """SARSA with epsilon-greedy choice over afforded actions (the paper's Algorithm 1)."""
+    """The learner: epsilon-greedy choice over afforded actions and a one-step update.
+
+    ``algorithm`` names the learning rule (``learning_rules.LEARNING_RULES``): ``sarsa`` (the
+    paper's Algorithm 1), ``q_learning``, ``expected_sarsa``, or a rule registered with
+    ``register_learning_rule``. ``alpha``: learning rate; ``gamma``: discount; ``epsilon``:
+    exploration rate.
+    """
 
     alpha: float = 0.3
     gamma: float = 0.9
     epsilon: float = 0.2
+    algorithm: str = "sarsa"
 
 
 @dataclasses.dataclass
@@ -230,6 +238,12 @@ def validate(config: ExperimentConfig) -> ExperimentConfig:
     _check(0.0 < config.learner.alpha <= 1.0, "learner.alpha", config.learner.alpha, "in (0, 1]")
     _check(0.0 <= config.learner.gamma <= 1.0, "learner.gamma", config.learner.gamma, "in [0, 1]")
     _check_probability("learner.epsilon", config.learner.epsilon)
+    _check(
+        config.learner.algorithm in LEARNING_RULES,
+        "learner.algorithm",
+        config.learner.algorithm,
+        f"one of {', '.join(LEARNING_RULES)}",
+    )
     _check_probability("teacher.feedback_probability", config.teacher.feedback_probability)
     _check_probability("teacher.consistency", config.teacher.consistency)
     _check(

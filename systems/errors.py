@@ -13,3 +13,13 @@ class ApprenticeError(Exception):
 
 class UsageError(ApprenticeError):
     """Bad input from the user (a command-line option, a set-up, an output folder)."""
+
+
+class ParameterError(ApprenticeError, ValueError):
+    """A system's or a core's parameter is out of range (the message names it and its range)."""
+
+
+class WiringError(ApprenticeError, TypeError):
+    """Systems are connected wrongly: a port fed the wrong message or a batch of another size,
+    a required input left unconnected, or two systems whose updates collide. The message names
+    the systems and the ports."""

@@ -1,23 +1,28 @@
-"""SARSA over afforded actions (the paper's Algorithm 1), vectorised over independent runs.
+"""The learner's protocol over afforded actions, vectorised over independent runs.
 
 The learner's whole memory is a ``SarsaState``: one Q-table per run plus the bookkeeping of the
 current episode. ``sarsa_decide`` is the one step the learner takes whenever the robot reports a
 fresh observation; the Drake ``Learner`` system and the plain reference loop both call it, so
-the two give identical episodes for the same seed.
+the two give identical episodes for the same seed. What every learner does lives here; what a
+learning rule decides (its choice a' and the value V(s') it bootstraps on) is the rule's, a
+``learning_rules.LearningRule`` (SARSA, the paper's Algorithm 1, by default).
 
-Per fresh observation of a run (Algorithm 1):
+Per fresh observation of a run (Algorithm 1, for SARSA):
 
-- episode start: choose a_0 epsilon-greedily among the afforded actions (lines 1-8; the
-  teacher does not advise the first action);
-- terminal observation: Q(s, a) += alpha (r - Q(s, a)), record the episode, ask for a reset;
-- otherwise: choose a' epsilon-greedily among the afforded actions (lines 12-18); if an
-  instruction was heard for this observation and it is afforded, it replaces a' (lines 19-24);
-  then Q(s, a) += alpha (r + gamma Q(s', a') - Q(s, a)) (line 25).
+- episode start: choose a_0 among the afforded actions (lines 1-8; the teacher does not
+  advise the first action);
+- terminal observation: Q(s, a) += alpha (r - Q(s, a)), record the episode, command RESET;
+- otherwise: choose a' among the afforded actions (lines 12-18); if an instruction was heard
+  for this observation (its ``step`` is the observation's) and it is afforded, it replaces a'
+  (lines 19-24); then Q(s, a) += alpha (r + gamma V(s') - Q(s, a)) (line 25; SARSA's
+  V(s') = Q(s', a')).
 
-Epsilon-greedy here means: with probability epsilon a uniformly random afforded action, else a
-greedy one, ties broken uniformly at random (Q starts at zero, so the first episode is a random
-afforded walk). An episode that reaches ``max_actions`` is truncated: recorded with reward 0 and
-reset without a terminal update (truncation is not termination).
+Every command a run is sent (an action or RESET) gets the next sequence number, so the robot
+carries it out exactly once. The rules choose epsilon-greedily by default: with probability
+epsilon a uniformly random afforded action, else a greedy one, ties broken uniformly at random
+(Q starts at zero, so the first episode is a random afforded walk). An episode that reaches
+``max_actions`` is truncated: recorded with reward 0 and reset without a terminal update
+(truncation is not termination).
 """
 
 from __future__ import annotations
@@ -27,15 +32,11 @@ import dataclasses
 
 import numpy as np
 
+from apprentice.systems.errors import ParameterError
+from apprentice.systems.learning.learning_rules import LearningRule, Sarsa
 from apprentice.systems.learning.spare_buffer import own_array
-from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import RESET, AffordanceMask, HeardInstruction, Observation
 from apprentice.systems.task.task_model import NUM_ACTIONS, NUM_STATES
-
-# Streams of counter_rng used by the learner at each observation step.
-STREAM_EXPLORE = 0
-STREAM_RANDOM_ACTION = 1
-STREAM_TIE_BREAK = 2
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,6 +48,25 @@ class SarsaParameters:
     epsilon: float = 0.2
     episodes: int = 100
     max_actions: int = 100_000
+
+    def __post_init__(self):
+        for name, ok, requirement in (
+            ("alpha", 0.0 < self.alpha <= 1.0, "in (0, 1]"),
+            ("gamma", 0.0 <= self.gamma <= 1.0, "in [0, 1]"),
+            ("epsilon", 0.0 <= self.epsilon <= 1.0, "a probability in [0, 1]"),
+            ("episodes", _is_count(self.episodes), "a whole number, at least 1"),
+            ("max_actions", _is_count(self.max_actions), "a whole number, at least 1"),
+        ):
+            if not ok:
+                raise ParameterError(
+                    f"SarsaParameters.{name} = {getattr(self, name)!r} is invalid: it must be "
+                    f"{requirement} (learner.{name} in a config; episodes and "
+                    f"max_actions_per_episode at its top level)"
+                )
+
+
+def _is_count(value) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1
 
 
 @dataclasses.dataclass
@@ -162,25 +182,6 @@ _SPARSELY_WRITTEN = ("q", "episode_actions", "episode_rewards")
 """The fields an update writes at a few entries (``SarsaState.put``), not whole rows."""
 
 
-def epsilon_greedy(
-    q_rows: np.ndarray, afforded: np.ndarray, keys: np.ndarray, steps: np.ndarray, epsilon: float
-) -> np.ndarray:
-    """One epsilon-greedy choice per run among its afforded actions.
-
-    ``q_rows`` (n, 8) are the Q-values of each run's current state, ``afforded`` (n, 8) the
-    predicted affordances. A run with no afforded action gets -1.
-    """
-    u_explore, u_random, u_tie = counter_rng.uniform_streams(
-        keys, steps, (STREAM_EXPLORE, STREAM_RANDOM_ACTION, STREAM_TIE_BREAK)
-    )
-    explore = u_explore < epsilon
-    random_pick = counter_rng.choose_among(afforded, u_random)
-    masked = np.where(afforded, q_rows, -np.inf)
-    best = afforded & (masked == masked.max(axis=1, keepdims=True))
-    greedy_pick = counter_rng.choose_among(best, u_tie)
-    return np.where(explore, random_pick, greedy_pick)
-
-
 def fresh_runs(learner: SarsaState, observation: Observation) -> np.ndarray:
     """Indices of the runs with an observation newer than the last one acted upon."""
     return ((observation.step > learner.last_step) & ~learner.done).nonzero()[0]
@@ -192,15 +193,18 @@ def sarsa_decide(
     observation: Observation,
     affordances: AffordanceMask,
     heard: HeardInstruction,
+    rule: LearningRule | None = None,
 ) -> np.ndarray:
-    """Act on every fresh observation (see the module docstring); updates ``learner`` in place.
-
-    Returns the indices of the runs that were sent a new command.
+    """Act on every fresh observation (see the module docstring) with ``rule`` (default
+    SARSA); updates ``learner`` in place. Returns the indices of the runs sent a new command.
     """
     runs = fresh_runs(learner, observation)
     if runs.size == 0:
         return runs
-    return decide_fresh(learner, params, runs, observation, affordances, heard)
+    return decide_fresh(learner, params, runs, observation, affordances, heard, rule)
+
+
+_SARSA = Sarsa()
 
 
 def decide_fresh(
@@ -210,8 +214,10 @@ def decide_fresh(
     observation: Observation,
     affordances: AffordanceMask,
     heard: HeardInstruction,
+    rule: LearningRule | None = None,
 ) -> np.ndarray:
     """``sarsa_decide`` for the given fresh runs (``fresh_runs``, not empty); returns them."""
+    rule = _SARSA if rule is None else rule
     learner.make_writable()
     # Per-run fields are read and written through ``pick``: the fresh runs' indices, or, when
     # every run is fresh (all but the last periods of a batch), a slice, which is a view
@@ -230,14 +236,15 @@ def decide_fresh(
     ending = terminal | truncated
     continuing = in_episode & ~ending
 
-    choice = epsilon_greedy(learner.q[runs, new_state], afforded, keys, steps, params.epsilon)
+    q_next = learner.q[runs, new_state]
+    choice = rule.choose(q_next, afforded, keys, steps, params)
     choice = _follow_heard_advice(learner, pick, continuing, choice, afforded, heard, observation)
 
     old_state, old_action = learner.state[pick], learner.action[pick]
     reward = observation.reward[pick]
     q_index = np.ravel_multi_index((runs, old_state, old_action), learner.q.shape)
     q_old = learner.q.reshape(-1)[q_index]
-    bootstrap = np.where(continuing, learner.q[runs, new_state, np.maximum(choice, 0)], 0.0)
+    bootstrap = np.where(continuing, rule.next_value(q_next, afforded, choice, params), 0.0)
     # One scatter for every fresh run: the runs that do not update (episode starts and
     # truncations) write their old value back, which is cheaper than selecting the others.
     q_new = q_old + params.alpha * (reward + params.gamma * bootstrap - q_old)

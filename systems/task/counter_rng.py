@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from apprentice.systems.errors import ParameterError
+
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
@@ -54,6 +56,28 @@ def run_keys(seed: int, label: str, run_indices: np.ndarray | list[int]) -> np.n
         for run in run_indices
     ]
     return np.asarray(keys, dtype=np.uint64)
+
+
+def check_keys(keys, who: str) -> np.ndarray:
+    """``keys`` as the uint64 array ``run_keys`` makes, or a ParameterError naming ``who``.
+
+    A key is a 64-bit integer: integer arrays of non-negative values are taken as they are;
+    floats (which cannot hold 64 bits), negative numbers, an empty or a nested list are refused.
+    """
+    array = np.asarray(keys)
+    ok = array.ndim == 1 and array.size >= 1 and np.issubdtype(array.dtype, np.integer)
+    if ok and not np.issubdtype(array.dtype, np.unsignedinteger):
+        ok = bool((array >= 0).all())
+    if not ok:
+        raise ParameterError(
+            f"{who}: keys must be one non-negative 64-bit integer per run, as "
+            f"counter_rng.run_keys(seed, label, runs) makes them, not {_describe(array)}"
+        )
+    return array.astype(np.uint64)
+
+
+def _describe(array: np.ndarray) -> str:
+    return f"an array of dtype {array.dtype} and shape {array.shape}"
 
 
 def uniform(keys: np.ndarray, counters: np.ndarray, stream: int) -> np.ndarray:

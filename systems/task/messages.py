@@ -12,6 +12,8 @@ import dataclasses
 
 import numpy as np
 
+from apprentice.systems.errors import WiringError
+
 NO_ACTION = -1
 """In an ``ActionCommand``: nothing to do. In ``Advice``/``HeardInstruction``: nothing said or
 nothing understood."""
@@ -130,3 +132,45 @@ class AffordanceMask:
 
     afforded: np.ndarray
     predicted_next: np.ndarray
+
+
+MESSAGES = (Observation, ActionCommand, Advice, HeardInstruction, AffordanceMask)
+"""Every message type of the project's ports."""
+
+SENDERS = {
+    Observation: "a robot's 'observation' output (SymbolicTable, the Baxter station)",
+    ActionCommand: "a learner's or a policy's 'command' output",
+    Advice: "a teacher's 'advice' output",
+    HeardInstruction: "a hearing system's 'heard' output (RecognitionChannel, the speech path)",
+    AffordanceMask: "an AffordancePredictor's 'affordances' output",
+}
+"""Which output ports send each message (for the error that says what to connect)."""
+
+
+def batch_size(message) -> int:
+    """The number of runs a message carries (the length of its first array)."""
+    return len(getattr(message, dataclasses.fields(message)[0].name))
+
+
+def check_message(value, expected: type, runs: int | None, where: str) -> None:
+    """Raise a WiringError naming ``where`` (a system's port) unless ``value`` is an
+    ``expected`` message of ``runs`` runs (any number when None)."""
+    if type(value) is not expected:
+        raise WiringError(
+            f"{where} receives {_article(type(value).__name__)}, but it needs "
+            f"{_article(expected.__name__)}: connect {SENDERS.get(expected, 'its sender')} to it"
+        )
+    if runs is not None and batch_size(value) != runs:
+        raise WiringError(
+            f"{where} receives a batch of {batch_size(value)} runs, but its system steps "
+            f"{runs}: build every system of the Diagram for the same runs (the same keys)"
+        )
+
+
+def unconnected_message(where: str, expected: type) -> str:
+    """The error text for an input of ``expected`` messages left unconnected."""
+    return f"{where} is not connected: connect {SENDERS.get(expected, 'a sender')} to it"
+
+
+def _article(name: str) -> str:
+    return f"{'an' if name[0] in 'AEIOU' else 'a'} {name}"

@@ -3,12 +3,8 @@
 import numpy as np
 import pytest
 
-from apprentice.systems.learning.sarsa import (
-    SarsaParameters,
-    SarsaState,
-    epsilon_greedy,
-    sarsa_decide,
-)
+from apprentice.systems.learning.learning_rules import epsilon_greedy
+from apprentice.systems.learning.sarsa import SarsaParameters, SarsaState, sarsa_decide
 from apprentice.systems.task import task_model as task
 from apprentice.systems.task.counter_rng import run_keys
 from apprentice.systems.task.messages import (

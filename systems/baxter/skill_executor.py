@@ -40,7 +40,7 @@ from apprentice.systems.baxter.skills import PRESS_SPEED
 from apprentice.systems.baxter.tip_command import TipCommand
 from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import NO_ACTION, RESET, ActionCommand, Observation
-from apprentice.systems.task.task_model import FINAL, START, STATE_CODE, TaskState
+from apprentice.systems.task.task_model import FINAL, START, STATE_CODE, TaskState, reward
 
 PERIOD = 0.012
 """How often (s) the executor looks at its command and its steps (a multiple of the plant's
@@ -396,7 +396,7 @@ class SkillExecutor(LeafSystem):
         final = code == FINAL
         s.observation = Observation(
             state=np.array([code]),
-            reward=np.array([1.0 if final else 0.0]),
+            reward=reward(np.array([code])),
             terminated=np.array([final]),
             succeeded=np.array([ran and not s.failure]),
             step=s.observation.step + 1,

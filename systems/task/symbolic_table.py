@@ -34,7 +34,6 @@ class SymbolicTable(LeafSystem):
 
     def __init__(self, runs: int, period: float = 1.0, offset: float = 0.0):
         super().__init__()
-        self._runs = runs
         self._state_index = self.DeclareAbstractState(
             AbstractValue.Make(
                 _TableState(Observation.initial(runs, START), np.zeros(runs, dtype=np.int64))

@@ -92,10 +92,10 @@ def setup_sentence_accuracy(config: ExperimentConfig, setup_name: str) -> float:
     return channel_accuracy(config, setup)
 
 
-def reproduce(
-    config: ExperimentConfig, out: str | Path, workers: int, progress: bool = True
-) -> dict:
-    """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
+def prepare_reproduce(config: ExperimentConfig, out: str | Path, workers: int) -> RunFolder:
+    """Every check of ``reproduce`` that needs no learning (the affordance weights, the size,
+    the folder), then the claim of ``out``: a refusal is one UsageError before anything is
+    written. Repeating it is harmless (the claim of a folder already ours checks only)."""
     # Load the affordance weights once here, so a bad file is one clear error before any work.
     load_affordance_answers(config.affordance.model, config.affordance.weights)
     size = Block(config.runs, config.episodes, config.runs_per_task)
@@ -106,6 +106,14 @@ def reproduce(
     )
     folder = RunFolder(out, "reproduce")
     folder.claim(dump_config(config))
+    return folder
+
+
+def reproduce(
+    config: ExperimentConfig, out: str | Path, workers: int, progress: bool = True
+) -> dict:
+    """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
+    folder = prepare_reproduce(config, out, workers)
     names = [setup.name for setup in config.setups]
     tasks = plan_tasks(config, names)
     run_missing_tasks(config, folder, tasks, workers, progress)

@@ -27,24 +27,61 @@ def add_graphviz_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def write_graphviz(diagram: Diagram, path: str | Path) -> Path:
-    """Write ``diagram`` as DOT text to ``path``; a folder that cannot be written is a
-    UsageError naming it."""
+def check_graphviz_target(path: str | Path, out: str | Path | None = None) -> Path:
+    """Refuse, before any work, a ``--graphviz`` file that would overwrite what is not a
+    drawing: anything but a regular file holding DOT text (a CSV, a folder, a FIFO), or a file
+    in a results folder (one holding a ``command.txt``) other than this command's ``--out``."""
     path = Path(path)
+    if path.is_symlink() or (path.exists() and not path.is_file()):
+        raise UsageError(f"--graphviz {path} is not a regular file; give a new .dot file")
+    if path.is_file() and not _holds_dot_text(path):
+        raise UsageError(
+            f"--graphviz {path} exists and is not Graphviz DOT text; it would be overwritten: "
+            f"give a new .dot file"
+        )
+    folder = path.absolute().parent
+    ours = out is not None and folder == Path(out).absolute()
+    if (folder / "command.txt").exists() and not ours:
+        raise UsageError(
+            f"--graphviz {path} is inside the results folder {folder} of another command; "
+            f"give a file elsewhere"
+        )
+    return path
+
+
+def _holds_dot_text(path: Path) -> bool:
     try:
-        write_atomically(path, diagram.GetGraphvizString())
+        with path.open("rb") as handle:
+            head = handle.read(64).lstrip()
+    except OSError:
+        return False
+    return head.startswith((b"digraph", b"graph", b"strict", b"//", b"/*")) or head == b""
+
+
+def graphviz_of(diagrams: dict[str, Diagram]) -> str:
+    """DOT text of one or more Diagrams: one Diagram as Drake draws it, several as one graph
+    with each Drake drawing a labelled cluster (``dot -Tsvg`` renders them side by side)."""
+    if len(diagrams) == 1:
+        return next(iter(diagrams.values())).GetGraphvizString()
+    bodies = []
+    for name, diagram in diagrams.items():
+        text = diagram.GetGraphvizString()
+        body = text[text.index("{") + 1 : text.rindex("}")]
+        bodies.append(f'subgraph "cluster_{name}" {{\nlabel="{name}"\n{body}}}\n')
+    return "digraph diagrams {\nrankdir=LR\n" + "".join(bodies) + "}\n"
+
+
+def write_graphviz(diagrams: Diagram | dict[str, Diagram], path: str | Path) -> Path:
+    """Write ``diagrams`` (one Diagram, or several by name) as DOT text to ``path``; a folder
+    that cannot be written is a UsageError naming it."""
+    path = Path(path)
+    if not isinstance(diagrams, dict):
+        diagrams = {"diagram": diagrams}
+    try:
+        write_atomically(path, graphviz_of(diagrams))
     except OSError as error:
         raise UsageError(
             f"--graphviz {path}: cannot write there ({error.strerror}); "
             f"give a file in a writable folder"
         ) from None
     return path
-
-
-def setup_graph_path(path: str | Path, setup: str, setups: int) -> Path:
-    """Where one set-up's Diagram goes: ``path`` itself for one set-up, else
-    ``<stem>.<setup><suffix>`` beside it."""
-    path = Path(path)
-    if setups == 1:
-        return path
-    return path.with_name(f"{path.stem}.{setup}{path.suffix or '.dot'}")

@@ -110,27 +110,32 @@ def resolve_workers(args: argparse.Namespace) -> int:
 
 
 def write_setup_graphs(config, path: str) -> None:
-    """``--graphviz``: the learning Diagram of each set-up (one run), as Drake draws it."""
+    """``--graphviz``: the learning Diagram of each set-up (one run), as Drake draws it, all in
+    one DOT file (one cluster per set-up when there are several)."""
     from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram
-    from apprentice.graphviz import setup_graph_path, write_graphviz
+    from apprentice.graphviz import write_graphviz
 
-    for setup in config.setups:
-        cleaning = MakeCleaningDiagram(config, setup.name, [0])
-        written = write_graphviz(
-            cleaning.diagram, setup_graph_path(path, setup.name, len(config.setups))
-        )
-        print(f"Diagram of {setup.name}: {written}")
+    diagrams = {
+        setup.name: MakeCleaningDiagram(config, setup.name, [0]).diagram for setup in config.setups
+    }
+    written = write_graphviz(diagrams, path)
+    print(f"Diagram of {', '.join(diagrams)}: {written}")
 
 
 def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     workers = resolve_workers(args)
-    if args.graphviz:
-        write_setup_graphs(config, args.graphviz)
-    from apprentice.experiment import reproduce
+    from apprentice.experiment import prepare_reproduce, reproduce
     from apprentice.runner import TasksFailed
     from apprentice.summary import format_table
 
+    if args.graphviz:
+        from apprentice.graphviz import check_graphviz_target
+
+        check_graphviz_target(args.graphviz, args.out)
+    prepare_reproduce(config, args.out, workers)  # every refusal before anything is written
+    if args.graphviz:
+        write_setup_graphs(config, args.graphviz)
     started = time.perf_counter()
     try:
         summary = reproduce(config, args.out, workers, progress=not args.quiet)

@@ -204,6 +204,10 @@ def run(args: argparse.Namespace) -> int:
         from apprentice.systems.learning.policy_driver import optimal_policy
 
         values = optimal_policy(np.random.default_rng(config.seed))
+    if args.graphviz:
+        from apprentice.graphviz import check_graphviz_target
+
+        check_graphviz_target(args.graphviz, args.out)
     if args.out:
         # Claim the folder before any work: one holding another config's results is refused.
         from apprentice.diagrams.config import dump_config

@@ -2,8 +2,9 @@
 
 One function, plain numpy, no Drake, no message objects: the symbolic robot's transition, the
 advise teacher, the hearing (the recognition channel, or the cached speech path's replay
-table) and SARSA over afforded actions, for many runs in lockstep. It is written from the
-algorithm (SPEC 2, Algorithm 1), not by calling the project's cores, so that
+table) and the learning rule over afforded actions (``learner.algorithm``: SARSA, Q-learning or
+expected SARSA, each written out), for many runs in lockstep. It is written from the algorithm
+(the paper's Algorithm 1, docs/ARCHITECTURE.md), not by calling the project's cores, so that
 ``learning_speed.py`` can measure what the Diagram costs above what this machine needs for the
 same arithmetic. Two liberties a kernel may take, and the Diagram does not:
 
@@ -71,6 +72,16 @@ def _choose(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
     return _KTH[pattern, np.minimum((u * counts).astype(np.int64), np.maximum(counts - 1, 0))]
 
 
+KERNEL_RULES = ("sarsa", "q_learning", "expected_sarsa")
+"""The learning rules (``learner.algorithm``) the kernel implements, each written out."""
+
+
+def kernel_reward(state: np.ndarray) -> np.ndarray:
+    """The kernel's own copy of the reward (the paper's eq. 4): 1 in FINAL, else 0 (a test
+    holds it equal to ``task_model.reward``, the one the robots give)."""
+    return (state == FINAL).astype(np.float64)
+
+
 @dataclasses.dataclass
 class KernelResult:
     """The per-run arrays the Diagram's learner keeps (same names as ``SarsaState``)."""
@@ -112,6 +123,9 @@ def RunKernel(
         accuracy = channel_accuracy(config, setup)
         streams = np.asarray(_CHANNEL_STREAMS, dtype=np.uint64)[:, None]
     wrong_advice = teacher.inconsistency == "wrong_advice"
+    algorithm = config.learner.algorithm
+    if algorithm not in KERNEL_RULES:
+        raise ValueError(f"the kernel knows the rules {KERNEL_RULES}, not {algorithm!r}")
     runs, episodes = len(keys), learner.episodes
 
     out = KernelResult(
@@ -202,10 +216,20 @@ def RunKernel(
             counts[2] += followed & correct
             counts[3] += continuing & failed
 
-        # Q(s, a) += alpha (r + gamma Q(s', a') - Q(s, a)); r = 0 before FINAL.
-        reward = terminated.astype(np.float64)
+        # Q(s, a) += alpha (r + gamma V(s') - Q(s, a)); V(s') as the learning rule says.
+        reward = kernel_reward(table_state)
         q_old = q[rows, state, action]
-        bootstrap = np.where(continuing, q[rows, table_state, np.maximum(choice, 0)], 0.0)
+        if algorithm == "sarsa":  # V(s') = Q(s', a'), the action taken next
+            value = q[rows, table_state, np.maximum(choice, 0)]
+        elif algorithm == "q_learning":  # V(s') = max over afforded a of Q(s', a)
+            value = np.where(afforded, q_now, -np.inf).max(axis=1)
+            value = np.where(afforded.any(axis=1), value, 0.0)
+        else:  # expected SARSA: the epsilon-greedy policy's mean of Q(s', .)
+            n_afforded = np.maximum(afforded.sum(axis=1), 1)[:, None]
+            n_best = np.maximum(best.sum(axis=1), 1)[:, None]
+            policy = learner.epsilon * afforded / n_afforded + (1 - learner.epsilon) * best / n_best
+            value = (policy * np.where(afforded, q_now, 0.0)).sum(axis=1)
+        bootstrap = np.where(continuing, value, 0.0)
         update = continuing | terminal
         target = reward + learner.gamma * bootstrap
         q[rows[update], state[update], action[update]] = q_old[update] + learner.alpha * (

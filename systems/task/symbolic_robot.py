@@ -2,13 +2,15 @@
 
 This is the fast robot of the paper's learning experiments (no physics): an afforded action
 moves the task to its next state; anything else fails and leaves the state as it was; RESET
-starts a new episode from START. Vectorised over runs.
+starts a new episode from START. The reward is ``task_model.reward`` of the state reached (of
+an action carried out). Vectorised over runs.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from apprentice.systems.task import task_model
 from apprentice.systems.task.messages import RESET, ActionCommand, Observation
 from apprentice.systems.task.task_model import FINAL, NOT_AFFORDED, START, TRANSITIONS
 
@@ -34,7 +36,7 @@ def execute_commands(
     at_final = state == FINAL
     return Observation(
         state=state,
-        reward=np.where(new, act & at_final, observation.reward),
+        reward=np.where(new, task_model.reward(state, moved), observation.reward),
         terminated=np.where(new, at_final, observation.terminated),
         succeeded=succeeded,
         step=observation.step + new,

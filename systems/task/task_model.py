@@ -1,10 +1,10 @@
 """The table-cleaning task as a plain model: states, actions, transitions, reward, optimal policy.
 
-This is the reconstruction of SPEC 1 (the paper gives only the counts): a state is the hand
-position, the held object, the cup position and the table condition, plus one absorbing FINAL
-state; 8 action classes with preconditions ("affordances") and effects. Everything here is
-computed once by enumeration and exposed as numpy tables, so the learner, the teacher and the
-symbolic robot can look transitions up for many runs at once.
+This is a reconstruction (the paper gives only the counts: 46 states, 8 actions): a state is
+the hand position, the held object, the cup position and the table condition, plus one
+absorbing FINAL state; 8 action classes with preconditions ("affordances") and effects.
+Everything here is computed once by enumeration and exposed as numpy tables, so the learner,
+the teacher and the symbolic robot can look transitions up for many runs at once.
 
 State codes are the numbers the affordance network sees as input and predicts as output
 (``-1`` = not afforded). They are fixed by the enumeration order below and must not change:
@@ -90,7 +90,7 @@ FINAL = STATE_CODE[FINAL_STATE]
 def apply_action(state: TaskState, action: int) -> TaskState | None:
     """The state reached by ``action`` from ``state``, or None where the action is not afforded.
 
-    Preconditions and effects follow SPEC 1: one suction cup holds at most one object, the
+    Preconditions and effects: one suction cup holds at most one object, the
     sponge lives at home, a held cup travels with the hand, and cleaning a zone needs the
     sponge, the hand over that zone, the cup elsewhere and the zone still dirty.
     """
@@ -148,9 +148,15 @@ AFFORDED = TRANSITIONS != NOT_AFFORDED
 AFFORDED.setflags(write=False)
 
 
-def reward(next_state: np.ndarray | int) -> np.ndarray | float:
-    """The paper's reward (eq. 4): 1 on reaching FINAL, else 0."""
-    return np.where(np.asarray(next_state) == FINAL, 1.0, 0.0)
+def reward(next_state: np.ndarray | int, succeeded: np.ndarray | bool = True) -> np.ndarray:
+    """The reward of an action (the paper's eq. 4): 1 on reaching FINAL, else 0.
+
+    ``next_state``: the state the action left the task in; ``succeeded``: whether the action
+    was carried out (one that was not earns 0). The one reward of the project: the symbolic
+    robot, the Baxter station's executor and the Gymnasium env all give this, so changing it
+    here changes what every learner learns from. Vectorised: arrays of runs in, an array out.
+    """
+    return np.where((np.asarray(next_state) == FINAL) & succeeded, 1.0, 0.0)
 
 
 def _distances_to_final() -> np.ndarray:
@@ -212,7 +218,7 @@ def expected_random_walk_length(start: int = START) -> float:
 
 
 def action_code(name: str) -> int:
-    """The code of an action given by its SPEC name (e.g. ``"get sponge"``), with a clear error."""
+    """The code of an action given by its name (e.g. ``"get sponge"``), with a clear error."""
     try:
         return ACTIONS.index(name)
     except ValueError:

@@ -30,9 +30,6 @@ if typing.TYPE_CHECKING:  # torch is imported where a network is built, saved or
 WEIGHTS_FORMAT = 1
 """Version of the weights file layout; bump it when the layout changes."""
 
-NUM_PAIRS = task_model.NUM_STATES * task_model.NUM_ACTIONS
-
-
 class AffordanceWeightsError(UsageError):
     """A weights file is missing, unreadable, or holds another model than the one asked for."""
 

@@ -39,6 +39,7 @@ COMMAND_MODULES = {
         "teach",
         "Teach the robot live: click in Meshcat, type, or speak; it learns from your advice.",
     ),
+    "replay": ("replay", "Replay a recorded teaching session in Meshcat (or as one HTML page)."),
 }
 
 

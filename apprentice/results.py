@@ -45,6 +45,18 @@ RESULT_FIELDS = (
 ``runs``)."""
 COMMAND_FILE = "command.txt"
 """Names the command that owns a run folder, so no command writes into another's results."""
+CONFIG_HEADER = "# the resolved config of `apprentice {command}`; a rerun must match it\n"
+"""The first line of a run folder's config.yaml: the config's own record of its command,
+checked against ``command.txt`` (a YAML comment, so the file still loads as a scenario)."""
+MARKS = {
+    "reproduce": ("qtables.npz", "fig11.png", "summary.json"),
+    "sweep": ("grid.yaml", "points", "summary.csv", "curves.png", "heatmap.png"),
+    "teach": ("advice.csv", "session.json", "decisions.csv", "events.csv", "qtable.npz"),
+    "asr-eval": ("table2.csv", "table2_by_voice.csv", "table2.png"),
+    "train-affordances": ("report.json", "dmlp.pt", "onehot.pt"),
+}
+"""Files and folders only one command writes at the top of its folder: a folder holding
+another command's marks is that command's, whatever its ``command.txt`` says."""
 
 
 def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
@@ -102,20 +114,16 @@ class RunFolder:
         self._create()
         # The owner first: a kill between the two writes leaves a folder this command resumes.
         write_atomically(self.root / COMMAND_FILE, f"{self.command}\n")
-        write_atomically(self.root / CONFIG_FILE, config_text)
+        write_atomically(
+            self.root / CONFIG_FILE, CONFIG_HEADER.format(command=self.command) + config_text
+        )
 
     def _check(self, config_text: str) -> None:
         """Refuse, in one line, a folder this command must not write (see ``claim``)."""
         if not self.root.is_dir():
             return
         config_path = self.root / CONFIG_FILE
-        owner = self.owner()
-        if owner is not None and owner != self.command:
-            raise UsageError(
-                f"--out {self.root} holds the results of `apprentice {owner}` (see its "
-                f"{COMMAND_FILE}); `apprentice {self.command}` will not write there: use "
-                f"another --out, or delete {self.root} to start afresh"
-            )
+        owner = self.refuse_foreign()
         if config_path.exists():
             if owner is None:
                 raise UsageError(
@@ -123,7 +131,16 @@ class RunFolder:
                     f"nothing says which command wrote it; use another --out, or delete "
                     f"{self.root} to start afresh"
                 )
-            existing = config_path.read_text()
+            existing = _read_text(config_path)
+            header, _, body = existing.partition("\n")
+            recorded = header.partition("`apprentice ")[2].partition("`")[0]
+            if header.startswith("# ") and recorded and recorded != self.command:
+                raise UsageError(
+                    f"--out {self.root} holds the config of `apprentice {recorded}` (see its "
+                    f"{CONFIG_FILE}), though its {COMMAND_FILE} says {owner}; use another --out"
+                )
+            if header.startswith("# ") and recorded:
+                existing = body
             if existing != config_text:
                 raise UsageError(
                     f"--out {self.root} holds results of a different config "
@@ -136,6 +153,27 @@ class RunFolder:
                 f"--out {self.root} is not empty and holds no {CONFIG_FILE}; "
                 f"use an empty or new folder"
             )
+
+    def refuse_foreign(self) -> str | None:
+        """Refuse in one line a folder that another command owns: by its ``command.txt``, or
+        by another command's marks (see ``MARKS``) whatever that line says. Returns the owner
+        named in ``command.txt`` (this command, or None)."""
+        owner = self.owner()
+        if owner is not None and owner != self.command:
+            raise UsageError(
+                f"--out {self.root} holds the results of `apprentice {owner}` (see its "
+                f"{COMMAND_FILE}); `apprentice {self.command}` will not write there: use "
+                f"another --out, or delete {self.root} to start afresh"
+            )
+        for command, marks in MARKS.items():
+            found = [name for name in marks if (self.root / name).exists()]
+            if command != self.command and found:
+                raise UsageError(
+                    f"--out {self.root} holds {found[0]}, which `apprentice {command}` writes "
+                    f"(whatever its {COMMAND_FILE} says); `apprentice {self.command}` will "
+                    f"not write there: use another --out"
+                )
+        return owner
 
     def owner(self) -> str | None:
         """The command named in the folder's ``command.txt``, or None when there is none (or it
@@ -203,6 +241,17 @@ def interrupted_note(root: str | Path) -> str:
     return (
         f"{kept} finished task(s) are kept in {root}/; rerun the same command to run only the rest"
     )
+
+
+def _read_text(path: Path) -> str:
+    """A bookkeeping file's text; one that cannot be read as text is a one-line UsageError."""
+    try:
+        return path.read_text()
+    except (OSError, UnicodeDecodeError) as error:
+        raise UsageError(
+            f"{path} cannot be read ({getattr(error, 'strerror', None) or 'not UTF-8 text'}); "
+            f"use another --out, or delete the folder to start afresh"
+        ) from None
 
 
 def _flatten(data, prefix: str = "") -> dict[str, object]:

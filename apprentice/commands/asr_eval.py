@@ -56,9 +56,11 @@ def run(args: argparse.Namespace) -> int:
             f"--microphones: unknown microphone {unknown[0]!r}; choose from "
             f"{', '.join(MICROPHONES)}"
         )
+    from apprentice.diagrams.config import dump_config
+    from apprentice.results import RunFolder
+
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} is a file; give a folder")
+    RunFolder(out, NAME).claim(dump_config(config))  # refused, untouched, if not ours
     from tqdm import tqdm
 
     from apprentice import asr_evaluation
@@ -115,7 +117,6 @@ def run(args: argparse.Namespace) -> int:
                         **vars(scores),
                     }
                 )
-    out.mkdir(parents=True, exist_ok=True)
     asr_evaluation.write_table(rows, out / "table2.csv")
     asr_evaluation.write_table(by_voice, out / "table2_by_voice.csv")
     asr_evaluation.plot(

@@ -60,14 +60,9 @@ def _validate(args: argparse.Namespace) -> None:
     if args.out and pathlib.Path(args.out).exists() and not pathlib.Path(args.out).is_dir():
         raise UsageError(f"--out {args.out} is a file; give a folder")
     if args.out:
-        from apprentice.results import COMMAND_FILE, RunFolder
+        from apprentice.results import RunFolder
 
-        owner = RunFolder(args.out, NAME).owner()
-        if owner is not None:
-            raise UsageError(
-                f"--out {args.out} holds the results of `apprentice {owner}` "
-                f"(see its {COMMAND_FILE}); write the weights to another --out"
-            )
+        RunFolder(args.out, NAME).refuse_foreign()  # another command's folder is not touched
 
 
 def weights_folder(args: argparse.Namespace) -> pathlib.Path:
@@ -87,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
     _validate(args)
     from tqdm import tqdm
 
+    from apprentice.folder_lock import lock_folder, make_folder
     from apprentice.systems.affordance.common import accuracy, all_pairs
     from apprentice.systems.affordance.models import (
         MODEL_NAMES,
@@ -98,9 +94,10 @@ def run(args: argparse.Namespace) -> int:
 
     out = weights_folder(args)
     try:  # before the training, so that a folder we cannot write is said at once
-        out.mkdir(parents=True, exist_ok=True)
+        make_folder(out)
     except OSError as error:
         raise UsageError(f"cannot create {out} ({error.strerror}); give a writable --out") from None
+    lock_folder(out, NAME)  # one training at a time writes these weights
     states, actions, targets = all_pairs()
     bar = tqdm(
         total=len(MODEL_NAMES) * (1 + args.folds), unit="fit", disable=args.quiet, desc="training"

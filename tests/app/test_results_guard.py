@@ -3,6 +3,7 @@ new folder behind (``apprentice.folder_lock``)."""
 
 import fcntl
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -108,3 +109,112 @@ def test_a_refused_start_keeps_a_folder_that_was_there(tmp_path, capsys):
     arguments = ["teach", "--out", str(out), "--channels", "scripted", "--microphone", "nosuch"]
     assert main([*arguments, "--episodes", "1", "--pace", "0"]) == 2
     assert out.is_dir()
+
+
+# The owner is what the folder holds, not one editable line.
+
+
+def files(folder):
+    return {p.relative_to(folder): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    """A finished sweep, reproduce and simulate folder (built once)."""
+    root = tmp_path_factory.mktemp("finished")
+    assert main(["sweep", *SMALL, "--grid", "L=0,1", "--out", str(root / "S")]) == 0
+    assert main(["reproduce", *SMALL, "--setups", "irl_pro1_1m", "--out", str(root / "R")]) == 0
+    simulate = ["simulate", "--robot", "symbolic", "--policy", "optimal", "--episodes", "1"]
+    assert main([*simulate, "--out", str(root / "M")]) == 0
+    return root
+
+
+def spoof(finished, tmp_path, name, owner):
+    copy = tmp_path / f"{name}-as-{owner}"
+    shutil.copytree(finished / name, copy)
+    (copy / "command.txt").write_text(f"{owner}\n")
+    return copy
+
+
+@pytest.mark.parametrize(
+    "name, command, named",
+    [
+        ("S", ["reproduce", *SMALL, "--setups", "irl_pro1_1m"], "grid.yaml"),
+        ("R", ["sweep", *SMALL, "--grid", "L=0,1"], "`apprentice reproduce`"),
+        ("M", ["reproduce", *SMALL, "--setups", "rl"], "`apprentice simulate`"),
+        ("R", ["simulate", "--robot", "symbolic", "--policy", "optimal"], "`apprentice reproduce`"),
+    ],
+)
+def test_a_spoofed_command_txt_does_not_make_a_folder_anothers(
+    finished, tmp_path, capsys, name, command, named
+):
+    copy = spoof(finished, tmp_path, name, command[0])
+    before = files(copy)
+    capsys.readouterr()
+    assert main([*command, "--out", str(copy)]) == 2
+    assert named in one_line_error(capsys)
+    assert files(copy) == before
+
+
+def test_a_partial_reproduce_folder_spoofed_as_a_sweep_is_refused(finished, tmp_path, capsys):
+    # Only what a killed reproduce leaves (config, parts), command.txt edited: the config's
+    # own first line still names reproduce.
+    copy = spoof(finished, tmp_path, "R", "sweep")
+    for name in ("episodes.csv", "summary.json", "qtables.npz", "fig11.png"):
+        (copy / name).unlink()
+    before = files(copy)
+    assert main(["sweep", *SMALL, "--grid", "L=0,1", "--out", str(copy)]) == 2
+    assert "`apprentice reproduce`" in one_line_error(capsys)
+    assert files(copy) == before
+
+
+def test_a_teaching_folder_spoofed_as_reproduce_is_refused(tmp_path, capsys):
+    out = tmp_path / "T"
+    out.mkdir()
+    (out / "command.txt").write_text("reproduce\n")
+    (out / "advice.csv").write_text("advice,arrived_at\n")
+    before = files(out)
+    assert main(["reproduce", *SMALL, "--setups", "rl", "--out", str(out)]) == 2
+    assert "advice.csv" in one_line_error(capsys)
+    assert files(out) == before
+
+
+def test_config_yaml_records_its_command_and_still_loads_as_a_scenario(finished, capsys):
+    text = (finished / "R" / "config.yaml").read_text()
+    assert text.startswith("# the resolved config of `apprentice reproduce`")
+    assert main(["reproduce", *SMALL, "--scenario", str(finished / "R" / "config.yaml"),
+                 "--out", str(finished / "R")]) == 0  # fmt: skip
+
+
+# asr-eval owns its folder like every other command.
+
+
+@pytest.mark.parametrize("name", ["R", "S", "M"])
+def test_asr_eval_refuses_another_commands_folder_untouched(finished, capsys, name):
+    before = files(finished / name)
+    capsys.readouterr()
+    assert main(["asr-eval", "--out", str(finished / name), "--microphones", "pro1"]) == 2
+    assert "will not write there" in one_line_error(capsys)
+    assert files(finished / name) == before
+
+
+def test_asr_eval_does_not_overwrite_a_users_file(tmp_path, capsys):
+    out = tmp_path / "UA"
+    out.mkdir()
+    (out / "table2.csv").write_text("mine\n")
+    assert main(["asr-eval", "--out", str(out), "--microphones", "pro1", "--quiet"]) == 2
+    assert "not empty" in one_line_error(capsys)
+    assert (out / "table2.csv").read_text() == "mine\n"
+    assert sorted(p.name for p in out.iterdir()) == ["table2.csv"]
+
+
+def test_an_asr_eval_folder_is_its_own_and_refused_by_reproduce(tmp_path, capsys):
+    out = tmp_path / "A"
+    for _ in range(2):  # a rerun with the same config writes its tables again
+        assert main(["asr-eval", "--out", str(out), "--microphones", "pro1", "--quiet"]) == 0
+    assert (out / "command.txt").read_text() == "asr-eval\n"
+    capsys.readouterr()
+    assert main(["reproduce", *SMALL, "--setups", "rl", "--out", str(out)]) == 2
+    assert "`apprentice asr-eval`" in one_line_error(capsys)
+    assert main(["asr-eval", "--out", str(out), "--set", "hearing.language_model=grammar"]) == 2
+    assert "different config" in one_line_error(capsys)

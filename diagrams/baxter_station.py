@@ -121,6 +121,7 @@ class BaxterStation(Diagram):
         for source, sink in (
             (state_port, "plant_state"),
             (estimator.GetOutputPort("task_state"), "task_state"),
+            (estimator.GetOutputPort("scene"), "scene"),
             (suction.GetOutputPort("held"), "held"),
             (wiper.GetOutputPort("press_force"), "press_force"),
         ):

@@ -9,8 +9,12 @@ In the manner of the manipulation course's clutter-clearing ``Planner``: on a ne
   which ``DifferentialIK`` turns into joint commands;
 - ``arm_mode``: which of the two the arm follows (the switch's selected input);
 - ``suction_on``: the ``SuctionCup``'s switch;
-- ``busy`` and ``observation``: the estimated task state, ``step`` bumped when an action ends
-  (``succeeded`` when its steps ran and the estimated state changed).
+- ``busy`` and ``observation``: the estimated task state, ``step`` bumped when an action ends.
+  ``succeeded`` only when the steps ran, the action's effect is there in the plant as the
+  estimator reads it (``skills.effect_failure``: held after a get, standing on the table after a
+  drop, the sponge kept through a clean and the zone clean) and the estimated state changed;
+  otherwise the observation still carries the state the plant is in, with the reason in
+  ``last_failure``.
 
 No system advances a Simulator: the learner (or policy driver) sees ``observation`` change and
 decides when to send the next command. ``RESET`` teleports the scene, which no system may do
@@ -20,8 +24,9 @@ to another's state: the executor ends its event with a termination status, the S
 
 OMPL's generator is seeded for each plan from the run's key and the observation's step, so a
 run replays identically after a Context snapshot and on any worker. The executor reads the
-plant's state port and does its kinematics on a scratch context (SPEC 6.1); its abstract state
-copies cheaply (the plan's steps are immutable and shared between copies).
+plant's state port and does its kinematics on a scratch context (reading body poses from the
+plant's output port would convert every body's transform in Python); its abstract state copies
+cheaply (the plan's steps are immutable and shared between copies).
 """
 
 from __future__ import annotations
@@ -36,7 +41,8 @@ from pydrake.systems.framework import EventStatus, InputPortIndex, LeafSystem
 from pydrake.trajectories import PiecewisePolynomial
 
 from apprentice.systems.baxter.arm_planner import ARM_DOF, LEFT_ARM_PARK, R_TIP_DOWN
-from apprentice.systems.baxter.skills import PRESS_SPEED
+from apprentice.systems.baxter.skills import PRESS_SPEED, effect_failure
+from apprentice.systems.baxter.task_state_estimator import SceneReading
 from apprentice.systems.baxter.tip_command import TipCommand
 from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import NO_ACTION, RESET, ActionCommand, Observation
@@ -82,6 +88,7 @@ class ExecutorState:
 
     observation: Observation
     sequence: int = 0
+    action: int = NO_ACTION
     steps: tuple = ()
     index: int = 0
     step_start: float = 0.0
@@ -109,7 +116,8 @@ class ExecutorState:
 
 
 class SkillExecutor(LeafSystem):
-    """Inputs ``command``, ``plant_state``, ``task_state``, ``held``, ``press_force``; outputs
+    """Inputs ``command``, ``plant_state``, ``task_state``, ``scene``, ``held``,
+    ``press_force``; outputs
     ``desired_state``, ``tip_command``, ``arm_mode``, ``suction_on``, ``busy``,
     ``observation``."""
 
@@ -124,13 +132,16 @@ class SkillExecutor(LeafSystem):
         key: int,
         joint_port: InputPortIndex,
         pose_port: InputPortIndex,
+        period: float = PERIOD,
     ):
-        """``skills``: a SkillPlanner; ``plant``: the station's plant (for kinematics on a
+        """``period``: how often (s) it walks its steps (the station's ``executor_period``);
+        ``skills``: a SkillPlanner; ``plant``: the station's plant (for kinematics on a
         scratch context); ``bodies``: the objects' bodies by name, in the suction cup's order;
         ``start_arm``: the right arm's joints at an episode's start; ``key``: the run's
         counter_rng key; ``joint_port``/``pose_port``: the switch inputs of the two modes."""
         super().__init__()
         self.skills = skills
+        self._period = period
         self._plant = plant
         self._scratch = plant.CreateDefaultContext()
         self._tip = tip_body
@@ -147,9 +158,10 @@ class SkillExecutor(LeafSystem):
         self._command = self.DeclareAbstractInputPort("command", Value(ActionCommand.initial(1)))
         self._plant_state = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._task_state = self.DeclareAbstractInputPort("task_state", Value(TaskState()))
+        self._scene = self.DeclareAbstractInputPort("scene", Value(SceneReading()))
         self._held = self.DeclareVectorInputPort("held", 1)
         self._press_force = self.DeclareVectorInputPort("press_force", 1)
-        self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._update)
         xa = {self.xa_ticket()}
         self.DeclareVectorOutputPort(
             "desired_state",
@@ -284,7 +296,7 @@ class SkillExecutor(LeafSystem):
         return EventStatus.Succeeded()
 
     def _start_action(self, context, s: ExecutorState, action: int, time: float) -> None:
-        s.failure, s.tracking = "", Tracking()
+        s.failure, s.tracking, s.action = "", Tracking(), action
         s.before = self._task_state.Eval(context)
         if action == NO_ACTION:  # nothing to do: it succeeds without changing the state
             self._finish(context, s, ran=True, time=time, expect_change=False)
@@ -337,8 +349,7 @@ class SkillExecutor(LeafSystem):
         elif step.kind == "suction":
             s.suction_on = step.on
         elif step.kind == "check_held":
-            held = int(self._held.Eval(context)[0])
-            if held < 0 or self._names[held] != step.name:
+            if not self._holds(context, step.name):
                 s.failure = f"the suction cup did not seal on the {step.name}"
                 s.suction_on = False
 
@@ -348,6 +359,12 @@ class SkillExecutor(LeafSystem):
         step = s.steps[s.index]
         elapsed = time - s.step_start
         pressing = step.kind in ("press", "stroke")
+        if pressing and step.name and not self._holds(context, step.name):
+            s.failure = f"the {step.name} left the suction cup while cleaning"
+            s.suction_on = False
+            s.index += 1
+            self._begin_step(context, s, time)
+            return True
         if pressing:
             force = float(self._press_force.Eval(context)[0])
             self._regulate_force(s, force, step.force)
@@ -379,17 +396,24 @@ class SkillExecutor(LeafSystem):
         self._begin_step(context, s, time)
         return True
 
-    @staticmethod
-    def _regulate_force(s: ExecutorState, force: float, target: float) -> None:
+    def _holds(self, context, name: str) -> bool:
+        held = int(self._held.Eval(context)[0])
+        return held >= 0 and self._names[held] == name
+
+    def _regulate_force(self, s: ExecutorState, force: float, target: float) -> None:
         """Admittance: lower the tip while the sponge presses less than ``target`` (N), raise
         it while it presses more, at most ``PRESS_SPEED``."""
-        step = np.clip(ADMITTANCE * (force - target), -PRESS_SPEED, PRESS_SPEED) * PERIOD
+        step = np.clip(ADMITTANCE * (force - target), -PRESS_SPEED, PRESS_SPEED) * self._period
         s.pressed_height += float(step)
 
     def _finish(
         self, context, s: ExecutorState, ran: bool, time: float, expect_change: bool = True
     ) -> None:
         after = self._task_state.Eval(context)
+        if ran and expect_change and not s.failure:
+            s.failure = effect_failure(
+                s.action, s.before, self._scene.Eval(context), self.skills.config
+            )
         if ran and expect_change and after == s.before and not s.failure:
             s.failure = "the action left the state unchanged"
         code = STATE_CODE[after]

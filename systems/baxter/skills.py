@@ -15,6 +15,13 @@ the steps (and the physics) decides whether an action takes effect.
 - ``clean``: with the sponge over a zone the cup does not stand on: down to the zone's first
   stroke, press until the sponge pushes on the table with ``press_force``, then wiping strokes
   at that depth that cover the zone, then back up.
+
+An action whose steps ran has succeeded only when its effect happened, read back from the
+plant by the estimator (``effect_failure``): after a ``go`` the hand is at X and still holds
+what it held; after a ``get`` the cup holds O, lifted; after a ``drop`` the cup holds nothing
+and O stands still and upright on the table at the spot; through a ``clean`` the sponge stays in
+the cup (the executor watches it at every period of the press and the strokes) and afterwards
+the zone is clean.
 """
 
 from __future__ import annotations
@@ -74,7 +81,8 @@ class Step:
     ``speed``), ``stroke`` (to ``xy`` at the pressed height), ``press`` (down at ``PRESS_SPEED``
     until the sponge presses with ``force``, at most to ``target``'s height; ``force`` is then
     held through the strokes), ``suction`` (switch to ``on``),
-    ``check_held`` (fail unless the cup holds ``name``). Each waits ``settle`` s after it.
+    ``check_held`` (fail unless the cup holds ``name``); a ``press`` or ``stroke`` with a
+    ``name`` fails as soon as the cup lets go of that object. Each waits ``settle`` s after it.
     ``cleanup`` steps run even after an earlier step failed (e.g. backing up)."""
 
     kind: str
@@ -189,6 +197,7 @@ class SkillPlanner:
                 "press",
                 target=self._pose(strokes[0], resting - self.config.press_depth),
                 force=self.config.press_force,
+                name="sponge",
             ),
         ]
         steps += [
@@ -197,6 +206,7 @@ class SkillPlanner:
                 xy=tuple(p),
                 speed=self.config.cartesian_speed,
                 force=self.config.press_force,
+                name="sponge",
             )
             for p in strokes[1:]
         ]
@@ -205,3 +215,48 @@ class SkillPlanner:
             self._back_up(state.hand),
         ]
         return tuple(steps), ""
+
+
+GO_SPOTS = {GO_HOME: "home", GO_LEFT: "left", GO_RIGHT: "right"}
+GET_OBJECTS = {GET_SPONGE: "sponge", GET_CUP: "cup"}
+DROP_OBJECTS = {DROP_SPONGE: "sponge", DROP_CUP: "cup"}
+
+
+def effect_failure(action: int, before, scene, config) -> str:
+    """Why ``action``, begun in the estimated state ``before`` and ended with the scene read as
+    ``scene`` (a ``SceneReading``), did not have its effect; "" when it did. ``config``: the
+    station config (the spots, the clean share)."""
+    if action in GO_SPOTS:
+        target = GO_SPOTS[action]
+        if scene.state.hand != target:
+            return f"the hand did not reach {target} (it is at {scene.state.hand})"
+        if before.held != "free" and scene.held != before.held:
+            return f"the {before.held} left the suction cup on the way to {target}"
+        return ""
+    if action in GET_OBJECTS:
+        name = GET_OBJECTS[action]
+        if scene.held != name:
+            return f"the suction cup did not lift the {name}"
+        return ""
+    if action in DROP_OBJECTS:
+        name = DROP_OBJECTS[action]
+        if scene.held != "free":
+            return f"the suction cup still holds the {scene.held}"
+        if not scene.resting[name]:
+            return f"the {name} does not stand still and upright on the table"
+        spot = np.asarray(getattr(config, SPOTS[before.hand]), dtype=float)
+        off = float(np.linalg.norm(np.asarray(scene.xy[name]) - spot))
+        if off > STANDING_RADIUS:
+            return f"the {name} landed {100 * off:.0f} cm from the {before.hand} spot"
+        return ""
+    if action == CLEAN:
+        if scene.held != "sponge":
+            return "the sponge left the suction cup while cleaning"
+        share = scene.wiped[0 if before.hand == "left" else 1]
+        if share < config.clean_fraction:
+            return (
+                f"the {before.hand} zone is {100 * share:.0f} % wiped, short of "
+                f"baxter.clean_fraction ({100 * config.clean_fraction:.0f} %)"
+            )
+        return ""
+    return ""

@@ -196,7 +196,7 @@ def test_a_still_sponge_wipes_nothing(driver, monkeypatch):
     monkeypatch.setattr(skills, "clean", lambda state: (pressed_still, ""))
     assert driver.execute(GET_SPONGE) and driver.execute(GO_RIGHT)
     assert not driver.execute(CLEAN)
-    assert driver.last_failure == "the action left the state unchanged"
+    assert driver.last_failure.startswith("the right zone is 0 % wiped")  # the effect missed
     assert not any(cells.any() for cells in driver.station.wiped(driver.context).values())
 
 
@@ -214,7 +214,7 @@ def test_a_hovering_sponge_wipes_nothing(driver, monkeypatch):
     monkeypatch.setattr(skills, "clean", lambda state: (hovering, ""))
     assert driver.execute(GET_SPONGE) and driver.execute(GO_RIGHT)
     assert not driver.execute(CLEAN)
-    assert driver.last_failure == "the action left the state unchanged"  # every stroke ran
+    assert driver.last_failure.startswith("the right zone is 0 % wiped")  # every stroke ran
     assert not any(cells.any() for cells in driver.station.wiped(driver.context).values())
 
 

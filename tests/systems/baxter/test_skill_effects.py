@@ -1,0 +1,113 @@
+"""Each skill's post-condition, checked on hand-set scenes read by the estimator: an action
+succeeds only when its effect is there in the plant (``skills.effect_failure``)."""
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RotationMatrix
+
+from apprentice.diagrams.config import ExperimentConfig
+from apprentice.models.drake_models import GRASP_HEIGHTS
+from apprentice.systems.baxter.skills import effect_failure
+from apprentice.systems.baxter.task_state_estimator import read_scene, rests_on_table
+from apprentice.systems.task.task_model import (
+    CLEAN,
+    DROP_CUP,
+    DROP_SPONGE,
+    GET_CUP,
+    GET_SPONGE,
+    GO_LEFT,
+    GO_RIGHT,
+    TaskState,
+)
+
+CONFIG = ExperimentConfig().baxter
+TOP = CONFIG.table_top_z
+HOVER = TOP + CONFIG.hover_height
+STILL = {"sponge": 0.0, "cup": 0.0}
+
+
+def _at(xy, z, R=None):
+    return RigidTransform(R or RotationMatrix(), [xy[0], xy[1], z])
+
+
+def _held_under(tip: RigidTransform, name: str) -> RigidTransform:
+    """An object hanging from the tip by its grasp point, upright."""
+    p = tip.translation()
+    return _at(p[:2], p[2] - GRASP_HEIGHTS[name])
+
+
+def _scene(tip, sponge, cup, wiped=(0.0, 0.0), speeds=STILL):
+    return read_scene(CONFIG, tip, sponge, cup, speeds, wiped, GRASP_HEIGHTS)
+
+
+def test_an_object_rests_only_on_the_table_upright_and_still():
+    assert rests_on_table(_at(CONFIG.home, TOP - 0.001), 0.0, TOP)
+    assert not rests_on_table(_at(CONFIG.home, TOP + 0.03), 0.0, TOP)  # in the air
+    assert not rests_on_table(_at(CONFIG.home, TOP, RotationMatrix.MakeXRotation(1.5)), 0.0, TOP)
+    assert not rests_on_table(_at(CONFIG.home, TOP), 0.2, TOP)  # still sliding
+
+
+def test_get_succeeds_only_with_the_object_lifted_in_the_cup():
+    tip = _at(CONFIG.home, HOVER)
+    cup = _at(CONFIG.left_zone, TOP)
+    before = TaskState(hand="home")
+    lifted = _scene(tip, _held_under(tip, "sponge"), cup)
+    assert effect_failure(GET_SPONGE, before, lifted, CONFIG) == ""
+    left_behind = _scene(tip, _at(CONFIG.home, TOP), cup)
+    assert "did not lift the sponge" in effect_failure(GET_SPONGE, before, left_behind, CONFIG)
+    tip_left = _at(CONFIG.left_zone, HOVER)
+    wrong = _scene(tip_left, _held_under(tip_left, "sponge"), _at(CONFIG.right_zone, TOP))
+    assert "did not lift the cup" in effect_failure(GET_CUP, before, wrong, CONFIG)
+
+
+def test_drop_succeeds_only_with_the_object_standing_still_on_its_spot():
+    tip = _at(CONFIG.right_zone, HOVER)
+    sponge = _at(CONFIG.home, TOP)
+    before = TaskState(hand="right", held="cup", cup="hand")
+    standing = _scene(tip, sponge, _at(CONFIG.right_zone, TOP - 0.001))
+    assert effect_failure(DROP_CUP, before, standing, CONFIG) == ""
+    fallen = _scene(
+        tip, sponge, _at(CONFIG.right_zone, TOP + 0.04, RotationMatrix.MakeXRotation(1.57))
+    )
+    assert "does not stand" in effect_failure(DROP_CUP, before, fallen, CONFIG)
+    rolling = _scene(tip, sponge, _at(CONFIG.right_zone, TOP), speeds={"sponge": 0.0, "cup": 0.3})
+    assert "does not stand" in effect_failure(DROP_CUP, before, rolling, CONFIG)
+    off = np.asarray(CONFIG.right_zone) + [0.0, 0.09]
+    astray = _scene(tip, sponge, _at(off, TOP))
+    assert "9 cm from the right spot" in effect_failure(DROP_CUP, before, astray, CONFIG)
+    still_held = _scene(tip, sponge, _held_under(tip, "cup"))
+    assert "still holds the cup" in effect_failure(DROP_CUP, before, still_held, CONFIG)
+    home = _at(CONFIG.home, HOVER)
+    before = TaskState(hand="home", held="sponge")
+    dropped = _scene(home, _at(CONFIG.home, TOP), _at(CONFIG.left_zone, TOP))
+    assert effect_failure(DROP_SPONGE, before, dropped, CONFIG) == ""
+
+
+def test_clean_succeeds_only_with_the_sponge_kept_and_the_zone_clean():
+    tip = _at(CONFIG.right_zone, HOVER)
+    cup = _at(CONFIG.left_zone, TOP)
+    before = TaskState(hand="right", held="sponge")
+    done = _scene(tip, _held_under(tip, "sponge"), cup, wiped=(0.0, 0.95))
+    assert effect_failure(CLEAN, before, done, CONFIG) == ""
+    half = _scene(tip, _held_under(tip, "sponge"), cup, wiped=(0.0, 0.5))
+    assert "right zone is 50 % wiped" in effect_failure(CLEAN, before, half, CONFIG)
+    # The sponge lost on the zone: the state changed (held free), the effect did not happen,
+    # even where the dirt it left wiped makes the estimate FINAL.
+    lost = _scene(tip, _at(CONFIG.right_zone, TOP), cup, wiped=(1.0, 1.0))
+    assert lost.state.is_final
+    assert "sponge left the suction cup" in effect_failure(CLEAN, before, lost, CONFIG)
+
+
+@pytest.mark.parametrize("action, spot", [(GO_RIGHT, "right_zone"), (GO_LEFT, "left_zone")])
+def test_go_succeeds_only_at_the_spot_with_the_held_object_kept(action, spot):
+    before = TaskState(hand="home", held="cup", cup="hand")
+    tip = _at(getattr(CONFIG, spot), HOVER)
+    sponge = _at(CONFIG.home, TOP)
+    assert (
+        effect_failure(action, before, _scene(tip, sponge, _held_under(tip, "cup")), CONFIG) == ""
+    )
+    dropped = _scene(tip, sponge, _at(CONFIG.home, TOP))
+    assert "cup left the suction cup on the way" in effect_failure(action, before, dropped, CONFIG)
+    short = _at(CONFIG.home, HOVER)
+    stopped = _scene(short, sponge, _held_under(short, "cup"))
+    assert "did not reach" in effect_failure(action, before, stopped, CONFIG)

@@ -16,7 +16,7 @@ import typing
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
 from apprentice.diagrams.config import ConfigError, ExperimentConfig, SetupConfig
 from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
@@ -238,11 +238,14 @@ def MakeCleaningDiagram(
     )
 
 
-def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
+def SimulateUntilDone(
+    cleaning: CleaningDiagram, on_step: typing.Callable[[Context], None] | None = None
+) -> SarsaState:
     """Run the Diagram until every run has finished its episodes; return the learner state.
 
     The learner ends the simulation at the decision that ends the last episode (or, in a
-    person's session, a monitor after that step).
+    person's session, a monitor after that step). ``on_step`` (if given) sees the learner's
+    context after every step (``AdvanceUntilDone``), e.g. to show progress.
     """
     simulator = Simulator(cleaning.diagram)
     learner = cleaning.learner
@@ -251,6 +254,7 @@ def SimulateUntilDone(cleaning: CleaningDiagram) -> SarsaState:
         learner,
         lambda context: learner.learner_state(context).all_done(),
         cleaning.time_bound,
+        on_step=on_step,
         on_termination=cleaning.on_termination,
         ends_itself=learner.ends_simulation,
     )

@@ -12,7 +12,7 @@ import typing
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
 from apprentice.diagrams.cleaning_diagram import AddRobot
 from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
@@ -65,11 +65,14 @@ def MakePolicyDiagram(config, values: np.ndarray, meshcat=None) -> PolicyDiagram
 
 
 def SimulatePolicy(
-    policy: PolicyDiagram, on_start: typing.Callable[[Diagram], None] | None = None
+    policy: PolicyDiagram,
+    on_start: typing.Callable[[Diagram], None] | None = None,
+    on_step: typing.Callable[[Context], None] | None = None,
 ) -> tuple:
     """Run until the driver has finished its episodes; return (actions, rewards), each (1, E).
 
-    ``on_start(diagram)`` is called before the first step (e.g. to start a recording).
+    ``on_start(diagram)`` is called before the first step (e.g. to start a recording);
+    ``on_step`` (if given) sees the driver's context after every step, e.g. to show progress.
     """
     simulator = Simulator(policy.diagram)
     if on_start is not None:
@@ -80,6 +83,7 @@ def SimulatePolicy(
         driver,
         lambda context: driver.episodes(context).done,
         policy.time_bound,
+        on_step=on_step,
         on_termination=policy.on_termination,
     )
     record = driver.episodes(driver.GetMyContextFromRoot(simulator.get_context()))

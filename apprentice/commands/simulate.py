@@ -4,9 +4,13 @@ Policies: ``learn`` (SARSA with the set-up's teacher, the full learning Diagram)
 (the teacher's shortest-path policy) and ``qtable`` (the greedy policy of a Q-table saved by
 ``apprentice reproduce``). ``--html`` saves the Meshcat recording as a self-contained page;
 ``--out`` writes ``episodes.csv`` (as ``reproduce`` does) and the resolved ``config.yaml``.
+A line of progress every few seconds (``episode_progress``) shows a long episode moving. At a
+terminal, the Meshcat page stays served after the episodes until the user presses Enter or
+Ctrl-C (``--no-wait``, or a stdin that is not a terminal, ends at once).
 """
 
 import argparse
+import sys
 import time
 import zipfile
 import zlib
@@ -14,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from apprentice.episode_progress import EpisodeProgress
 from apprentice.graphviz import add_graphviz_argument
 from apprentice.systems.errors import UsageError
 from apprentice.systems.task.task_model import NUM_ACTIONS, NUM_STATES
@@ -78,6 +83,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_graphviz_argument(parser)
     parser.add_argument(
         "--no-viewer", action="store_true", help="no Meshcat (faster; --html needs the viewer)"
+    )
+    parser.add_argument(
+        "--no-wait",
+        action="store_true",
+        help="end when the episodes end; by default, at a terminal, the Meshcat page stays "
+        "until you press Enter or Ctrl-C",
     )
     parser.add_argument(
         "--realtime",
@@ -171,7 +182,14 @@ def _first_line(error: BaseException) -> str:
 def _run_policy(config, values, meshcat, on_start):
     from apprentice.diagrams.policy_diagram import MakePolicyDiagram, SimulatePolicy
 
-    return SimulatePolicy(MakePolicyDiagram(config, values, meshcat), on_start)
+    policy = MakePolicyDiagram(config, values, meshcat)
+
+    def done_so_far(context):
+        record = policy.driver.episodes(context)
+        return len(record.episode_actions) + 1, record.actions
+
+    progress = EpisodeProgress(done_so_far, config.episodes)
+    return SimulatePolicy(policy, on_start, on_step=progress)
 
 
 def _run_learning(config, meshcat, on_start):
@@ -179,8 +197,31 @@ def _run_learning(config, meshcat, on_start):
 
     cleaning = MakeCleaningDiagram(config, config.setups[0].name, [0], meshcat=meshcat)
     on_start(cleaning.diagram)
-    state = SimulateUntilDone(cleaning)
+
+    def done_so_far(context):
+        state = cleaning.learner.learner_state(context)
+        return int(state.episode[0]) + 1, int(state.actions_in_episode[0])
+
+    state = SimulateUntilDone(cleaning, on_step=EpisodeProgress(done_so_far, config.episodes))
     return state.episode_actions, state.episode_rewards
+
+
+def _keep_meshcat_open(meshcat, args, stdin=None) -> None:
+    """Keep the Meshcat page served (this process serves it) until the user presses Enter or
+    Ctrl-C, as Drake's examples do; not with ``--no-wait`` or when stdin is not a terminal
+    (a script, a test), so those end at once."""
+    stdin = stdin or sys.stdin
+    if meshcat is None or args.no_wait or not stdin.isatty():
+        return
+    print(
+        f"Meshcat stays at {meshcat.web_url()}: press Enter or Ctrl-C to end (--no-wait ends "
+        "at once).",
+        flush=True,
+    )
+    try:
+        stdin.readline()
+    except KeyboardInterrupt:
+        print()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -256,4 +297,5 @@ def run(args: argparse.Namespace) -> int:
         }
         write_atomically(out / "episodes.csv", episodes_csv(results))
         print(f"results: {out / 'episodes.csv'}")
+    _keep_meshcat_open(meshcat, args)
     return 0

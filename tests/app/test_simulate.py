@@ -2,9 +2,14 @@
 recording), the other policies run, and bad input is a one-line usage error."""
 
 import csv
+import io
+import re
+import sys
+import urllib.request
 
 import numpy as np
 
+from apprentice import episode_progress
 from apprentice.cli import main
 from apprentice.systems.learning.policy_driver import optimal_policy
 
@@ -14,7 +19,34 @@ def _episodes(folder):
         return list(csv.DictReader(stream))
 
 
-def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
+class _WaitingTerminal(io.StringIO):
+    """A terminal's stdin: at the prompt, the Meshcat page it names is fetched, then Enter."""
+
+    def __init__(self, capsys):
+        super().__init__()
+        self.capsys, self.printed, self.stderr_text, self.pages = capsys, "", "", []
+
+    def isatty(self):
+        return True
+
+    def readline(self, *args):
+        captured = self.capsys.readouterr()
+        self.printed, self.stderr_text = (
+            self.printed + captured.out,
+            self.stderr_text + captured.err,
+        )
+        url = re.search(r"Meshcat stays at (\S+): press Enter", self.printed).group(1)
+        with urllib.request.urlopen(url, timeout=10) as page:
+            self.pages.append((page.status, b"meshcat" in page.read().lower()))
+        return "\n"
+
+
+def test_baxter_optimal_episode_with_recording(tmp_path, capsys, monkeypatch):
+    """Progress lines while the episode runs; at a terminal, the Meshcat page still served after
+    the episode ended, until Enter."""
+    monkeypatch.setattr(episode_progress, "EVERY", 0.5)
+    terminal = _WaitingTerminal(capsys)
+    monkeypatch.setattr(sys, "stdin", terminal)
     html = tmp_path / "episode.html"
     assert (
         main(
@@ -32,8 +64,13 @@ def test_baxter_optimal_episode_with_recording(tmp_path, capsys):
         )
         == 0
     )
-    out = capsys.readouterr().out
+    captured = capsys.readouterr()
+    out = terminal.printed + captured.out
     assert "Meshcat: http" in out
+    assert terminal.pages == [(200, True)]
+    errors = terminal.stderr_text + captured.err
+    progress = [line for line in errors.splitlines() if "real-time factor" in line]
+    assert progress and all(line.startswith("  episode 1 of 1: ") for line in progress)
     rows = _episodes(tmp_path)
     assert rows == [
         {"setup": "optimal", "run": "0", "episode": "1", "actions": "13", "reward": "1"}

@@ -414,13 +414,20 @@ class SymbolicReplayScene:
 
 
 def panel_place(robot: str):
-    """Where the panel stands (pose, width, height, font size): where the teaching page
-    shows its status panel for that robot."""
-    import types
+    """Where the replay's panel stands for ``robot`` (pose, width and height in m, font size),
+    read by the robot's camera: behind the symbolic table, tilted towards the drawing's camera;
+    beyond the Baxter station's table, facing the station's camera."""
+    from pydrake.math import RigidTransform, RollPitchYaw
 
-    from apprentice.diagrams.human_teaching import StatusPanelPlace
+    if robot == "baxter":
+        from apprentice.diagrams.baxter_recording import CAMERA_POSITION
 
-    return StatusPanelPlace(types.SimpleNamespace(robot=robot))
+        p_WP = np.array([1.2, -0.30, 0.12])
+        to_camera = np.array(CAMERA_POSITION) - p_WP
+        yaw = float(np.arctan2(-to_camera[1], -to_camera[0]))
+        pitch = float(np.arctan2(to_camera[2], np.hypot(to_camera[0], to_camera[1])))
+        return RigidTransform(RollPitchYaw(0.0, pitch, yaw), p_WP), 1.0, 0.2, 18
+    return RigidTransform(RollPitchYaw(0.0, 0.55, 0.0), [0.62, 0.0, 0.42]), 1.5, 0.26, 26
 
 
 def play(

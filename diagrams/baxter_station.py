@@ -144,7 +144,7 @@ class BaxterStation(Diagram):
             self.held_log = LogVectorOutput(suction.GetOutputPort("held"), builder, CUP_PERIOD)
         visualizer = None
         if meshcat is not None:
-            visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat)
+            visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat, config)
         builder.BuildInto(self)
         self.set_name("baxter_station")
         self.executor, self.diff_ik, self.suction = executor, diff_ik, suction

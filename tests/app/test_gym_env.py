@@ -201,3 +201,18 @@ def test_bad_arguments_are_refused_with_their_value():
     env.reset()
     with pytest.raises(gym_env.CleanTableError, match="action 9"):
         env.step(9)
+
+
+def test_the_env_gives_the_task_models_reward(monkeypatch):
+    """The env's symbolic robot is ``symbolic_robot.execute_commands``, so it gives the one
+    reward, ``task_model.reward``: a changed reward changes the env's."""
+
+    def step_cost(next_state, succeeded=True):
+        return np.where(np.asarray(next_state) == task_model.FINAL, 1.0, -0.25) + 0 * succeeded
+
+    monkeypatch.setattr(task_model, "reward", step_cost)
+    env = gym_env.CleanTableEnv()
+    env.reset(seed=0)
+    assert env.step(task_model.CLEAN)[1] == -0.25  # not afforded: the reward still decides
+    rewards = [env.step(action)[1] for action in OPTIMAL_PLAN]
+    assert rewards == [-0.25] * 12 + [1.0]

@@ -22,10 +22,10 @@ README = Path(__file__).resolve().parents[2] / "README.md"
 
 
 def readme_example() -> str:
-    """The Python block of the README's Gymnasium section."""
+    """The Python block of the README's Gymnasium section (before its subsections)."""
     text = README.read_text()
     section = text[text.index("## Gymnasium\n") :]
-    section = section[: section.index("\n## ", 1)]
+    section = section[: re.search(r"\n##+ ", section[1:]).start() + 1]
     blocks = re.findall(r"```python\n(.*?)```", section, flags=re.S)
     assert len(blocks) == 1, "the README's Gymnasium section should hold one Python block"
     return blocks[0]

@@ -1,8 +1,10 @@
 """The teacher in ``apprentice/CleanTable-v0``: the options, the advice in ``info`` (the project's
 cores with their keyed randomness), refused options, vector envs and ``FollowAdvice``."""
 
+import re
 import warnings
 from fractions import Fraction
+from pathlib import Path
 
 import gymnasium
 import numpy as np
@@ -17,6 +19,8 @@ from apprentice.systems.learning.advise import AdviseParameters, advise
 from apprentice.systems.speech.noisy_channel import hear_through_channel
 from apprentice.systems.task import counter_rng, task_model
 from apprentice.systems.task.messages import Observation
+
+README = Path(__file__).resolve().parents[2] / "README.md"
 
 
 def walk(env, steps: int, seed: int, rng_seed: int = 0):
@@ -254,3 +258,17 @@ def test_a_uniform_random_walk_takes_221_actions_on_average_exactly():
                 rows[r] = [x - factor * y for x, y in zip(rows[r], rows[c])]
     assert rows[index[task_model.START]][n] == 221
     assert "221" in gym_env.__doc__ and "223" not in gym_env.__doc__
+
+
+def test_the_readme_teacher_example_learns_with_heard_advice():
+    text = README.read_text()
+    section = text[text.index("\n### The teacher in the env\n") + 1 :]
+    section = section[: re.search(r"\n##+ ", section[1:]).start() + 1]
+    (block,) = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    namespace: dict = {"__name__": "readme_example"}
+    exec(compile(block, str(README), "exec"), namespace)
+    lengths, heard = namespace["lengths"], namespace["heard"]
+    assert len(lengths) == 30 and min(lengths) >= 13
+    assert np.mean(lengths[-5:]) < np.mean(lengths[:5])
+    assert heard > 0
+    assert namespace["env"].unwrapped.options.config.hearing.mode == "speech"

@@ -12,6 +12,7 @@ import importlib
 import sys
 
 from apprentice.folder_lock import forget_unused_folders
+from apprentice.interrupts import catching_interrupts, caused_by_interrupt, interrupted
 from apprentice.systems.errors import ApprenticeError
 
 COMMAND_MODULES = {
@@ -48,24 +49,40 @@ def _load(module_name: str):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Parse ``argv`` and run the chosen command; bad input exits with status 2 and one line."""
+    """Parse ``argv`` and run the chosen command; bad input exits with status 2 and one line,
+    Ctrl-C at any moment with status 130 and one line (``apprentice.interrupts``)."""
     argv = sys.argv[1:] if argv is None else argv
-    parser = build_parser_for(argv)
-    args = parser.parse_args(argv)
-    if not getattr(args, "_module", None):
-        parser.print_help()
-        return 2
-    try:
-        return int(_load(args._module).run(args) or 0)
-    except ApprenticeError as error:
-        forget_unused_folders()  # a command refused at its start leaves no new folder behind
-        print(f"apprentice {args.command}: error: {error}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt as interrupt:
-        # A command may say what it kept and how to resume, as the interrupt's message.
-        note = f": {interrupt}" if str(interrupt) else ""
-        print(f"\napprentice {args.command}: interrupted{note}", file=sys.stderr)
-        return 130
+    name = argv[0] if argv and argv[0] in COMMAND_MODULES else None
+    with catching_interrupts():
+        try:
+            parser = build_parser_for(argv)
+            args = parser.parse_args(argv)
+            if not getattr(args, "_module", None):
+                parser.print_help()
+                return 2
+            return int(_load(args._module).run(args) or 0)
+        except ApprenticeError as error:
+            forget_unused_folders()  # a command refused at its start leaves no new folder
+            print(f"apprentice {name}: error: {error}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt as interrupt:
+            # A command may say what it kept and how to resume, as the interrupt's message.
+            return _report_interrupt(name, str(interrupt))
+        except Exception as error:
+            # Ctrl-C inside an extension's C code can surface as another error; it is still
+            # the user's Ctrl-C, not a bug.
+            if not (interrupted() or caused_by_interrupt(error)):
+                raise
+            return _report_interrupt(name, "")
+
+
+def _report_interrupt(name: str | None, note: str) -> int:
+    """The one line of an interrupted command (after a line break that ends a progress bar's
+    line on a terminal); status 130, as a shell reports SIGINT."""
+    where = f"apprentice {name}" if name else "apprentice"
+    start = "\n" if sys.stderr.isatty() else ""
+    print(f"{start}{where}: interrupted{': ' + note if note else ''}", file=sys.stderr)
+    return 130
 
 
 def build_parser_for(argv: list[str]) -> argparse.ArgumentParser:

@@ -5,14 +5,16 @@ one-line error and exit 2 that touches nothing, or a result computed again, neve
 
 import csv
 import pathlib
+import signal
 import subprocess
 import sys
+import time
 import types
 
 import numpy as np
 import pytest
 
-from apprentice import size_plan
+from apprentice import interrupts, size_plan
 from apprentice.cli import main
 from apprentice.systems.atomic_file import is_temporary_name, write_atomically
 
@@ -376,3 +378,63 @@ def test_the_html_recording_is_written_whole_or_not_at_all(tmp_path):
     meshcat.StaticHtml = lambda: "<!DOCTYPE html>new"
     recording.save(page)
     assert page.read_text() == "<!DOCTYPE html>new"
+
+
+# Second round. Ctrl-C at any moment: the one line and exit 130.
+
+START_THEN_MAIN = (
+    "import sys; print('started', flush=True); from apprentice.cli import main; "
+    "sys.exit(main(sys.argv[1:]))"
+)
+"""A process that says when the interpreter is up, then runs the CLI (the moments of a Ctrl-C
+below count from there: before it, SIGINT meets Python's own start-up)."""
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.7, 1.2])
+def test_ctrl_c_in_the_first_second_is_one_line_and_130(tmp_path, delay):
+    command = [sys.executable, "-c", START_THEN_MAIN, "reproduce", "--runs", "20"]
+    command += ["--episodes", "50", "--out", str(tmp_path / "X"), "--workers", "2", "--quiet"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert process.stdout.readline().strip() == "started"
+    time.sleep(delay)
+    process.send_signal(signal.SIGINT)
+    _, error = process.communicate(timeout=120)
+    assert process.returncode == 130, error
+    assert error.strip().splitlines() == [error.strip()], error
+    assert error.startswith("apprentice reproduce: interrupted"), error
+
+
+def test_ctrl_c_inside_a_deferred_import_is_raised_when_it_ends(tmp_path, monkeypatch):
+    # Like pydrake: an extension whose initialisation turns a KeyboardInterrupt into an
+    # ImportError. Its import finishes whole; the Ctrl-C is raised after.
+    package = tmp_path / "fake_extension"
+    package.mkdir()
+    (package / "__init__.py").write_text(
+        "import os, signal\n"
+        "try:\n"
+        "    os.kill(os.getpid(), signal.SIGINT)\n"
+        "    for _ in range(1000):\n"
+        "        pass\n"
+        "except KeyboardInterrupt:\n"
+        "    raise ImportError('initialization failed')\n"
+        "READY = True\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(interrupts, "DEFERRED_IMPORTS", ("fake_extension",))
+    with interrupts.catching_interrupts():
+        with pytest.raises(KeyboardInterrupt):
+            import fake_extension  # noqa: F401
+        assert interrupts.interrupted()
+    sys.modules.pop("fake_extension", None)
+
+
+def test_an_error_a_ctrl_c_caused_is_reported_as_the_interrupt(monkeypatch, capsys):
+    def run(args):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise ImportError("initialization failed")  # noqa: B904
+
+    monkeypatch.setattr("apprentice.commands.recognize.run", run)
+    assert main(["recognize", "a.wav"]) == 130
+    assert capsys.readouterr().err.strip() == "apprentice recognize: interrupted"

@@ -3,8 +3,9 @@
 Drake's Meshcat draws shapes, meshes and point clouds but has no text primitive. A panel here is
 a rectangle (two triangles) in an embedded glTF file: the text is drawn into a PNG by
 Pillow and carried inside the glTF as a data URI, with the unlit material
-extension so it reads the same whatever the lighting. ``SetText`` replaces the panel at a
-Meshcat path; setting the same text again sends nothing.
+extension so it reads the same whatever the lighting. The glTF goes to Meshcat as an in-memory
+mesh (``InMemoryMesh``), so no file is written and nothing is left behind. ``SetText`` replaces
+the panel at a Meshcat path; setting the same text again sends nothing.
 """
 
 from __future__ import annotations
@@ -13,11 +14,10 @@ import base64
 import functools
 import io
 import json
-import tempfile
-from pathlib import Path
 
 import numpy as np
-from pydrake.geometry import Mesh
+from pydrake.common import MemoryFile
+from pydrake.geometry import InMemoryMesh, Mesh
 from pydrake.math import RigidTransform
 
 _PIXELS_PER_METRE = 1000
@@ -140,7 +140,6 @@ class TextPanel:
         self._size = (width, height)
         self._font_size = font_size
         self._lines: list[str] | None = None
-        self._folder = tempfile.TemporaryDirectory(prefix="apprentice-text-")
 
     @property
     def lines(self) -> list[str]:
@@ -153,7 +152,7 @@ class TextPanel:
         if lines == self._lines:
             return
         self._lines = lines
-        file = Path(self._folder.name) / "panel.gltf"
-        file.write_text(json.dumps(panel_gltf(lines, *self._size, self._font_size)))
-        self._meshcat.SetObject(self._path, Mesh(str(file)))
+        gltf = json.dumps(panel_gltf(lines, *self._size, self._font_size))
+        panel = InMemoryMesh(mesh_file=MemoryFile(gltf, ".gltf", "panel.gltf"))
+        self._meshcat.SetObject(self._path, Mesh(panel))
         self._meshcat.SetTransform(self._path, self._X_WP)

@@ -2,6 +2,7 @@
 
 import base64
 import json
+import tempfile
 
 import numpy as np
 import pytest
@@ -78,3 +79,14 @@ def test_a_panel_sends_nothing_when_the_text_is_unchanged(meshcat):
     assert not meshcat.HasPath("/test/panel")
     panel.SetText(["hello", "world"])
     assert meshcat.HasPath("/test/panel")
+
+
+def test_a_panel_writes_no_file(meshcat, tmp_path, monkeypatch):
+    # Every temporary file or folder would be made under tmp_path; none is, and none is left.
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    panel = TextPanel(meshcat, "/test/no_file", RigidTransform(), 1.0, 0.2)
+    panel.SetText(["hello"])
+    panel.SetText(["hello", "again"])
+    assert meshcat.HasPath("/test/no_file")
+    assert list(tmp_path.iterdir()) == []
+    meshcat.Delete("/test/no_file")

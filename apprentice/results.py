@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import dataclasses
 import io
+import re
+import time
 import zipfile
 import zlib
 from pathlib import Path
@@ -27,7 +29,7 @@ import numpy as np
 import yaml
 
 from apprentice.folder_lock import LOCK_FILE, forget_unused_folders, lock_folder, make_folder
-from apprentice.systems.atomic_file import is_temporary_name, write_atomically
+from apprentice.systems.atomic_file import temporary_target, write_atomically
 from apprentice.systems.errors import UsageError
 
 CONFIG_FILE = "config.yaml"
@@ -57,6 +59,9 @@ MARKS = {
 }
 """Files and folders only one command writes at the top of its folder: a folder holding
 another command's marks is that command's, whatever its ``command.txt`` says."""
+OUTPUTS = ("episodes.csv", "failures.csv", "actions_per_episode.png")
+"""Files at the top of a run folder that more than one command writes."""
+_PART_NAME = re.compile(r"runs_\d{4,}-\d{4,}\.npz")
 
 
 def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
@@ -94,6 +99,7 @@ class RunFolder:
         Raises UsageError, touching nothing, when the folder belongs to another command, holds
         results of another config, is in use by another process, or cannot be created.
         """
+        started = time.time()
         if self.root.exists() and not self.root.is_dir():
             raise UsageError(f"--out {self.root} is a file, not a folder; choose another --out")
         self._check(config_text)  # before the lock, so a refused folder is not touched
@@ -109,7 +115,7 @@ class RunFolder:
                     forget_unused_folders()
                 raise
         if (self.root / CONFIG_FILE).exists():
-            self._remove_stale_temporaries()
+            self._remove_stale_temporaries(started)
             return
         self._create()
         # The owner first: a kill between the two writes leaves a folder this command resumes.
@@ -198,12 +204,30 @@ class RunFolder:
                 f"--out {self.root} cannot be created ({why}); choose a folder you can write to"
             ) from None
 
-    def _remove_stale_temporaries(self) -> None:
+    def _remove_stale_temporaries(self, started: float) -> None:
         """Delete what a run killed in the middle of a write left: the temporary files of
-        ``write_atomically`` (``.<name>.apprentice-XXXXXXXX.tmp``), and no other file."""
+        ``write_atomically`` (``.<name>.apprentice-XXXXXXXX.tmp``) of this folder's own outputs
+        (see ``_is_own_output``) last written before ``started`` (the time this claim began),
+        and no other file: not a temporary another process is writing now, nor one of a file
+        the folder's command does not write."""
         for stale in self.root.rglob(".*.tmp"):
-            if is_temporary_name(stale.name) and stale.is_file():
-                stale.unlink(missing_ok=True)
+            target = temporary_target(stale.name)
+            if target is None or not self._is_own_output(stale.parent / target):
+                continue
+            try:
+                if stale.is_file() and stale.stat().st_mtime < started:
+                    stale.unlink()
+            except OSError:  # gone or replaced meanwhile: not ours to delete
+                pass
+
+    def _is_own_output(self, path: Path) -> bool:
+        """Whether ``path`` is a file this folder's command writes: a part file
+        (``parts/<setup>/runs_<first>-<last>.npz``, in this folder or a sweep point's), or a
+        file at the top that the command writes (its bookkeeping, its marks, ``OUTPUTS``)."""
+        if _PART_NAME.fullmatch(path.name) and path.parent.parent.name == "parts":
+            return True
+        own = {COMMAND_FILE, CONFIG_FILE, *MARKS.get(self.command, ()), *OUTPUTS}
+        return path.parent == self.root and path.name in own
 
     def part_path(self, task: Task) -> Path:
         return self.root / "parts" / task.part_name
@@ -211,10 +235,18 @@ class RunFolder:
     def load_part(self, task: Task) -> dict[str, np.ndarray] | None:
         """The saved arrays of a finished task, or None where it is missing or damaged
         (empty, truncated, not an .npz, or not holding every result field with one row per run
-        of the task): such a task is computed again."""
+        of the task): such a task is computed again. A folder or other non-file at its path is
+        a UsageError naming it (checked before any task runs)."""
         path = self.part_path(task)
         if not path.exists():
             return None
+        if (
+            not path.is_file()
+        ):  # a folder or a FIFO there: neither read (a FIFO blocks) nor replaced
+            raise UsageError(
+                f"{path} is {'a folder' if path.is_dir() else 'not a regular file'}, where a "
+                f"part file belongs; move it away and rerun to compute that task again"
+            )
         try:
             data = np.load(path)
             if not isinstance(data, np.lib.npyio.NpzFile):

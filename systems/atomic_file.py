@@ -12,12 +12,14 @@ import re
 import tempfile
 from pathlib import Path
 
+from apprentice.systems.errors import ApprenticeError
+
 TEMPORARY_MARK = ".apprentice-"
 """What every temporary name of ``write_atomically`` holds: ``.<name>.apprentice-XXXXXXXX.tmp``
 (``XXXXXXXX``: ``tempfile``'s eight random characters), so that a cleanup deletes our own
 leftovers and nothing else."""
 
-_TEMPORARY_NAME = re.compile(r"\..+" + re.escape(TEMPORARY_MARK) + r"[a-z0-9_]{8}\.tmp")
+_TEMPORARY_NAME = re.compile(r"\.(.+)" + re.escape(TEMPORARY_MARK) + r"[a-z0-9_]{8}\.tmp")
 
 
 def is_temporary_name(name: str) -> bool:
@@ -25,9 +27,23 @@ def is_temporary_name(name: str) -> bool:
     return _TEMPORARY_NAME.fullmatch(name) is not None
 
 
+def temporary_target(name: str) -> str | None:
+    """The file name a temporary of ``write_atomically`` was to become (``episodes.csv`` for
+    ``.episodes.csv.apprentice-k3x_9q2z.tmp``), or None for any other name."""
+    match = _TEMPORARY_NAME.fullmatch(name)
+    return match.group(1) if match else None
+
+
 def write_atomically(path: Path, data: bytes | str) -> None:
-    """Write ``data`` to ``path`` through a temporary file and an atomic rename."""
+    """Write ``data`` to ``path`` through a temporary file and an atomic rename. A ``path``
+    that is a folder or another non-file (a FIFO, a device) is an ApprenticeError naming it:
+    the rename would fail there, or replace what is not ours to replace."""
     path = Path(path)
+    if path.exists() and not path.is_file():
+        kind = "a folder" if path.is_dir() else "not a regular file"
+        raise ApprenticeError(
+            f"{path} is {kind}, where a file is to be written; move it away and run again"
+        )
     path.parent.mkdir(parents=True, exist_ok=True)
     payload = data.encode() if isinstance(data, str) else data
     fd, tmp = tempfile.mkstemp(

@@ -4,6 +4,7 @@ one-line error and exit 2 that touches nothing, or a result computed again, neve
 """
 
 import csv
+import os
 import pathlib
 import signal
 import subprocess
@@ -438,3 +439,64 @@ def test_an_error_a_ctrl_c_caused_is_reported_as_the_interrupt(monkeypatch, caps
     monkeypatch.setattr("apprentice.commands.recognize.run", run)
     assert main(["recognize", "a.wav"]) == 130
     assert capsys.readouterr().err.strip() == "apprentice recognize: interrupted"
+
+
+# Second round: a part path, or an output, that is not a regular file.
+
+
+@pytest.mark.parametrize("kind", ["folder", "fifo"])
+def test_a_part_path_that_is_not_a_file_is_one_line_before_any_work(tmp_path, capsys, kind):
+    out = tmp_path / "run"
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    part = out / "parts" / "rl" / "runs_0001-0001.npz"
+    part.unlink()
+    part.mkdir() if kind == "folder" else os.mkfifo(part)
+    (out / "episodes.csv").unlink()
+    capsys.readouterr()
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 2
+    one_line_error(capsys, str(part), "move it away")
+    assert not (out / "episodes.csv").exists()  # refused before any work
+    part.rmdir() if kind == "folder" else part.unlink()
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    assert part.is_file()
+
+
+def test_a_sweep_points_part_that_is_a_folder_is_one_line(tmp_path, capsys):
+    out = tmp_path / "S"
+    assert main(["sweep", *SMALL, "--grid", "L=0,1", "--out", str(out)]) == 0
+    part = sorted((out / "points").rglob("*.npz"))[0]
+    part.unlink()
+    part.mkdir()
+    capsys.readouterr()
+    assert main(["sweep", *SMALL, "--grid", "L=0,1", "--out", str(out)]) == 2
+    one_line_error(capsys, str(part))
+
+
+def test_an_output_that_is_a_folder_is_one_line(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    (out / "summary.json").unlink()
+    (out / "summary.json").mkdir()
+    capsys.readouterr()
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 2
+    one_line_error(capsys, "summary.json is a folder")
+
+
+# Second round: the cleanup deletes only temporaries of the folder's own outputs, older than
+# the run that finds them.
+
+
+def test_the_cleanup_keeps_a_temporary_being_written_and_one_of_a_foreign_name(tmp_path):
+    out = tmp_path / "run"
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    old = out / ".episodes.csv.apprentice-aaaaaaaa.tmp"
+    foreign = out / ".notes.txt.apprentice-bbbbbbbb.tmp"  # a name reproduce never writes
+    being_written = out / "parts" / "rl" / ".runs_0000-0000.npz.apprentice-cccccccc.tmp"
+    for path in (old, foreign, being_written):
+        path.write_bytes(b"half")
+    os.utime(old, (time.time() - 60, time.time() - 60))
+    os.utime(foreign, (time.time() - 60, time.time() - 60))
+    os.utime(being_written, (time.time() + 30, time.time() + 30))  # written after the start
+    assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
+    assert not old.exists()
+    assert foreign.read_bytes() == b"half" and being_written.read_bytes() == b"half"

@@ -7,6 +7,8 @@ phonetically to the instruction sentences; one JSON line per file:
 used (unreadable, truncated, silent, clipped, white noise, NaN samples, a rate under 8 kHz, a
 header announcing more than the limits of ``audio.MAX_INPUT_RATE`` etc.)
 gives ``sentence`` and ``class`` null and ``failure`` the reason; it never stops the others.
+Only regular files are read: a missing file, a folder or a FIFO is named as such (its
+``failure``, and a line on stderr) and the exit status is then 2.
 A text (``--text``, repeatable) goes through free understanding
 (``systems/speech/understanding.py``); one JSON line per text:
 ``{"text", "class", "confidence", "reason"}``, ``class`` null when it is refused.
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import pathlib
 import sys
 
 from apprentice.systems.errors import UsageError
@@ -138,6 +141,32 @@ def run(args: argparse.Namespace) -> int:
         return 0
     decoder = SpeechDecoder(instructions, args.language_model)
     matcher = PhoneticMatcher(instructions, rejection_threshold=args.rejection_threshold)
+    status = 0
     for path in args.files:
-        print(json.dumps(recognize_file(path, decoder, matcher, instructions)), flush=True)
-    return 0
+        problem = file_problem(path)
+        if problem is None:
+            record = recognize_file(path, decoder, matcher, instructions)
+        else:
+            record = {"file": path, "sentence": None, "class": None, "confidence": 0.0}
+            record |= {"hypotheses": [], "failure": problem}
+            print(f"apprentice recognize: error: {path}: {problem}", file=sys.stderr)
+            status = 2
+        print(json.dumps(record), flush=True)
+    return status
+
+
+def file_problem(path: str) -> str | None:
+    """Why ``path`` is not read at all (missing, a folder, a FIFO or device, which would block
+    or never end), or None for a regular file. Such a file gets its JSON line with this
+    ``failure``, a line on stderr, and makes the exit status 2; the other files go on."""
+    file = pathlib.Path(path)
+    try:
+        if file.is_file():
+            return None
+        if file.is_dir():
+            return "a folder, not a file"
+        if file.exists():
+            return "not a regular file (a FIFO, socket or device); not read"
+    except OSError as error:
+        return error.strerror or "cannot be read"
+    return "no such file"

@@ -4,6 +4,7 @@ one-line error and exit 2 that touches nothing, or a result computed again, neve
 """
 
 import csv
+import json
 import os
 import pathlib
 import signal
@@ -500,3 +501,39 @@ def test_the_cleanup_keeps_a_temporary_being_written_and_one_of_a_foreign_name(t
     assert main(["reproduce", *SMALL, "--out", str(out)]) == 0
     assert not old.exists()
     assert foreign.read_bytes() == b"half" and being_written.read_bytes() == b"half"
+
+
+# Second round: recognize reads only regular files, and names what it did not read.
+
+
+def test_recognize_names_a_fifo_a_folder_and_a_missing_file_and_goes_on(tmp_path):
+    import soundfile
+
+    soundfile.write(tmp_path / "a.wav", np.zeros(16_000), 16_000)
+    os.mkfifo(tmp_path / "f.wav")
+    (tmp_path / "d.wav").mkdir()
+    names = ["f.wav", "d.wav", "missing.wav", "a.wav"]
+    finished = subprocess.run(
+        [sys.executable, "-m", "apprentice.cli", "recognize", *names],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,  # a FIFO opened for reading would block here forever
+    )
+    assert finished.returncode == 2, finished.stderr
+    records = [json.loads(line) for line in finished.stdout.splitlines()]
+    assert [record["file"] for record in records] == names
+    failures = [record["failure"] for record in records]
+    assert "FIFO" in failures[0] and "folder" in failures[1] and failures[2] == "no such file"
+    assert failures[3] != "no such file" and "truncated" not in failures[3]  # a.wav was read
+    assert finished.stderr.splitlines() == [
+        "apprentice recognize: error: f.wav: not a regular file (a FIFO, socket or device); "
+        "not read",
+        "apprentice recognize: error: d.wav: a folder, not a file",
+        "apprentice recognize: error: missing.wav: no such file",
+    ]
+
+
+def test_recognize_of_one_missing_file_says_so_and_exits_2(tmp_path, capsys):
+    assert main(["recognize", str(tmp_path / "missing.wav")]) == 2
+    assert "missing.wav: no such file" in one_line_error(capsys)

@@ -49,7 +49,13 @@ def run(args: argparse.Namespace) -> int:
     from apprentice.models.paper_numbers import MICROPHONES, PLACEMENTS
 
     config = load_config(args.scenario, args.set)
-    microphones = args.microphones.split(",") if args.microphones else list(MICROPHONES)
+    from apprentice.commands.reproduce import comma_separated
+
+    microphones = (
+        comma_separated("--microphones", args.microphones, "pro1,snowflake", "microphone")
+        if args.microphones is not None
+        else list(MICROPHONES)
+    )
     unknown = [m for m in microphones if m not in MICROPHONES]
     if unknown:
         raise UsageError(

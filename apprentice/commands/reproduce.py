@@ -83,14 +83,29 @@ def resolve_config(args: argparse.Namespace):
     return config
 
 
-def parse_setups(text: str) -> list[str]:
-    """``--setups a,b``: the names in order; none, or one named twice, is a UsageError."""
-    names = [name.strip() for name in text.split(",") if name.strip()]
-    if not names:
+def comma_separated(option: str, text: str, example: str, what: str = "entry") -> list[str]:
+    """The entries of a comma-separated option, stripped; none, or an empty entry (``a,``,
+    ``,a``, ``a,,b``: a comma too many), is a UsageError naming the option (``what``: what
+    an entry is, for the message)."""
+    names = [name.strip() for name in text.split(",")]
+    if not any(names):
         raise UsageError(
-            f"--setups {text!r} names no set-up; give comma-separated names "
-            f"such as rl,irl_pro1_1m, or leave --setups out for all"
+            f"{option} {text!r} names no {what}; give comma-separated names such as {example}"
         )
+    if not all(names):
+        raise UsageError(
+            f"{option} {text!r} has an empty entry (a comma too many); give comma-separated "
+            f"names such as {example}"
+        )
+    return names
+
+
+def parse_setups(text: str) -> list[str]:
+    """``--setups a,b``: the names in order; none, an empty entry or one named twice is a
+    UsageError."""
+    names = comma_separated(
+        "--setups", text, "rl,irl_pro1_1m (or leave --setups out for all)", "set-up"
+    )
     twice = sorted({name for name in names if names.count(name) > 1})
     if twice:
         raise UsageError(

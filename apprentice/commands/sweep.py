@@ -8,7 +8,12 @@ import functools
 import sys
 import time
 
-from apprentice.commands.reproduce import add_experiment_arguments, resolve_config, resolve_workers
+from apprentice.commands.reproduce import (
+    add_experiment_arguments,
+    comma_separated,
+    resolve_config,
+    resolve_workers,
+)
 from apprentice.systems.errors import UsageError
 
 NAME = "sweep"
@@ -73,7 +78,7 @@ def parse_curves(text: str | None, count: int) -> list[int] | None:
     if text.strip() == "all":
         return list(range(count))
     try:
-        chosen = [int(part) for part in text.split(",") if part.strip()]
+        chosen = [int(part) for part in comma_separated("--curves", text, "0,4,19", "point")]
     except ValueError:
         raise UsageError(f"--curves {text!r}: give 'all' or point numbers such as 0,4,19") from None
     wrong = [index for index in chosen if not 0 <= index < count]

@@ -274,6 +274,10 @@ def test_write_atomically_makes_only_names_the_cleanup_knows(tmp_path, monkeypat
         ("rl, irl_pro1_1m ,rl", "names rl more than once"),
         (",", "--setups ',' names no set-up"),
         ("", "names no set-up"),
+        ("rl,", "--setups 'rl,' has an empty entry"),
+        (",rl", "--setups ',rl' has an empty entry"),
+        ("rl,,irl_pro1_1m", "has an empty entry"),
+        ("rl, ", "has an empty entry"),
     ],
 )
 def test_setups_naming_none_or_one_twice_are_refused(tmp_path, capsys, setups, named):
@@ -537,3 +541,19 @@ def test_recognize_names_a_fifo_a_folder_and_a_missing_file_and_goes_on(tmp_path
 def test_recognize_of_one_missing_file_says_so_and_exits_2(tmp_path, capsys):
     assert main(["recognize", str(tmp_path / "missing.wav")]) == 2
     assert "missing.wav: no such file" in one_line_error(capsys)
+
+
+@pytest.mark.parametrize(
+    "command, named",
+    [
+        (["sweep", *SMALL, "--grid", "L=0,1", "--curves", "0,"], "--curves '0,' has an empty"),
+        (["sweep", *SMALL, "--grid", "L=0,1", "--curves", ",1"], "--curves ',1' has an empty"),
+        (["asr-eval", "--microphones", "pro1,"], "--microphones 'pro1,' has an empty entry"),
+        (["asr-eval", "--microphones", ""], "--microphones '' names no microphone"),
+    ],
+)
+def test_other_comma_lists_refuse_an_empty_entry(tmp_path, capsys, command, named):
+    out = tmp_path / "out"
+    assert main([*command, "--out", str(out)]) == 2
+    one_line_error(capsys, named)
+    assert not out.exists()

@@ -74,3 +74,44 @@ def test_the_readme_maskable_ppo_example_learns_a_few_steps_and_reaches_final():
         if terminated or truncated:
             break
     assert terminated and reward == 1.0
+
+
+def test_stable_baselines3_check_env_passes_with_the_teacher_and_the_advice_observed():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(gymnasium.make(gym_env.TEACHER_ENV_ID))
+        check_env(gymnasium.make(gym_env.ENV_ID, teacher="advise", observe_advice=True))
+
+
+def test_maskable_ppo_follows_heard_advice_through_follow_advice_in_make_vec_env():
+    from sb3_contrib import MaskablePPO
+
+    from apprentice import FollowAdvice
+
+    vec_env = make_vec_env(
+        gym_env.ENV_ID,
+        n_envs=2,
+        seed=0,
+        wrapper_class=FollowAdvice,
+        env_kwargs={"render_mode": None, "teacher": {"L": 0.5, "C": 1.0}},
+    )
+    model = MaskablePPO("MlpPolicy", vec_env, n_steps=64, batch_size=64, seed=0)
+    model.learn(total_timesteps=128)
+    obs = vec_env.reset()
+    infos = vec_env.reset_infos
+    followed = 0
+    for _ in range(200):
+        masks = get_action_masks(vec_env)
+        own = np.array(vec_env.env_method("get_wrapper_attr", "unwrapped"), dtype=object)
+        actions, _ = model.predict(obs, action_masks=masks)
+        for i in range(2):
+            heard = infos[i]["heard"]
+            if heard >= 0 and own[i].action_masks()[heard]:
+                assert masks[i].sum() == 1 and actions[i] == heard  # the advice is carried out
+                followed += 1
+            else:
+                np.testing.assert_array_equal(masks[i], own[i].action_masks())
+        obs, _, dones, infos = vec_env.step(actions)
+        # After an episode's end SB3 returns the reset observation, and its info apart.
+        infos = [vec_env.reset_infos[i] if dones[i] else infos[i] for i in range(2)]
+    assert followed > 20

@@ -29,6 +29,7 @@ from apprentice.diagrams.baxter_recording import AddBaxterVisualizer, Recording
 from apprentice.diagrams.config import ConfigError
 from apprentice.models.drake_models import GRASP_HEIGHTS
 from apprentice.systems.baxter.arm_planner import ARM_DOF, ArmPlanner, PlanningError
+from apprentice.systems.baxter.baxter_face import AddBaxterFace
 from apprentice.systems.baxter.differential_ik import DifferentialIK
 from apprentice.systems.baxter.dirt_wiper import DirtWiper
 from apprentice.systems.baxter.skill_executor import PERIOD as EXECUTOR_PERIOD
@@ -145,6 +146,9 @@ class BaxterStation(Diagram):
         visualizer = None
         if meshcat is not None:
             visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat, config)
+            AddBaxterFace(
+                builder, plant, physics.tip, state_port, executor.GetOutputPort("activity"), meshcat
+            )
         builder.BuildInto(self)
         self.set_name("baxter_station")
         self.executor, self.diff_ik, self.suction = executor, diff_ik, suction

@@ -9,6 +9,7 @@ In the manner of the manipulation course's clutter-clearing ``Planner``: on a ne
   which ``DifferentialIK`` turns into joint commands;
 - ``arm_mode``: which of the two the arm follows (the switch's selected input);
 - ``suction_on``: the ``SuctionCup``'s switch;
+- ``activity``: the latest action, whether it runs, whether it failed (the face's status);
 - ``busy`` and ``observation``: the estimated task state, ``step`` bumped when an action ends.
   ``succeeded`` only when the steps ran, the action's effect is there in the plant as the
   estimator reads it (``skills.effect_failure``: held after a get, standing on the table after a
@@ -117,9 +118,8 @@ class ExecutorState:
 
 class SkillExecutor(LeafSystem):
     """Inputs ``command``, ``plant_state``, ``task_state``, ``scene``, ``held``,
-    ``press_force``; outputs
-    ``desired_state``, ``tip_command``, ``arm_mode``, ``suction_on``, ``busy``,
-    ``observation``."""
+    ``press_force``; outputs ``desired_state``, ``tip_command``, ``arm_mode``, ``suction_on``,
+    ``activity``, ``busy``, ``observation``."""
 
     def __init__(
         self,
@@ -182,6 +182,7 @@ class SkillExecutor(LeafSystem):
         self.DeclareStateOutputPort("arm_mode", self._mode)
         self.DeclareStateOutputPort("suction_on", self._suction)
         self.DeclareVectorOutputPort("busy", 1, self._calc_busy, prerequisites_of_calc=xa)
+        self.DeclareVectorOutputPort("activity", 3, self._calc_activity, prerequisites_of_calc=xa)
         self.DeclareAbstractOutputPort(
             "observation",
             lambda: Value(initial.observation),
@@ -452,6 +453,12 @@ class SkillExecutor(LeafSystem):
 
     def _calc_busy(self, context, output) -> None:
         output.SetAtIndex(0, 1.0 if self.state(context).busy else 0.0)
+
+    def _calc_activity(self, context, output) -> None:
+        """The latest action (-1 before any), whether it is in progress, whether it failed."""
+        s = self.state(context)
+        failed = not s.busy and not bool(s.observation.succeeded[0])
+        output.SetFromVector([float(s.action), float(s.busy), float(failed)])
 
     def _calc_observation(self, context, output) -> None:
         output.set_value(self.state(context).observation)

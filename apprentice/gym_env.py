@@ -34,8 +34,9 @@ episode's first action; ``gym_teacher.FollowAdvice`` does so through the action 
 
 **Keyed randomness.** The teacher and the hearing are the Diagram's cores with its keyed random
 numbers (``counter_rng``): what is said and heard is a pure function of the run's key and the
-observation step. ``reset(seed=s)`` starts a run keyed by ``counter_rng.run_keys(s, "gym",
-[0])`` at step 0 (without a seed, the first reset draws the key from ``self.np_random``); a
+observation step. ``reset(seed=s)`` starts a fresh run keyed by ``counter_rng.run_keys(s,
+"gym", [0])`` (the symbolic robot at step 0, a new Baxter station; without a seed, the first
+reset draws the key from ``self.np_random``); a
 ``reset()`` without a seed goes on with the run, as the Diagram's learner does with RESET: the
 step counts on (a reset is a command), so every episode of a run hears fresh draws. The same
 seed and the same actions give the same advice and the same hearing.

@@ -56,7 +56,7 @@ class BaxterRobot:
         return self._driver.observation
 
     def start(self, key: int) -> Observation:
-        """A fresh station (START, step 0) whose OMPL plans are seeded from ``key``."""
+        """A fresh station at START whose OMPL plans are seeded from ``key``."""
         from apprentice.diagrams.baxter_driver import BaxterDriver
         from apprentice.diagrams.baxter_station import MakeBaxterStation
 

@@ -24,6 +24,7 @@ MARKERS_BY_PATH = {
     "app/test_simulate.py": ("baxter",),
     "app/test_notebooks.py": ("notebook", "slow"),
     "app/test_gym_env_rl.py": ("rl",),
+    "app/test_gym_env_baxter.py": ("baxter",),
     "app/test_teach_browser.py": ("browser",),
 }
 

@@ -272,3 +272,21 @@ def test_the_readme_teacher_example_learns_with_heard_advice():
     assert np.mean(lengths[-5:]) < np.mean(lengths[:5])
     assert heard > 0
     assert namespace["env"].unwrapped.options.config.hearing.mode == "speech"
+
+
+def test_a_uniform_random_walk_outlasts_the_registered_limit_with_probability_0_18_percent():
+    states = [s for s in range(task_model.NUM_STATES) if s != task_model.FINAL]
+    index = {s: i for i, s in enumerate(states)}
+    moves = np.zeros((len(states), len(states)))
+    for s in states:
+        actions = np.flatnonzero(task_model.AFFORDED[s])
+        for a in actions:
+            nxt = int(task_model.TRANSITIONS[s, a])
+            if nxt != task_model.FINAL:
+                moves[index[s], index[nxt]] += 1 / len(actions)
+    alive = np.zeros(len(states))
+    alive[index[task_model.START]] = 1.0
+    for _ in range(gym_env.DEFAULT_MAX_EPISODE_STEPS):
+        alive = alive @ moves
+    assert f"{100 * alive.sum():.2f} %" == "0.18 %"
+    assert "0.18 %" in gym_env.__doc__

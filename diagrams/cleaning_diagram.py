@@ -18,8 +18,9 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 
-from apprentice.diagrams.config import ConfigError, ExperimentConfig, SetupConfig
+from apprentice.diagrams.config import ROBOTS, ConfigError, ExperimentConfig, SetupConfig, validate
 from apprentice.diagrams.run_until import AdvanceUntilDone, episode_time_bound
+from apprentice.diagrams.wiring import CheckWiring
 from apprentice.models.paper_numbers import sentence_accuracy
 from apprentice.systems.affordance.models import load_affordance_answers
 from apprentice.systems.affordance.predictor import AffordancePredictor
@@ -30,6 +31,7 @@ from apprentice.systems.learning.sarsa import SarsaParameters, SarsaState
 from apprentice.systems.learning.teacher import Teacher
 from apprentice.systems.speech.recognition_channel import RecognitionChannel
 from apprentice.systems.task import counter_rng
+from apprentice.systems.task.message_vectors import ObservationToVector
 from apprentice.systems.task.symbolic_table import SymbolicTable
 
 SYMBOLIC_PERIOD = 1.0
@@ -133,6 +135,8 @@ def AddRobot(
     """Add the robot chosen by ``config.robot`` (the symbolic table, drawn in ``meshcat`` when
     one is given, or the Baxter station for one run, whose OMPL plans are seeded from
     ``keys[0]``, the run's key)."""
+    if config.robot not in ROBOTS:
+        raise ConfigError(f"robot = {config.robot!r} is invalid: it must be one of {ROBOTS}")
     if config.robot == "baxter":
         if runs != 1:
             raise ConfigError(
@@ -165,24 +169,47 @@ def AddRobot(
     )
 
 
+EXPORTED_OUTPUTS = (
+    "observation",
+    "observation_vector",
+    "affordances",
+    "heard",
+    "command",
+    "episode_results",
+)
+"""The output ports of a cleaning Diagram (with a teacher inside, also "advice"): the robot's
+observation (an ``Observation``, and as a vector, ``message_vectors.OBSERVATION_FIELDS``), the
+affordances and the instruction the learner hears, its command, and its episodes as a vector
+(``learner.EPISODE_RESULTS``). Drake's ``LogVectorOutput`` logs the two vectors."""
+
+
 def MakeCleaningDiagram(
     config: ExperimentConfig,
     setup_name: str,
     run_indices: typing.Sequence[int],
     meshcat=None,
     human: dict | None = None,
+    own_teacher: bool = False,
 ) -> CleaningDiagram:
     """Build the Diagram that steps the given runs of one set-up of ``config``.
 
+    ``config`` is validated first (as ``load_config`` does: a bad value is a ConfigError naming
+    its field), and the built Diagram's wiring is checked (``wiring.CheckWiring``). Its
+    outputs are ``EXPORTED_OUTPUTS``, in the manner of the manipulation course's
+    ``MakeHardwareStation``.
+
     The learner asks the answers of the config's affordance weights (``affordance.model``,
     ``affordance.weights``; ``models.load_affordance_answers``: no torch while the table cached
-    beside the weights is fresh).
+    beside the weights is fresh); its learning rule is ``learner.algorithm``.
 
     With ``config.teacher.kind == "human"`` a ``HumanTeacher`` takes the teacher's and the
     hearing's place (and relays the robot's observation to the learner and the affordance
     predictor, see its docstring); ``human`` passes keyword arguments to ``AddHumanTeacher``
-    (its channels, an ``announce`` callback for the terminal).
+    (its channels, an ``announce`` callback for the terminal). With ``own_teacher`` there is
+    no teacher nor hearing inside: the learner's "heard" input is the Diagram's input "heard",
+    for a teacher of your own around it (it reads the "observation" output).
     """
+    validate(config)
     setup = config.setup(setup_name)
     run_indices = np.asarray(run_indices, dtype=np.int64)
     keys = setup_run_keys(config, setup, run_indices)
@@ -205,25 +232,39 @@ def MakeCleaningDiagram(
             rule=learning_rule(config),
         ),
     )
-    if taught_by_a_person:
+    seen_out = observation_out
+    if own_teacher:
+        builder.ExportInput(learner.GetInputPort("heard"), "heard")
+        heard_out = None
+    elif taught_by_a_person:
         from apprentice.diagrams.human_teaching import AddHumanTeacher
 
         teacher = AddHumanTeacher(builder, config, period, meshcat, **(human or {}))
         builder.Connect(learner.GetOutputPort("command"), teacher.GetInputPort("command"))
+        builder.Connect(observation_out, teacher.GetInputPort("observation"))
         heard_out = teacher.GetOutputPort("heard")
         seen_out = teacher.GetOutputPort("observation")  # what the person has had a say on
     else:
         teacher = builder.AddNamedSystem("teacher", Teacher(advise_parameters(config, setup), keys))
         advice_in, heard_out = _add_hearing(builder, config, setup, keys)
         builder.Connect(teacher.GetOutputPort("advice"), advice_in)
-        seen_out = observation_out
-    builder.Connect(observation_out, teacher.GetInputPort("observation"))
+        builder.Connect(observation_out, teacher.GetInputPort("observation"))
+        builder.ExportOutput(teacher.GetOutputPort("advice"), "advice")
+    vector = builder.AddNamedSystem("observation_vector", ObservationToVector(len(keys)))
+    builder.Connect(observation_out, vector.GetInputPort("observation"))
     builder.Connect(seen_out, affordances.GetInputPort("observation"))
     builder.Connect(seen_out, learner.GetInputPort("observation"))
     builder.Connect(affordances.GetOutputPort("affordances"), learner.GetInputPort("affordances"))
-    builder.Connect(heard_out, learner.GetInputPort("heard"))
+    if heard_out is not None:
+        builder.Connect(heard_out, learner.GetInputPort("heard"))
+        builder.ExportOutput(heard_out, "heard")
     builder.Connect(learner.GetOutputPort("command"), command_in)
-    diagram = builder.Build()
+    builder.ExportOutput(observation_out, "observation")
+    builder.ExportOutput(vector.GetOutputPort("observation_vector"), "observation_vector")
+    builder.ExportOutput(affordances.GetOutputPort("affordances"), "affordances")
+    builder.ExportOutput(learner.GetOutputPort("command"), "command")
+    builder.ExportOutput(learner.GetOutputPort("episode_results"), "episode_results")
+    diagram = CheckWiring(builder.Build())
     diagram.set_name(f"cleaning_{setup.name}")
     return CleaningDiagram(
         diagram=diagram,

@@ -2,7 +2,7 @@
 
 At each fresh observation the teacher speaks with probability L (feedback probability) and C
 (consistency). What a consistent teacher says is an optimal action (a first step of a shortest
-path to FINAL, ties broken at random). The two readings of inconsistency (SPEC 2):
+path to FINAL, ties broken at random). The two readings of inconsistency:
 
 - ``silent`` (Algorithm 1 read literally): with probability 1 - C the teacher says nothing, so
   wrong instructions come only from recognition errors;
@@ -19,6 +19,7 @@ import dataclasses
 
 import numpy as np
 
+from apprentice.systems.errors import ParameterError
 from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import NO_ACTION, Advice, Observation
 from apprentice.systems.task.task_model import FINAL, OPTIMAL_ACTIONS
@@ -41,8 +42,18 @@ class AdviseParameters:
     enabled: bool = True
 
     def __post_init__(self):
+        for name in ("feedback_probability", "consistency"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and 0.0 <= value <= 1.0):
+                raise ParameterError(
+                    f"AdviseParameters.{name} = {value!r} is invalid: it must be a probability "
+                    f"in [0, 1] (teacher.{name} in a config)"
+                )
         if self.inconsistency not in READINGS:
-            raise ValueError(f"inconsistency {self.inconsistency!r} must be one of {READINGS}")
+            raise ParameterError(
+                f"AdviseParameters.inconsistency = {self.inconsistency!r} is invalid: it must "
+                f"be one of {', '.join(READINGS)}"
+            )
 
 
 def advise(params: AdviseParameters, keys: np.ndarray, observation: Observation) -> Advice:

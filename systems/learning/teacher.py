@@ -13,6 +13,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.learning.advise import AdviseParameters, advise
+from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import Advice, Observation
 from apprentice.systems.task.task_model import START
 
@@ -23,7 +24,7 @@ class Teacher(LeafSystem):
     def __init__(self, params: AdviseParameters, keys: np.ndarray):
         super().__init__()
         self._params = params
-        self._keys = np.asarray(keys, dtype=np.uint64)
+        self._keys = counter_rng.check_keys(keys, "Teacher")
         runs = len(self._keys)
         self._observation = self.DeclareAbstractInputPort(
             "observation", AbstractValue.Make(Observation.initial(runs, START))

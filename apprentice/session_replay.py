@@ -63,6 +63,8 @@ ADVICE_COLUMNS = (
 )
 """The advice columns replay reads (the file has more: nbest, reaction_time)."""
 PANEL_PATH = "/replay/panel"
+RECORDING_FPS = 64.0
+"""Frames per second of the replay's Meshcat recording (Meshcat's default)."""
 
 
 class NotASession(UsageError):
@@ -403,13 +405,20 @@ class SymbolicReplayScene:
         self.panel = RecordedPanel(self.meshcat, *panel_place("symbolic"))
         self.panel.prepare(frame.lines for frame in frames)
         self.drawn: list[int] = []
+        self._drawn_at = 0.0
 
     def show(self, frame: Frame, time: float) -> None:
-        self.meshcat.time = time
-        state = STATES[frame.state]
         if not self.drawn or self.drawn[-1] != frame.state:
-            self.table.Draw(state)
+            if self.drawn:
+                # Meshcat interpolates a pose between keyframes: hold the last state until
+                # one recording frame before the new one, so that objects jump, not drift.
+                self.meshcat.time = max(self._drawn_at, time - 1.0 / RECORDING_FPS)
+                self.table.Draw(STATES[self.drawn[-1]])
+            self.meshcat.time = time
+            self.table.Draw(STATES[frame.state])
             self.drawn.append(frame.state)
+            self._drawn_at = time
+        self.meshcat.time = time
         self.panel.show(frame.lines, time)
 
 

@@ -62,6 +62,7 @@ def run(args) -> int:
     from pydrake.geometry import Meshcat
 
     from apprentice.session_replay import (
+        RECORDING_FPS,
         BaxterReplayScene,
         SymbolicReplayScene,
         final_frames,
@@ -91,7 +92,7 @@ def run(args) -> int:
         # The station's visualizer records into the Meshcat animation from here on.
         scene = BaxterReplayScene(meshcat, frames, records, _config(records))
     else:
-        meshcat.StartRecording(set_visualizations_while_recording=live)
+        meshcat.StartRecording(RECORDING_FPS, set_visualizations_while_recording=live)
         scene = SymbolicReplayScene(meshcat, frames)
     play(scene, frames, args.speed, sleep)
     meshcat.StopRecording()

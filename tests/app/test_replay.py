@@ -182,6 +182,9 @@ def test_replay_writes_one_page_holding_the_recording(tmp_path, capsys):
     moves = [d for d in records.decisions if ACTIONS[d.action].startswith("go ")]
     for decision in moves:
         assert any(abs(frame - decision.decided_at / 2 * fps) <= 1 for frame, _ in hand)
+    # It jumps there (Meshcat interpolates between keyframes): no drift over a wait.
+    for (before, old), (after, new) in zip(hand, hand[1:]):
+        assert old == new or after - before <= 1, (before, after)
     # Every piece of advice shows a panel line at the time it came.
     panel_frames = {
         frame

@@ -48,7 +48,8 @@ _MODULES = {
     "apprentice.diagrams.speech_hearing": ("AddSpeechHearing",),
     "apprentice.diagrams.baxter_station": ("MakeBaxterStation",),
     "apprentice.diagrams.baxter_driver": ("BaxterDriver",),
-    "apprentice.systems.errors": ("ApprenticeError", "ParameterError"),
+    "apprentice.diagrams.wiring": ("CheckWiring",),
+    "apprentice.systems.errors": ("ApprenticeError", "ParameterError", "WiringError"),
     "apprentice.systems.task.messages": (
         "NO_ACTION",
         "RESET",
@@ -73,6 +74,7 @@ _MODULES = {
     ),
     "apprentice.systems.task.counter_rng": ("run_keys",),
     "apprentice.systems.task.symbolic_table": ("SymbolicTable",),
+    "apprentice.systems.task.message_vectors": ("ObservationToVector",),
     "apprentice.systems.learning.advise": ("AdviseParameters", "advise"),
     "apprentice.systems.learning.teacher": ("Teacher",),
     "apprentice.systems.learning.learner": ("Learner",),
@@ -136,11 +138,12 @@ if typing.TYPE_CHECKING:  # the same names, for type checkers and IDEs (never ru
     )
     from apprentice.diagrams.policy_diagram import MakePolicyDiagram, SimulatePolicy
     from apprentice.diagrams.speech_hearing import AddSpeechHearing
+    from apprentice.diagrams.wiring import CheckWiring
     from apprentice.gym_env import ENV_ID, TEACHER_ENV_ID, CleanTableEnv, CleanTableError
     from apprentice.gym_teacher import FollowAdvice
     from apprentice.systems.affordance.models import load_affordance_answers
     from apprentice.systems.affordance.predictor import AffordancePredictor
-    from apprentice.systems.errors import ApprenticeError, ParameterError
+    from apprentice.systems.errors import ApprenticeError, ParameterError, WiringError
     from apprentice.systems.learning.advise import AdviseParameters, advise
     from apprentice.systems.learning.human_teacher import HumanTeacher
     from apprentice.systems.learning.learner import Learner
@@ -162,6 +165,7 @@ if typing.TYPE_CHECKING:  # the same names, for type checkers and IDEs (never ru
     from apprentice.systems.speech.speech_recognizer import SpeechRecognizer
     from apprentice.systems.speech.teacher_voice import TeacherVoice
     from apprentice.systems.task.counter_rng import run_keys
+    from apprentice.systems.task.message_vectors import ObservationToVector
     from apprentice.systems.task.messages import (
         NO_ACTION,
         RESET,

@@ -247,7 +247,8 @@ def main() -> None:
         for name in names:
             started = time.perf_counter()
             results = [
-                run_one(name, seed, args.episodes, args.pace, Path(tmp)) for seed in range(args.runs)
+                run_one(name, seed, args.episodes, args.pace, Path(tmp))
+                for seed in range(args.runs)
             ]
             total = {key: sum(r[key] for r in results) for key in results[0] if key != "episodes"}
             if total["unmatched"]:
@@ -255,8 +256,9 @@ def main() -> None:
                     f"{name}: {total['unmatched']} applied advice not matched to what the "
                     "person gave; the figures would be wrong"
                 )
+            label = f"{name} ({PERSONS[name][0]})"
             print(
-                f"{name + ' (' + PERSONS[name][0] + ')':<40} {describe([r['episodes'] for r in results]):<30} "
+                f"{label:<40} {describe([r['episodes'] for r in results]):<30} "
                 f"{total['given']:>6} {total['followed']:>8} {total['late']:>5} "
                 f"{total['replaced']:>8} {total['misapplied']:>10} {total['other_state']:>11} "
                 f"{time.perf_counter() - started:>6.1f}"

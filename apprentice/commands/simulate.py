@@ -23,8 +23,6 @@ from apprentice.graphviz import add_graphviz_argument
 from apprentice.systems.errors import UsageError
 from apprentice.systems.task.task_model import NUM_ACTIONS, NUM_STATES
 
-NAME = "simulate"
-HELP = "Run episodes on one robot (the Baxter in Meshcat, or the symbolic table)."
 POLICIES = ("learn", "optimal", "qtable")
 
 
@@ -254,7 +252,7 @@ def run(args: argparse.Namespace) -> int:
         from apprentice.diagrams.config import dump_config
         from apprentice.results import RunFolder
 
-        RunFolder(args.out, NAME).claim(dump_config(config))
+        RunFolder(args.out, "simulate").claim(dump_config(config))
     meshcat = None
     if args.robot == "baxter" and not args.no_viewer:
         from pydrake.geometry import Meshcat

@@ -9,7 +9,7 @@ naming the option, the key and what to do. The forms:
 - ``teacher``: ``None`` (RL alone, the default), ``"advise"`` (the paper's L = 0.2, C = 0.9,
   the ``silent`` reading), a dict of any of ``L`` (or ``feedback_probability``), ``C`` (or
   ``consistency``) and ``inconsistency`` (``silent`` | ``wrong_advice``), or an
-  ``AdviseParameters``;
+  ``AdviseParameters`` (one with ``enabled=False`` is no teacher);
 - ``hearing``: ``"perfect"`` (the default: the instruction said is the one heard), a number
   (a recognition channel of that sentence accuracy), or a dict: ``sentence_accuracy`` (a
   channel), ``microphone`` and ``placement`` (the cached speech path of that microphone at that
@@ -92,6 +92,8 @@ def teacher_parameters(teacher) -> AdviseParameters | None:
     if teacher is None:
         return None
     if isinstance(teacher, AdviseParameters):
+        if not teacher.enabled:
+            return None
         teacher = {
             "L": teacher.feedback_probability,
             "C": teacher.consistency,

@@ -122,6 +122,13 @@ def test_perfect_hearing_of_a_teacher_who_always_speaks_names_an_optimal_action(
             assert task_model.OPTIMAL_ACTIONS[state, info["heard"]]
 
 
+def test_an_advise_parameters_is_a_teacher_and_a_disabled_one_is_none():
+    params = AdviseParameters(0.3, 0.8, "wrong_advice")
+    assert gymnasium.make(gym_env.ENV_ID, teacher=params).unwrapped.options.teacher == params
+    disabled = AdviseParameters(enabled=False)
+    assert gymnasium.make(gym_env.ENV_ID, teacher=disabled).unwrapped.options.teacher is None
+
+
 def test_without_a_teacher_nothing_is_said_or_heard():
     env = gymnasium.make(gym_env.ENV_ID)
     assert env.unwrapped.options.config is None  # no Drake config for the RL env

@@ -4,6 +4,7 @@ runs in the same process, and the wall time of the default reproduction.
 
     python benchmarks/learning_speed.py                 # 100 runs (a default task), and reproduce
     python benchmarks/learning_speed.py --runs 50,300 --no-reproduce
+    python benchmarks/learning_speed.py --algorithms sarsa,q_learning,expected_sarsa --no-reproduce
 
 Before a rate is printed, the kernel's and the reference loop's per-run arrays (episode
 lengths and rewards, Q-tables, advice counts) are checked equal to the Diagram's.
@@ -56,6 +57,11 @@ def main() -> None:
         help="comma-separated numbers of runs stepped together (default 100)",
     )
     parser.add_argument("--setups", default="rl,irl_pro1_1m")
+    parser.add_argument(
+        "--algorithms",
+        default="sarsa",
+        help="comma-separated learning rules (learner.algorithm) to time (default sarsa)",
+    )
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-reproduce", action="store_true")
     args = parser.parse_args()
@@ -66,33 +72,37 @@ def main() -> None:
         f"{config.episodes} episodes; best of {args.repeats}"
     )
     print(
-        f"{'set-up':<14} {'runs':>5} {'kernel dec/s':>13} {'Diagram dec/s':>14} "
+        f"{'rule':<15} {'set-up':<14} {'runs':>5} {'kernel dec/s':>13} {'Diagram dec/s':>14} "
         f"{'plain loop dec/s':>17} {'Diagram/kernel':>15}"
     )
-    for runs in (int(value) for value in args.runs.split(",")):
-        for setup in args.setups.split(","):
-            indices = range(runs)
-            runners = {
-                "kernel": functools.partial(RunKernel, config, setup, indices),
-                "Diagram": lambda setup=setup, indices=indices: SimulateUntilDone(
-                    MakeCleaningDiagram(config, setup, indices)
-                ),
-                "plain": functools.partial(RunReferenceLoop, config, setup, indices),
-            }
-            rates, results = {}, {}
-            for name, runner in runners.items():
-                rates[name], results[name] = best_rate(runner, args.repeats)
-            kernel, diagram, plain = rates["kernel"], rates["Diagram"], rates["plain"]
-            by_diagram, by_kernel, by_plain = (
-                results[name] for name in ("Diagram", "kernel", "plain")
-            )
-            check_equal("the kernel", by_diagram, by_kernel)
-            check_equal("the plain loop", by_diagram, by_plain)
-            print(
-                f"{setup:<14} {runs:>5} {kernel:13,.0f} {diagram:14,.0f} {plain:17,.0f} "
-                f"{diagram / kernel:15.2f}",
-                flush=True,
-            )
+    cases = [
+        (algorithm, int(runs), setup)
+        for algorithm in args.algorithms.split(",")
+        for runs in args.runs.split(",")
+        for setup in args.setups.split(",")
+    ]
+    for algorithm, runs, setup in cases:
+        config = load_config(overrides=[f"learner.algorithm={algorithm}"])
+        indices = range(runs)
+        runners = {
+            "kernel": functools.partial(RunKernel, config, setup, indices),
+            "Diagram": lambda config=config, setup=setup, indices=indices: SimulateUntilDone(
+                MakeCleaningDiagram(config, setup, indices)
+            ),
+            "plain": functools.partial(RunReferenceLoop, config, setup, indices),
+        }
+        rates, results = {}, {}
+        for name, runner in runners.items():
+            rates[name], results[name] = best_rate(runner, args.repeats)
+        kernel, diagram, plain = rates["kernel"], rates["Diagram"], rates["plain"]
+        by_diagram, by_kernel, by_plain = (results[name] for name in ("Diagram", "kernel", "plain"))
+        check_equal("the kernel", by_diagram, by_kernel)
+        check_equal("the plain loop", by_diagram, by_plain)
+        print(
+            f"{algorithm:<15} {setup:<14} {runs:>5} {kernel:13,.0f} {diagram:14,.0f} "
+            f"{plain:17,.0f} {diagram / kernel:15.2f}",
+            flush=True,
+        )
     if not args.no_reproduce:
         with tempfile.TemporaryDirectory() as out:
             started = time.perf_counter()

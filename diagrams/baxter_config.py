@@ -3,9 +3,10 @@
 ``BaxterStationConfig`` is the ``baxter`` section of a scenario file (``scenarios/baxter.yaml``).
 Positions are in the robot's ``base`` frame (the torso frame; x forward, y to the robot's left,
 z up, the floor at z = -0.924). The three spots of the task (home, where the sponge is kept, and
-the left and right zones of the table) are given as table-top (x, y) points; SPEC 5 says where
-the right arm reaches with the suction tip pointing down. This file must not use
-``from __future__ import annotations``: Drake's ``yaml_load_typed`` reads the field types.
+the left and right zones of the table) are given as table-top (x, y) points; the right arm
+reaches x 0.4-0.7 m over y -0.8..+0.2 m with the suction tip pointing down, 4 cm above the
+table. This file must not use ``from __future__ import annotations``: Drake's
+``yaml_load_typed`` reads the field types.
 """
 
 import dataclasses
@@ -35,7 +36,15 @@ class BaxterStationConfig:
     ``cartesian_speed``: tip speed (m/s) of approach, retreat and wiping strokes.
     ``suction_tolerance``: how far (m) sideways from an object's grasp point the tip may be for
     the cup to seal on its top face; ``suction_range``: how far (m) above the face the cup
-    still takes hold (the cup's force and seal are the model's, ``models/drake_models.py``).
+    still takes hold (the seal angle is the model's, ``models/drake_models.py``).
+    ``suction_vacuum`` (Pa below ambient) and ``suction_lip_radius`` (m): the cup's pull is the
+    vacuum times the lip's area (``suction_pull`` in ``models/drake_models.py``; 30 kPa on a
+    20 mm lip: 37.7 N), its moment that times the radius. ``suction_period``: how often (s)
+    the cup checks whether it seals, lets go, or can no longer hold what it holds.
+    ``executor_period``, ``diff_ik_period``, ``dirt_period``: how often (s) the skill executor
+    walks its steps, the differential IK solves its QP and the dirt is rubbed. Periods that are
+    whole numbers of ``time_step`` put every event on a plant step (others add Simulator
+    steps of their own).
     ``wipe_force``/``wipe_speed``/``wipe_time``: a dirt cell is wiped when it lies under the
     sponge while the sponge presses on the table with at least ``wipe_force`` (N) and slides at
     least ``wipe_speed`` (m/s), for ``wipe_time`` (s) in all.
@@ -62,6 +71,9 @@ class BaxterStationConfig:
     cartesian_speed: float = 0.15
     suction_tolerance: float = 0.006
     suction_range: float = 0.005
+    suction_vacuum: float = 30e3
+    suction_lip_radius: float = 0.02
+    suction_period: float = 0.012
     wipe_force: float = 1.0
     wipe_speed: float = 0.02
     wipe_time: float = 0.05
@@ -69,6 +81,9 @@ class BaxterStationConfig:
     press_depth: float = 0.015
     poll_period: float = 0.05
     realtime_rate: float = 0.0
+    executor_period: float = 0.012
+    diff_ik_period: float = 0.02
+    dirt_period: float = 0.02
 
 
 def check_station_config(config: BaxterStationConfig, check) -> None:
@@ -88,7 +103,7 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
             0.4 <= x <= 0.72 and -0.8 <= y <= 0.2,
             f"baxter.{name}",
             [x, y],
-            "within the arm's reach (x 0.4..0.72 m, y -0.8..0.2 m, SPEC 5)",
+            "within the arm's reach (x 0.4..0.72 m, y -0.8..0.2 m)",
         )
     between("zone_size", 0.05, 0.3, " m")
     for name, margin in (
@@ -156,7 +171,11 @@ def check_station_config(config: BaxterStationConfig, check) -> None:
         f"between baxter.wipe_force = {config.wipe_force} and 30 N",
     )
     between("press_depth", 0.002, 0.03, " m")
+    between("suction_vacuum", 1e3, 90e3, " Pa (below the ambient 101 kPa)")
+    between("suction_lip_radius", 0.005, 0.05, " m")
     check(config.poll_period > 0, "baxter.poll_period", config.poll_period, "positive")
+    for name in ("suction_period", "executor_period", "diff_ik_period", "dirt_period"):
+        between(name, config.time_step, 0.1, " s (at least baxter.time_step)")
     check(
         config.realtime_rate >= 0,
         "baxter.realtime_rate",

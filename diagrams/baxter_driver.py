@@ -3,7 +3,8 @@
 The learner's place taken by plain Python: the driver owns the Simulator of a
 ``BaxterStation``, fixes its ``command`` input to one action with the next sequence number,
 and advances until the station's observation ``step`` says the action ended. It handles
-RESET's termination as the learning Diagram's drivers do (``handle_termination``), and takes
+the station's terminations (RESET, the suction's welds) as the learning Diagram's drivers do
+(``handle_termination``), and takes
 and restores whole-station snapshots (a Context clone: poses, suction, dirt, executor,
 controller).
 """
@@ -45,12 +46,14 @@ class BaxterDriver:
         return self.context.get_time()
 
     def advance_to(self, time: float) -> None:
-        """Advance the simulation, carrying out a RESET when the station asks for one."""
+        """Advance the simulation, carrying out what the station asks for when it ends
+        ``AdvanceTo`` early (a RESET, a suction weld to switch)."""
         while self.context.get_time() < time:
             status = self.simulator.AdvanceTo(time)
             if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
-                if self.station.handle_termination(self.context):
+                if self.station.reset_pending(self.context):
                     self.reset_times.append(self.time)
+                self.station.handle_termination(self.context)
 
     def execute(self, action: int) -> bool:
         """Send ``action`` (an action code or RESET); True when it succeeded."""

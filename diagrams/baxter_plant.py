@@ -1,10 +1,12 @@
 """The Baxter station's physics: plant, SceneGraph, table, objects and the arm's joint control.
 
 ``AddBaxterPlant`` adds to a builder a discrete MultibodyPlant (SAP) with the Baxter, the
-table, the sponge and the cup, contact properties that hold the objects on the table (SPEC 6),
-and the arm's control: implicit PD joint control (SAP) towards the plant's ``desired_state``
+table, the sponge and the cup, contact properties that hold the objects on the table,
+the arm's control: implicit PD joint control (SAP) towards the plant's ``desired_state``
 input, with a gravity-compensation feed-forward (``InverseDynamics`` on a control plant of the
-robot alone) on the actuation input. Nothing else: the full station
+robot alone) on the actuation input, and the suction cup's holds: one weld constraint per
+object between the cup's lip and the object's grasp face, declared before ``Finalize`` and
+off until the cup seals (``BaxterPlant.set_weld``). Nothing else: the full station
 (``diagrams/baxter_station.py``) adds the skill executor, differential IK, suction, dirt and
 the estimator, and the speed benchmark runs this alone as the bare plant.
 """
@@ -46,12 +48,24 @@ KP = np.array([1500.0, 1500.0, 800.0, 800.0, 200.0, 200.0, 100.0])
 KD = np.array([80.0, 80.0, 40.0, 40.0, 8.0, 8.0, 4.0])
 
 
+WELD_GAP = 0.001
+"""Where a held object's grasp face sits under the lip (m): the weld holds it flat against the
+cup, a millimetre clear of the gripper's own collision cylinder so that the two do not touch."""
+POINT_STIFFNESS = 1e5
+"""N/m of every point contact (Drake's default lets a 50 g sponge sink through the table)."""
+RELAXATION_TIME = 0.1
+"""SAP's contact dissipation (s): it damps a contact with the relaxation time times its
+stiffness (Drake's SAP contact model; it ignores the Hunt-Crossley dissipation, which belongs
+to the TAMSI and similar models)."""
+
+
 def _contact_config() -> SceneGraphConfig:
-    """SPEC 6: the default point stiffness lets a 50 g sponge sink through the table."""
+    """Point contact stiff enough to hold a 50 g sponge on the table (Drake's default point
+    stiffness lets it sink through), damped by SAP's relaxation time."""
     config = SceneGraphConfig()
     props = config.default_proximity_properties
-    props.point_stiffness = 1e5
-    props.hunt_crossley_dissipation = 20.0
+    props.point_stiffness = POINT_STIFFNESS
+    props.relaxation_time = RELAXATION_TIME
     props.static_friction = 0.8
     props.dynamic_friction = 0.6
     return config
@@ -71,6 +85,15 @@ class BaxterPlant:
     table: object
     control_plant: MultibodyPlant
     """The Baxter alone, which the gravity compensation holds by reference (kept alive here)."""
+    welds: dict
+    """Each object's weld constraint to the cup's lip, by name (off unless the cup holds it)."""
+
+    def set_weld(self, plant_context, held: str | None) -> None:
+        """Switch the welds on ``plant_context`` so that only ``held``'s is on (None: none)."""
+        for name, weld in self.welds.items():
+            on = name == held
+            if self.plant.GetConstraintActiveStatus(plant_context, weld) != on:
+                self.plant.SetConstraintActiveStatus(plant_context, weld, on)
 
     def set_start_as_default(self, config, arm_q: np.ndarray) -> np.ndarray:
         """Make an episode's start the plant's default state (so a new Context begins there)
@@ -91,7 +114,8 @@ def AddBaxterPlant(builder, config) -> BaxterPlant:
     right arm's and the parked left arm's [q; v]); so is its applied spatial force input.
     """
     plant_config = MultibodyPlantConfig(
-        time_step=config.time_step, discrete_contact_approximation="sap"
+        time_step=config.time_step,
+        discrete_contact_approximation="sap",
     )
     plant, scene_graph = AddMultibodyPlant(plant_config, _contact_config(), builder)
     parser = Parser(plant)
@@ -114,6 +138,16 @@ def AddBaxterPlant(builder, config) -> BaxterPlant:
             plant.GetJointActuatorByName(f"{side}_{joint}_motor").set_controller_gains(
                 PdControllerGains(p=KP[j], d=KD[j])
             )
+    tip = plant.GetBodyByName("right_suction_tip")
+    welds = {
+        name: plant.AddWeldConstraint(
+            tip,
+            RigidTransform(),
+            body,
+            grasp_pose_in_body(plant, body) @ RigidTransform([0, 0, -WELD_GAP]),
+        )
+        for name, body in bodies.items()
+    }
     plant.Finalize()
     robot = GeometrySet(
         [
@@ -145,9 +179,10 @@ def AddBaxterPlant(builder, config) -> BaxterPlant:
         scene_graph=scene_graph,
         baxter=baxter,
         bodies=bodies,
-        tip=plant.GetBodyByName("right_suction_tip"),
+        tip=tip,
         table=plant.GetBodyByName("table_top"),
         control_plant=control_plant,
+        welds=welds,
     )
 
 

@@ -6,7 +6,7 @@
     SkillExecutor --desired_state--------------------> switch --desired_state--> plant
                   --tip_command--> DifferentialIK ---> switch
                   --arm_mode-----------------------> switch, DifferentialIK (its gate)
-                  --suction_on--> SuctionCup --applied_forces--> plant
+                  --suction_on--> SuctionCup (asks for its welds, below)
     plant state --> SuctionCup, DirtWiper, TaskStateEstimator, SkillExecutor, DifferentialIK
     plant contact results --> DirtWiper --wiped_fraction--> TaskStateEstimator --task_state-->
     SkillExecutor; DirtWiper --press_force--> SkillExecutor; SuctionCup --held--> SkillExecutor
@@ -14,13 +14,17 @@
 
 with the robot interface of ``SymbolicTable``: input ``command``, outputs ``observation`` and
 ``busy``. It goes into the learning Diagram whole (``AddBaxterRobot``), so one Simulator
-advances the learner and the physics on one clock. ``RESET`` is the one thing no system can do
-inside it (the scene is teleported): the executor ends its event with a termination status,
-``AdvanceTo`` returns, and whoever owns the Simulator calls ``handle_termination`` on the
-Context (``BaxterDriver`` does, as do ``SimulateUntilDone`` and ``SimulatePolicy``).
+advances the learner and the physics on one clock. Two things no system can do inside it:
+``RESET`` (the scene is teleported) and switching the suction cup's weld constraints (a
+parameter of the plant's Context). For either, a system ends its event with a termination
+status, ``AdvanceTo`` returns, and whoever owns the Simulator calls ``handle_termination`` on
+the Context and goes on (``BaxterDriver`` does, as do ``SimulateUntilDone`` and
+``SimulatePolicy``, through ``AdvanceUntilDone``, which also calls it once before the first
+step so that a new Context's welds are put in order).
 """
 
 import numpy as np
+from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, PortSwitch
 
@@ -32,10 +36,8 @@ from apprentice.systems.baxter.arm_planner import ARM_DOF, ArmPlanner, PlanningE
 from apprentice.systems.baxter.baxter_face import AddBaxterFace
 from apprentice.systems.baxter.differential_ik import DifferentialIK
 from apprentice.systems.baxter.dirt_wiper import DirtWiper
-from apprentice.systems.baxter.skill_executor import PERIOD as EXECUTOR_PERIOD
 from apprentice.systems.baxter.skill_executor import SkillExecutor
 from apprentice.systems.baxter.skills import SkillPlanner
-from apprentice.systems.baxter.suction_cup import PERIOD as CUP_PERIOD
 from apprentice.systems.baxter.suction_cup import SuctionCup
 from apprentice.systems.baxter.task_state_estimator import TaskStateEstimator
 
@@ -73,7 +75,13 @@ class BaxterStation(Diagram):
 
         diff_ik = builder.AddNamedSystem(
             "differential_ik",
-            DifferentialIK(physics.control_plant, pose_port, planner.velocity_limits, start_arm),
+            DifferentialIK(
+                physics.control_plant,
+                pose_port,
+                planner.velocity_limits,
+                start_arm,
+                config.diff_ik_period,
+            ),
         )
         builder.Connect(
             plant.get_state_output_port(physics.baxter), diff_ik.GetInputPort("robot_state")
@@ -117,6 +125,7 @@ class BaxterStation(Diagram):
                 key,
                 joint_port,
                 pose_port,
+                config.executor_period,
             ),
         )
         for source, sink in (
@@ -140,9 +149,11 @@ class BaxterStation(Diagram):
             self.command_log = LogVectorOutput(switch.get_output_port(), builder, log_period)
             # Each changes only at its system's events: logged at their period, it is exact.
             self.suction_log = LogVectorOutput(
-                executor.GetOutputPort("suction_on"), builder, EXECUTOR_PERIOD
+                executor.GetOutputPort("suction_on"), builder, config.executor_period
             )
-            self.held_log = LogVectorOutput(suction.GetOutputPort("held"), builder, CUP_PERIOD)
+            self.held_log = LogVectorOutput(
+                suction.GetOutputPort("held"), builder, config.suction_period
+            )
         visualizer = None
         if meshcat is not None:
             visualizer = AddBaxterVisualizer(builder, physics.scene_graph, meshcat, config)
@@ -150,7 +161,6 @@ class BaxterStation(Diagram):
                 builder, plant, physics.tip, state_port, executor.GetOutputPort("activity"), meshcat
             )
         builder.BuildInto(self)
-        self.set_name("baxter_station")
         self.executor, self.diff_ik, self.suction = executor, diff_ik, suction
         self.wiper, self.estimator = wiper, estimator
         self.recording = Recording(visualizer, meshcat, wiper)
@@ -170,6 +180,16 @@ class BaxterStation(Diagram):
     def wiped(self, context) -> dict:
         """Which dirt cells are wiped, ``{"left": bools, "right": bools}``."""
         return self.wiper.wiped(self._sub(self.wiper, context))
+
+    def set_object_mass(self, context, name: str, mass: float) -> None:
+        """Make object ``name`` weigh ``mass`` kg in ``context`` (its inertia scaled with it)."""
+        body = self.physics.bodies[name]
+        plant_context = self.plant_context(context)
+        M = body.CalcSpatialInertiaInBodyFrame(plant_context)
+        body.SetSpatialInertiaInBodyFrame(
+            plant_context,
+            SpatialInertia(mass, M.get_com(), M.get_unit_inertia()),
+        )
 
     def held(self, context) -> str | None:
         """The object the suction cup holds, or None."""
@@ -196,41 +216,36 @@ class BaxterStation(Diagram):
         on the left zone, all at rest, suction off, all dirt back. Objects, dirt and arm are
         put back directly (teleported), not carried back."""
         self.plant.SetPositionsAndVelocities(self._sub(self.plant, context), self._start_state)
-        self.suction.release(self._sub(self.suction, context))
+        suction = self._sub(self.suction, context)
+        self.suction.release(suction)
+        self.suction.sync_welds(suction, self.plant_context(context))
         self.wiper.reset(self._sub(self.wiper, context))
         self.diff_ik.set_arm(self._sub(self.diff_ik, context), self.start_arm)
         self.executor.finish_reset(self._sub(self.executor, context))
 
+    def reset_pending(self, context) -> bool:
+        """Whether the executor asked for a RESET that ``handle_termination`` will carry out."""
+        return self.executor.reset_pending(self._sub(self.executor, context))
+
     def handle_termination(self, context) -> bool:
-        """After ``AdvanceTo`` returned early: carry out a pending RESET on ``context`` (the
-        root context). Returns whether there was one."""
-        if not self.executor.reset_pending(self._sub(self.executor, context)):
-            return False
-        self.reset(context)
+        """After ``AdvanceTo`` returned early, or before the first step: carry out a pending
+        RESET, and what the suction cup asked for (seal, check the hold, let go: it switches
+        the welds), on ``context`` (the root context, mutable). Returns True (it is always
+        safe to go on: a termination of another system's is that system's to report)."""
+        if self.reset_pending(context):
+            self.reset(context)
+        self.suction.apply(self._sub(self.suction, context), self.plant_context(context))
         return True
 
 
 def AddSuctionCup(builder, physics, config) -> SuctionCup:
     """The station's suction cup on ``physics`` (``AddBaxterPlant``'s), reading the plant's
-    state and acting through its applied spatial force input; its ``suction_on`` input is left
-    for the caller to connect."""
+    state; it holds through the plant's welds, which its ``apply`` switches (the caller's
+    ``handle_termination``). Its ``suction_on`` input is left for the caller to connect."""
     plant = physics.plant
     X_OG = {name: grasp_pose_in_body(plant, body) for name, body in physics.bodies.items()}
-    suction = builder.AddNamedSystem(
-        "suction_cup",
-        SuctionCup(
-            plant,
-            physics.tip,
-            physics.bodies,
-            X_OG,
-            config.suction_range,
-            config.suction_tolerance,
-        ),
-    )
+    suction = builder.AddNamedSystem("suction_cup", SuctionCup(physics, X_OG, config))
     builder.Connect(plant.get_state_output_port(), suction.GetInputPort("plant_state"))
-    builder.Connect(
-        suction.GetOutputPort("applied_forces"), plant.get_applied_spatial_force_input_port()
-    )
     return suction
 
 
@@ -249,7 +264,7 @@ def MakeBaxterStation(
         except PlanningError as error:
             raise ConfigError(
                 f"baxter.{spot} = {getattr(config, spot)!r} is invalid: {error}; "
-                "move the spot within reach (SPEC 5) or change "
+                "move the spot within reach (x 0.4..0.72 m, y -0.8..0.2 m) or change "
                 "baxter.hover_height"
             ) from None
     return BaxterStation(config, planner, key, meshcat, log_period)
@@ -264,7 +279,9 @@ def AddBaxterRobot(builder, config, key: int, meshcat=None) -> tuple:
     action takes (``ACTION_TIME``) and the station's ``handle_termination`` (for the
     Simulator's owner, see the module docstring): the fields of ``RobotPorts``.
     """
-    station = builder.AddSystem(MakeBaxterStation(config.baxter, meshcat, key))
+    station = builder.AddNamedSystem(
+        "baxter_station", MakeBaxterStation(config.baxter, meshcat, key)
+    )
     return (
         station.GetInputPort("command"),
         station.GetOutputPort("observation"),

@@ -31,9 +31,10 @@ def AdvanceUntilDone(
     """Advance ``simulator`` until ``done(context of system)`` holds, at most to ``time_bound``.
 
     ``on_step`` (if given) sees ``system``'s context after every step, e.g. to show progress.
-    ``on_termination`` (if given) is called with the root context when another system ended
-    ``AdvanceTo`` early (the Baxter station's RESET); when it returns True (it handled it) the
-    simulation goes on. ``ends_itself``: ``system`` returns ``ReachedTermination`` from its
+    ``on_termination`` (if given) is called with the root context once before the first step
+    (the Baxter station puts its suction welds in order) and whenever another system ended
+    ``AdvanceTo`` early (the station's RESET and suction); when it returns True (it handled
+    it) the simulation goes on. ``ends_itself``: ``system`` returns ``ReachedTermination`` from its
     own event once ``done`` holds, so the monitor is installed only for ``on_step``.
     """
     # The simulator keeps one root context, so the system's subcontext is looked up once.
@@ -49,6 +50,8 @@ def AdvanceUntilDone(
     if on_step is not None or not ends_itself:
         simulator.set_monitor(monitor)
     try:
+        if on_termination is not None:
+            on_termination(simulator.get_mutable_context())
         simulator.Initialize()
         if done(context):
             return

@@ -26,23 +26,18 @@ GRASP_HEIGHTS = {"sponge": SPONGE_SIZE[2], "cup": CUP_HEIGHT}
 """Height of each object's grasp point (the centre of its top, its SDF frame ``grasp``) above
 its model frame (the centre of its bottom)."""
 
-SUCTION_CUP_RADIUS = 0.02
-"""Radius (m) of the suction cup's lip: the end of the right suction gripper's cylinder in
-``baxter/baxter.urdf``, where frame ``right_suction_tip`` sits."""
-SUCTION_VACUUM = 30e3
-"""The cup's vacuum (Pa below ambient); with the lip's area it bounds the cup's force
-(pi 0.02^2 m^2 x 30 kPa = 37.7 N). Stated in ``baxter/baxter.urdf`` beside the gripper."""
-SUCTION_SEAL_STRETCH = 0.008
-"""How far (m) a held object's grasp point may be pulled from the lip before the seal breaks
-and the cup lets go."""
 SUCTION_SEAL_ANGLE = 0.2
-"""The largest angle (rad, about 11 degrees) between the cup's axis and a face's normal at
-which the lip's bellows still seal on it."""
+"""The largest angle (rad, about 11 degrees) between the suction cup's axis and a face's normal
+at which the lip's bellows still seal on it (the cup is on the right suction gripper in
+``baxter/baxter.urdf``; its vacuum and lip radius are station settings,
+``diagrams/baxter_config.py``)."""
 
 
-def suction_cup_force_limit() -> float:
-    """The most force (N) the cup can exert: its lip's area times its vacuum."""
-    return float(np.pi * SUCTION_CUP_RADIUS**2 * SUCTION_VACUUM)
+def suction_pull(config) -> float:
+    """The most force (N) a suction cup holds with: its lip's area times its vacuum
+    (``config``: anything with ``suction_lip_radius`` in m and ``suction_vacuum`` in Pa, e.g.
+    a BaxterStationConfig; 30 kPa on a 20 mm lip give 37.7 N)."""
+    return float(np.pi * config.suction_lip_radius**2 * config.suction_vacuum)
 
 
 def register_models(parser) -> None:

@@ -1,4 +1,4 @@
-# The Baxter station (issue 4): one physical robot, so one run at a time. The `baxter` section
+# The Baxter station: one physical robot, so one run at a time. The `baxter` section
 # places the table, the spots and the objects in the robot's base frame (see
 # diagrams/baxter_config.py for every field); these values are also the built-in defaults.
 #   apprentice simulate --scenario scenarios/baxter.yaml --policy optimal
@@ -26,6 +26,9 @@ baxter:
   cartesian_speed: 0.15
   suction_tolerance: 0.006
   suction_range: 0.005
+  suction_vacuum: 30000.0
+  suction_lip_radius: 0.02
+  suction_period: 0.012
   wipe_force: 1.0
   wipe_speed: 0.02
   wipe_time: 0.05
@@ -33,3 +36,6 @@ baxter:
   press_depth: 0.015
   poll_period: 0.05
   realtime_rate: 0.0
+  executor_period: 0.012
+  diff_ik_period: 0.02
+  dirt_period: 0.02

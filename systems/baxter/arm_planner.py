@@ -44,7 +44,8 @@ LEFT_ARM_PARK = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
 R_TIP_DOWN = RotationMatrix(RollPitchYaw(np.pi, 0.0, 0.0))
 """Tip orientation for every task pose: z straight down, x along the base's x."""
 IK_SEED = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
-"""A right-arm posture with the tip pointing down over the table (SPEC 5's second oracle)."""
+"""A right-arm posture with the tip pointing down over the table (Rethink's kinematics put
+the tip at (0.640, -0.835, 0.140) in the base frame)."""
 EDGE_STEP = 0.01
 """Joint-space step (rad) of the dense re-check of a final path (Drake, in C++)."""
 OMPL_STEP = 0.04
@@ -73,7 +74,7 @@ class ArmPlanner:
 
     def __init__(self, config):
         """``config``: a BaxterStationConfig. OMPL's random generator is per process, not in
-        a Context (SPEC 6.1): ``plan`` takes the seed of each plan."""
+        a Context: ``plan`` takes the seed of each plan."""
         self.config = config
         builder = RobotDiagramBuilder(time_step=0.0)
         plant = builder.plant()

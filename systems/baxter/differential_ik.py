@@ -3,11 +3,12 @@
 The maths of Drake's ``DifferentialInverseKinematicsIntegrator`` (its QP,
 ``DoDifferentialInverseKinematics``, with joint position and velocity limits), in the loop and
 gated: Drake's integrator solves its QP every period even while a ``PortSwitch`` does not
-select it (about 0.2 CPU-s per simulated second here, SPEC 6.1), so this one solves only while
-``arm_mode`` selects the pose command. In joint mode it follows the measured arm (the
-integrator's ``use_robot_state``), so the command does not jump when the pose mode begins.
+select it (about 0.2 CPU-s per simulated second, measured on the development machine), so
+this one solves only while ``arm_mode`` selects the pose command. In joint mode it follows
+the measured arm (the integrator's ``use_robot_state``), so the command does not jump when
+the pose mode begins.
 
-Every ``period`` it aims the commanded joints at the desired pose one period ahead (the pose
+Every period it aims the commanded joints at the desired pose one period ahead (the pose
 plus the desired tip velocity times the period) and outputs ``desired_state``: the commanded
 joints moving at the solved joint velocities in between (the right arm; the left arm parked).
 """
@@ -27,9 +28,6 @@ from apprentice.systems.baxter.arm_planner import ARM_DOF, IK_SEED, LEFT_ARM_PAR
 from apprentice.systems.baxter.tip_command import TipCommand
 from apprentice.systems.baxter.vector_math import log_rotation
 
-PERIOD = 0.02
-"""The QP's period (s): 50 Hz, as the offline integrator of the old design stepped."""
-
 
 def _pose_error(X_desired: RigidTransform, X_now: RigidTransform) -> np.ndarray:
     """[rotation vector; translation] taking ``X_now`` to ``X_desired``, in the world frame."""
@@ -47,17 +45,20 @@ class DifferentialIK(LeafSystem):
         pose_port: InputPortIndex,
         velocity_limits: np.ndarray,
         start_arm: np.ndarray,
+        period: float,
     ):
         """``control_plant``: the Baxter alone (the gravity compensation's plant);
         ``pose_port``: the switch input this system feeds (pose mode when selected);
-        ``start_arm``: the arm's joints at an episode's start (the default command)."""
+        ``start_arm``: the arm's joints at an episode's start (the default command);
+        ``period``: how often (s) it solves its QP (the station's ``diff_ik_period``)."""
         super().__init__()
         self._plant = control_plant
         self._scratch = control_plant.CreateDefaultContext()
         self._tip = control_plant.GetFrameByName("right_suction_tip")
         self._pose_port = int(pose_port)
         params = DifferentialInverseKinematicsParameters(ARM_DOF, ARM_DOF)
-        params.set_time_step(PERIOD)
+        self._period = period
+        params.set_time_step(period)
         lower = control_plant.GetPositionLowerLimits()[:ARM_DOF]
         upper = control_plant.GetPositionUpperLimits()[:ARM_DOF]
         params.set_joint_position_limits((lower, upper))
@@ -74,7 +75,7 @@ class DifferentialIK(LeafSystem):
         self._state = self.DeclareDiscreteState(
             np.concatenate([start_arm, np.zeros(ARM_DOF), [0.0]])
         )
-        self.DeclarePeriodicDiscreteUpdateEvent(PERIOD, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareVectorOutputPort(
             "desired_state",
             4 * ARM_DOF,
@@ -106,7 +107,7 @@ class DifferentialIK(LeafSystem):
         X_now = self._plant.CalcRelativeTransform(
             self._scratch, self._plant.world_frame(), self._tip
         )
-        V = command.V_WT + _pose_error(command.X_WT, X_now) / PERIOD
+        V = command.V_WT + _pose_error(command.X_WT, X_now) / self._period
         J = self._plant.CalcJacobianSpatialVelocity(
             self._scratch,
             JacobianWrtVariable.kV,

@@ -4,7 +4,7 @@ The core, ``DirtField``, is a grid of small dirt cells per zone and a rule: a ce
 sponge's contact patch (its bottom face, lying flat) is rubbed while the sponge presses on the
 table with a normal force of at least ``wipe_force`` and slides at least ``wipe_speed``; once a
 cell has been rubbed for ``wipe_time`` in all it is wiped. A sponge lying still, or hovering a
-hair above the table, wipes nothing. ``DirtWiper`` applies the rule every ``PERIOD`` seconds of
+hair above the table, wipes nothing. ``DirtWiper`` applies the rule every ``dirt_period`` seconds of
 simulated time, with the normal force read from the plant's contact results (the sponge-table
 contacts) and the sponge's pose and velocity from the plant's state, reports each zone's wiped
 share and the sponge's pressing force (``press_force``, what ``clean`` presses until), and shows
@@ -22,7 +22,6 @@ from apprentice.models.drake_models import SPONGE_SIZE
 from apprentice.systems.baxter.free_body import FreeBodyReader
 
 ZONES = ("left", "right")
-PERIOD = 0.02
 NEAR_TABLE = 0.01
 """Contact results are read only while the sponge's bottom is this close (m) to the table."""
 DIRT_COLOR = Rgba(0.35, 0.22, 0.08, 1.0)
@@ -92,6 +91,7 @@ class DirtWiper(LeafSystem):
     def __init__(self, config, plant, sponge_body, table_body, meshcat=None):
         super().__init__()
         self.field = DirtField(config)
+        self._period = config.dirt_period
         self._sponge = FreeBodyReader(plant, sponge_body)
         self._pair = (int(sponge_body.index()), int(table_body.index()))
         self._meshcat = meshcat
@@ -99,7 +99,7 @@ class DirtWiper(LeafSystem):
         self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._contacts = self.DeclareAbstractInputPort("contact_results", Value(ContactResults()))
         self._state = self.DeclareAbstractState(Value(self.field.fresh()))
-        self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
+        self.DeclarePeriodicUnrestrictedUpdateEvent(self._period, 0.0, self._update)
         self.DeclareVectorOutputPort(
             "wiped_fraction", 2, self._calc_fraction, prerequisites_of_calc={self.xa_ticket()}
         )
@@ -110,7 +110,7 @@ class DirtWiper(LeafSystem):
             prerequisites_of_calc={self._contacts.ticket()},
         )
         if meshcat is not None:
-            self.DeclarePeriodicPublishEvent(PERIOD, 0.0, self._draw)
+            self.DeclarePeriodicPublishEvent(self._period, 0.0, self._draw)
             self.DeclareForcedPublishEvent(self._draw)
             self._add_cells()
 
@@ -159,7 +159,7 @@ class DirtWiper(LeafSystem):
         X_WS = self._sponge.pose(x)
         before = self.rubbed(context)
         rubbed = self.field.rub(
-            before, X_WS, float(self._press_force.Eval(context)[0]), sliding_speed, PERIOD
+            before, X_WS, float(self._press_force.Eval(context)[0]), sliding_speed, self._period
         )
         if rubbed is before:
             return EventStatus.DidNothing()

@@ -1,26 +1,34 @@
-"""SuctionCup: the right gripper's vacuum cup, acting on the plant through its applied forces.
+"""SuctionCup: the right gripper's vacuum cup, which holds an object by a weld it asks for.
 
-Like Drake's ``examples/multibody/suction_gripper``, the cup is a force, not a constraint: its
-output goes to the plant's ``applied_spatial_force`` input. It is bounded as a real cup is:
+The hold itself is Drake's: one weld constraint per object between the cup's lip and the
+object's grasp face (``diagrams/baxter_plant.py``), off until the cup seals. A constraint's
+active status is a parameter of the plant's Context, which no system may set, and the object's
+mass is one too, which no other system can read. So the cup decides in two halves:
+
+- its periodic publish event (every ``suction_period``) ends ``AdvanceTo`` with a termination
+  status whenever there is something to decide: switched on and able to seal, or holding;
+- the code that owns the Simulator then calls ``apply`` (through
+  ``BaxterStation.handle_termination``) on the Context, which seals, checks the hold, or lets
+  go, and switches the welds to match; the simulation goes on from the same instant.
+
+Bounded as a real cup is:
 
 - **seal**: switched on, the cup takes hold of an object only when its lip is within
   ``suction_range`` above the object's grasp face (the face's normal gap), within
   ``suction_tolerance`` of the face's centre sideways, and its axis within
-  ``SUCTION_SEAL_ANGLE`` of the face's normal. Switched on anywhere else it does nothing: it
-  lifts nothing from afar and does not snap a misaligned object straight.
-- **hold**: it then pulls the face onto its lip and keeps the object at the angle at which it
-  met it, with a spring-damper weighted by the object's 6x6 spatial inertia about the grasp
-  point (every mode shares one natural frequency; a scalar gain made the sideways mode
-  unstable, SPEC 6.1) plus the object's weight. Forces on the plant are explicit in SAP, so the
-  frequency times the time step stays under 0.5 (SPEC 6.1): 80 rad/s at 4 ms.
-- **bound**: the force is at most the lip's area times the vacuum (``suction_cup_force_limit``,
-  37.7 N; the moment at most that times the lip's radius); the reaction acts on the gripper.
-- **release**: switched off, or pulled more than ``SUCTION_SEAL_STRETCH`` from the lip (the seal
-  breaks), the cup lets go.
+  ``SUCTION_SEAL_ANGLE`` of the face's normal. Anywhere else it does nothing: it lifts nothing
+  from afar. Sealed, the weld pulls the face flat onto the lip.
+- **capacity**: the lip pulls with at most the vacuum times its area (``suction_pull``) and
+  resists a moment of at most that times its radius. At each check the cup computes what the
+  hold must supply: the force m (a - g) and the moment about the grasp point that the object's
+  mass, centre of mass and rotational inertia (read from the plant's Context) need for the
+  acceleration the object had since the last check (its velocity's change); when either
+  exceeds what the lip can pull, the seal breaks and the weld goes off.
+  A cup whose seal broke seals on nothing more until it is switched off and on again (its
+  vacuum is lost).
+- **release**: switched off, it lets go at the next check.
 
-It reads the plant's state port and does its kinematics on a scratch context of its own (SPEC
-6.1: reading ``body_poses`` from Python converts every transform). Output ``held``: the index
-in ``names`` of the object held, or -1.
+Output ``held``: the index in ``names`` of the object held, or -1.
 """
 
 from __future__ import annotations
@@ -30,24 +38,12 @@ import dataclasses
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RigidTransform
-from pydrake.multibody.math import SpatialForce
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.framework import EventStatus, LeafSystem
 
-from apprentice.models.drake_models import (
-    SUCTION_CUP_RADIUS,
-    SUCTION_SEAL_ANGLE,
-    SUCTION_SEAL_STRETCH,
-    suction_cup_force_limit,
-)
-from apprentice.systems.baxter.vector_math import cross, log_rotation
+from apprentice.models.drake_models import SUCTION_SEAL_ANGLE, suction_pull
+from apprentice.systems.baxter.free_body import FreeBodyReader
+from apprentice.systems.baxter.vector_math import cross
 
-NATURAL_FREQUENCY = 80.0
-"""rad/s of the hold's spring-damper (60-120 held within 0.2-0.6 mm at 4 ms, SPEC 6.1)."""
-DAMPING_RATIO = 1.0
-PERIOD = 0.012
-"""How often (s) the cup checks whether it seals or lets go (a multiple of the plant's default
-4 ms step, so that its events fall on plant steps)."""
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
@@ -71,98 +67,66 @@ def seal_failure(
     return ""
 
 
-def _spatial_inertia_matrix(M_BG_B: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
-    """A 6x6 spatial inertia ([w; v] order) re-expressed from frame B to W."""
-    R = np.zeros((6, 6))
-    R[:3, :3] = R[3:, 3:] = R_WB
-    return R @ M_BG_B @ R.T
-
-
-def hold_wrench(
-    M: np.ndarray,
-    error: np.ndarray,
-    error_rate: np.ndarray,
-    weight: np.ndarray,
-    omega: float,
-    force_limit: float,
-) -> np.ndarray:
-    """The cup's wrench [torque; force] on a held object about its grasp point (world frame):
-    a spring-damper of natural frequency ``omega`` weighted by the object's spatial inertia
-    ``M`` about that point, plus what holds up its ``weight`` wrench, scaled down as a whole
-    so that the force is at most ``force_limit`` and the moment at most that times the lip's
-    radius."""
-    F = M @ (omega**2 * error + 2 * DAMPING_RATIO * omega * error_rate) - weight
-    scale = min(
-        1.0,
-        force_limit / max(np.linalg.norm(F[3:]), 1e-12),
-        force_limit * SUCTION_CUP_RADIUS / max(np.linalg.norm(F[:3]), 1e-12),
-    )
-    return F * scale
+def hold_demand(
+    mass: float,
+    I_C: np.ndarray,
+    p_GC: np.ndarray,
+    a_C: np.ndarray,
+    w: np.ndarray,
+    alpha: np.ndarray,
+) -> tuple:
+    """(force, moment) the cup must apply at the grasp point G of an object held by nothing
+    else (all in the world frame): mass ``mass``, rotational inertia ``I_C`` about its centre
+    of mass C, ``p_GC`` from G to C, C's acceleration ``a_C``, angular velocity ``w`` and
+    acceleration ``alpha``. Newton: F + m g = m a_C; Euler about C: M_C = I alpha + w x I w,
+    shifted to G: M_G = M_C + p_GC x F."""
+    force = mass * (a_C - GRAVITY)
+    moment = I_C @ alpha + cross(w, I_C @ w) + cross(p_GC, force)
+    return force, moment
 
 
 @dataclasses.dataclass(frozen=True)
 class Grip:
-    """What the cup holds: the object's index (-1: nothing) and the face's orientation in the
-    lip's frame when it sealed."""
+    """What the cup holds (``held``: the object's index, -1 for nothing) and, while it holds,
+    the object's velocity at the last check (centre of mass ``v_C``, angular ``w``, at ``time``)
+    and the demand then (N, and N m about the grasp point). ``broken``: the seal broke under
+    a load beyond the pull, and the cup seals on nothing until it is switched off."""
 
     held: int = -1
-    R_TG: np.ndarray | None = None
-
-    def __deepcopy__(self, memo):
-        return self  # immutable (its array is never written), so a copy may share it
-
-
-def _applied_force_pair(body, p_BG: np.ndarray, tip_body) -> tuple:
-    """The two applied forces of a hold on ``body`` at its grasp point ``p_BG``: on the object
-    and on the gripper. Each step only their forces (and the gripper's point) change; the
-    output copies them, so one pair per object serves every step and every context."""
-    on_object = ExternallyAppliedSpatialForce()
-    on_object.body_index = body.index()
-    on_object.p_BoBq_B = p_BG
-    on_gripper = ExternallyAppliedSpatialForce()
-    on_gripper.body_index = tip_body.index()
-    return on_object, on_gripper
+    time: float = 0.0
+    v_C: tuple = (0.0, 0.0, 0.0)
+    w: tuple = (0.0, 0.0, 0.0)
+    force: float = 0.0
+    moment: float = 0.0
+    broken: bool = False
 
 
 class SuctionCup(LeafSystem):
-    """Inputs ``plant_state`` (the plant's full state) and ``suction_on`` (1 = on); outputs
-    ``applied_forces`` (to the plant's applied spatial force input) and ``held``."""
+    """Inputs ``plant_state`` (the plant's full state) and ``suction_on`` (1 = on); output
+    ``held``. ``apply`` carries out what its event asked for (see the module's docstring)."""
 
-    def __init__(
-        self, plant, tip_body, bodies: dict, X_OG: dict, suction_range: float, tolerance: float
-    ):
-        """``bodies``: the objects' bodies by name; ``X_OG``: each one's grasp frame in its
-        body frame; ``suction_range``, ``tolerance``: see ``seal_failure``."""
+    def __init__(self, physics, X_OG: dict, config):
+        """``physics``: the plant's ``BaxterPlant`` (its objects, tip and welds); ``X_OG``:
+        each object's grasp frame in its body frame; ``config``: a BaxterStationConfig (the
+        seal's range and tolerance, the vacuum, the lip's radius, the check's period)."""
         super().__init__()
-        self.names = tuple(bodies)
+        plant = physics.plant
+        self.names = tuple(physics.bodies)
+        self._physics = physics
         self._plant = plant
         self._scratch = plant.CreateDefaultContext()
-        self._tip = tip_body
-        self._bodies = [bodies[n] for n in self.names]
+        self._tip = physics.tip
+        self._bodies = [physics.bodies[n] for n in self.names]
+        self._readers = [FreeBodyReader(plant, body) for body in self._bodies]
         self._X_OG = [X_OG[n] for n in self.names]
-        self._R_OG = [X.rotation().matrix() for X in self._X_OG]
-        self._range, self._tolerance = suction_range, tolerance
-        self._force_limit = suction_cup_force_limit()
-        self._omega = min(NATURAL_FREQUENCY, 0.4 / plant.time_step())
-        self._M_G = []  # each object's spatial inertia about its grasp point, in its frame
-        self._weight, self._p_GCm = [], []
-        self._applied = []  # per object: the force on it and the reaction on the gripper
-        for body, X_OG in zip(self._bodies, self._X_OG):
-            M = body.default_spatial_inertia().Shift(X_OG.translation())
-            self._M_G.append(M.CopyToFullMatrix6())
-            self._weight.append(body.default_mass() * GRAVITY)
-            self._p_GCm.append(body.default_com() - X_OG.translation())
-            self._applied.append(_applied_force_pair(body, X_OG.translation(), tip_body))
+        self._range, self._tolerance = config.suction_range, config.suction_tolerance
+        self.pull = suction_pull(config)
+        """The most force (N) the lip holds with; the most moment is this times its radius."""
+        self.moment_limit = self.pull * config.suction_lip_radius
         self._state_in = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
         self._on = self.DeclareVectorInputPort("suction_on", 1)
         self._grip = self.DeclareAbstractState(Value(Grip()))
-        self.DeclarePeriodicUnrestrictedUpdateEvent(PERIOD, 0.0, self._update)
-        self.DeclareAbstractOutputPort(
-            "applied_forces",
-            lambda: Value([ExternallyAppliedSpatialForce()]),
-            self._calc_forces,
-            prerequisites_of_calc={self._state_in.ticket(), self.xa_ticket()},
-        )
+        self.DeclarePeriodicPublishEvent(config.suction_period, 0.0, self._due)
         self.DeclareVectorOutputPort(
             "held", 1, self._calc_held, prerequisites_of_calc={self.xa_ticket()}
         )
@@ -171,78 +135,86 @@ class SuctionCup(LeafSystem):
         return context.get_abstract_state(self._grip).get_value()
 
     def release(self, context) -> None:
-        """Let go at once (a new episode: the scene is put back)."""
+        """Let go at once (a new episode: the scene is put back); the welds follow at the
+        next ``apply`` (``BaxterStation.reset`` calls it)."""
         context.get_mutable_abstract_state(self._grip).set_value(Grip())
 
-    def _kinematics(self, context):
+    def _sealable(self, context) -> int:
+        """The index of an object the lip can seal on now, or -1."""
         self._plant.SetPositionsAndVelocities(self._scratch, self._state_in.Eval(context))
-        return self._scratch
+        X_WT = self._plant.EvalBodyPoseInWorld(self._scratch, self._tip)
+        for index, body in enumerate(self._bodies):
+            X_WG = self._plant.EvalBodyPoseInWorld(self._scratch, body) @ self._X_OG[index]
+            if not seal_failure(X_WT, X_WG, self._range, self._tolerance):
+                return index
+        return -1
 
-    def _poses(self, scratch, index: int) -> tuple:
-        """The lip's pose and the grasp face's of object ``index``, in the world."""
-        X_WT = self._plant.EvalBodyPoseInWorld(scratch, self._tip)
-        X_WO = self._plant.EvalBodyPoseInWorld(scratch, self._bodies[index])
-        return X_WT, X_WO @ self._X_OG[index]
-
-    def _update(self, context, state) -> EventStatus:
-        """Seal or let go; most periods neither happens, and the event then writes nothing and
-        reports that it did nothing."""
+    def _due(self, context) -> EventStatus:
+        """Ask the Simulator's owner to ``apply`` when there is something to decide: holding
+        (check the hold, or let go when switched off), or switched on and able to seal."""
         grip = self.grip(context)
         on = self._on.Eval(context)[0] > 0.5
-        if not on:
-            if grip.held < 0:
-                return EventStatus.DidNothing()
-            state.get_mutable_abstract_state(self._grip).set_value(Grip())
-            return EventStatus.Succeeded()
-        scratch = self._kinematics(context)
-        if grip.held >= 0:
-            X_WT, X_WG = self._poses(scratch, grip.held)
-            if np.linalg.norm(X_WG.translation() - X_WT.translation()) <= SUCTION_SEAL_STRETCH:
-                return EventStatus.DidNothing()
-            state.get_mutable_abstract_state(self._grip).set_value(Grip())
-            return EventStatus.Succeeded()
-        for index in range(len(self._bodies)):
-            X_WT, X_WG = self._poses(scratch, index)
-            if not seal_failure(X_WT, X_WG, self._range, self._tolerance):
-                R_TG = (X_WT.rotation().inverse() @ X_WG.rotation()).matrix()
-                state.get_mutable_abstract_state(self._grip).set_value(Grip(index, R_TG))
-                return EventStatus.Succeeded()
+        if grip.held >= 0 or (grip.broken and not on):
+            return EventStatus.ReachedTermination(self, "suction: check the hold")
+        if on and not grip.broken and self._sealable(context) >= 0:
+            return EventStatus.ReachedTermination(self, "suction: seal")
         return EventStatus.DidNothing()
+
+    def _motion(self, index: int, x: np.ndarray, plant_context) -> tuple:
+        """Object ``index``'s centre-of-mass velocity and angular velocity (world frame), its
+        mass, rotational inertia about its centre of mass (world frame), and the vector from
+        its grasp point to its centre of mass, all from the plant's state ``x`` and Context."""
+        reader, body = self._readers[index], self._bodies[index]
+        R_WO = reader.rotation(x)
+        M_OO_O = body.CalcSpatialInertiaInBodyFrame(plant_context)
+        p_OC = M_OO_O.get_com()
+        I_C = M_OO_O.Shift(p_OC).CalcRotationalInertia().CopyToFullMatrix3()
+        w = reader.angular_velocity(x)
+        v_C = reader.velocity(x) + cross(w, R_WO @ p_OC)
+        p_GC = R_WO @ (p_OC - self._X_OG[index].translation())
+        return v_C, w, M_OO_O.get_mass(), R_WO @ I_C @ R_WO.T, p_GC
+
+    def apply(self, context, plant_context) -> bool:
+        """Seal, check the hold or let go, on this system's ``context`` and the plant's
+        ``plant_context`` (both mutable, of the root context the Simulator advances), and
+        switch the welds to match. Returns whether the cup's grip changed."""
+        grip = self.grip(context)
+        on = self._on.Eval(context)[0] > 0.5
+        x = self._state_in.Eval(context)
+        time = context.get_time()
+        new = grip
+        if not on and (grip.held >= 0 or grip.broken):
+            new = Grip()
+        elif grip.held >= 0 and time > grip.time:
+            v_C, w, mass, I_C, p_GC = self._motion(grip.held, x, plant_context)
+            elapsed = time - grip.time
+            force, moment = hold_demand(
+                mass,
+                I_C,
+                p_GC,
+                (v_C - grip.v_C) / elapsed,
+                w,
+                (w - grip.w) / elapsed,
+            )
+            force, moment = float(np.linalg.norm(force)), float(np.linalg.norm(moment))
+            if force > self.pull or moment > self.moment_limit:
+                new = Grip(broken=True)
+            else:
+                new = Grip(grip.held, time, tuple(v_C), tuple(w), force, moment)
+        elif grip.held < 0 and on and not grip.broken:
+            index = self._sealable(context)
+            if index >= 0:
+                v_C, w, mass, _, _ = self._motion(index, x, plant_context)
+                new = Grip(index, time, tuple(v_C), tuple(w), mass * 9.81, 0.0)
+        if new is not grip:
+            context.get_mutable_abstract_state(self._grip).set_value(new)
+        self.sync_welds(context, plant_context)
+        return new.held != grip.held
+
+    def sync_welds(self, context, plant_context) -> None:
+        """Switch the plant's welds so that only the held object's is on."""
+        held = self.grip(context).held
+        self._physics.set_weld(plant_context, self.names[held] if held >= 0 else None)
 
     def _calc_held(self, context, output) -> None:
         output.SetAtIndex(0, self.grip(context).held)
-
-    def _calc_forces(self, context, output) -> None:
-        grip = self.grip(context)
-        if grip.held < 0:
-            output.set_value([])
-            return
-        i = grip.held
-        plant, scratch = self._plant, self._kinematics(context)
-        # Plain 3x3 and 3-vector numpy from here: each pydrake call costs microseconds.
-        X_WT = plant.EvalBodyPoseInWorld(scratch, self._tip)
-        X_WO = plant.EvalBodyPoseInWorld(scratch, self._bodies[i])
-        V_WT = plant.EvalBodySpatialVelocityInWorld(scratch, self._tip).get_coeffs()
-        V_WO = plant.EvalBodySpatialVelocityInWorld(scratch, self._bodies[i]).get_coeffs()
-        R_WT, p_WT = X_WT.rotation().matrix(), X_WT.translation()
-        R_WO, p_WO = X_WO.rotation().matrix(), X_WO.translation()
-        p_WG = p_WO + R_WO @ self._X_OG[i].translation()
-        rotation_error = log_rotation(R_WT @ grip.R_TG @ self._R_OG[i].T @ R_WO.T)
-        v_G = V_WO[3:] + cross(V_WO[:3], p_WG - p_WO)
-        v_T = V_WT[3:] + cross(V_WT[:3], p_WG - p_WT)
-        error = np.concatenate([rotation_error, p_WT - p_WG])
-        error_rate = np.concatenate([V_WT[:3] - V_WO[:3], v_T - v_G])
-        weight = self._weight[i]
-        F = hold_wrench(
-            _spatial_inertia_matrix(self._M_G[i], R_WO),
-            error,
-            error_rate,
-            np.concatenate([cross(R_WO @ self._p_GCm[i], weight), weight]),
-            self._omega,
-            self._force_limit,
-        )
-        on_object, on_gripper = self._applied[i]
-        on_object.F_Bq_W = SpatialForce(F[:3], F[3:])
-        on_gripper.p_BoBq_B = R_WT.T @ (p_WG - p_WT)
-        on_gripper.F_Bq_W = SpatialForce(-F[:3], -F[3:])
-        output.set_value([on_object, on_gripper])

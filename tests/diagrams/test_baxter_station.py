@@ -14,7 +14,7 @@ from pydrake.systems.framework import DiagramBuilder
 from apprentice.diagrams.baxter_driver import BaxterDriver
 from apprentice.diagrams.baxter_station import AddBaxterRobot, MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig, load_config
-from apprentice.models.drake_models import suction_cup_force_limit
+from apprentice.models.drake_models import suction_pull
 from apprentice.systems.baxter.skills import STROKE_LIFT, Step, wiping_strokes
 from apprentice.systems.task.messages import RESET, ActionCommand
 from apprentice.systems.task.task_model import (
@@ -151,7 +151,7 @@ def test_far_suction_lifts_nothing(driver):
     np.testing.assert_allclose(_sponge(driver).translation(), before, atol=1e-3)
 
 
-def test_a_misaligned_cup_fails_and_a_slightly_tilted_one_holds_at_its_angle(driver):
+def test_a_misaligned_cup_fails_and_a_slightly_tilted_one_pulls_the_face_flat(driver):
     _place_arm(driver, _above_sponge(driver, 0.002, tilt=0.4))
     _switch_suction(driver, True)
     driver.advance_to(driver.time + 0.3)
@@ -161,26 +161,31 @@ def test_a_misaligned_cup_fails_and_a_slightly_tilted_one_holds_at_its_angle(dri
     _switch_suction(driver, True)
     driver.advance_to(driver.time + 0.5)
     assert driver.station.held(driver.context) == "sponge"
-    # The cup holds the face at the 7 degrees at which it met it, not snapped square (the
-    # sponge still rests on the table with one edge, so it turns part of the way).
-    suction = driver.station.suction
-    R_TG = suction.grip(suction.GetMyContextFromRoot(driver.context)).R_TG
-    assert np.arccos(R_TG[2, 2]) == pytest.approx(0.12, abs=0.02)
+    # Sealed at 7 degrees, the cup's weld holds the face flat on the lip.
     X_TS = driver.station.tip_pose(driver.context).inverse() @ _sponge(driver)
-    assert 0.05 < np.arccos(np.clip(-X_TS.rotation().matrix()[2, 2], -1, 1)) < 0.17
+    assert np.arccos(np.clip(-X_TS.rotation().matrix()[2, 2], -1, 1)) < 0.01
 
 
-def test_the_cup_lets_go_when_pulled_beyond_its_seal(driver):
-    """A cup made 4.6 kg sags off the lip beyond the seal's stretch: the suction lets go and
-    the cup falls back onto the table."""
-    assert driver.execute(GO_LEFT) and driver.execute(GET_CUP)
+@pytest.mark.parametrize("name", ["sponge", "cup"])
+@pytest.mark.parametrize("share", [0.9, 1.1])
+def test_the_cup_holds_up_to_its_pull_and_drops_above(driver, name, share):
+    """Lifted, then made to weigh ``share`` of what the lip's vacuum times its area holds
+    (the mass set in the plant's Context) and held still for 1 s: held at 0.9, dropped at 1.1
+    (onto the table, from the hover height)."""
+    if name == "cup":
+        assert driver.execute(GO_LEFT)
+    assert driver.execute(GET_SPONGE if name == "sponge" else GET_CUP)
     station = driver.station
-    assert station.held(driver.context) == "cup"
-    heavy = 1.2 * suction_cup_force_limit() / 9.81
-    station.physics.bodies["cup"].SetMass(station.plant_context(driver.context), heavy)
+    assert station.held(driver.context) == name
+    station.set_object_mass(driver.context, name, share * suction_pull(CONFIG) / 9.81)
     driver.advance_to(driver.time + 1.0)
-    assert station.held(driver.context) is None
-    assert station.object_pose(driver.context, "cup").translation()[2] < CONFIG.table_top_z + 0.01
+    height = station.object_pose(driver.context, name).translation()[2] - CONFIG.table_top_z
+    if share < 1:
+        assert station.held(driver.context) == name
+        assert height > CONFIG.hover_height - 0.15
+    else:
+        assert station.held(driver.context) is None
+        assert height < 0.01
 
 
 def test_a_still_sponge_wipes_nothing(driver, monkeypatch):
@@ -262,7 +267,8 @@ def test_reset_restores_the_start(driver):
 
 def test_the_station_speaks_the_robot_protocol():
     """Through AddBaxterRobot in a Diagram: a command runs once per new sequence number, step
-    counts, and RESET ends AdvanceTo for the Simulator's owner to put the scene back."""
+    counts, and RESET and the suction's welds end AdvanceTo for the Simulator's owner, who
+    calls the station's handler (once before the first step too) and goes on."""
     config = load_config(overrides=["robot=baxter", "runs=1", "runs_per_task=1"])
     builder = DiagramBuilder()
     command_in, observation_out, period, _, on_termination = AddBaxterRobot(builder, config, 5)
@@ -272,15 +278,17 @@ def test_the_station_speaks_the_robot_protocol():
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     port = diagram.get_input_port(0)
+    on_termination(context)
 
     def send(action, sequence, duration=3.0):
         port.FixValue(
             context, ActionCommand(action=np.array([action]), sequence=np.array([sequence]))
         )
-        status = simulator.AdvanceTo(context.get_time() + duration)
-        if status.reason() == status.ReturnReason.kReachedTerminationCondition:
-            assert on_termination(context)
-            simulator.AdvanceTo(context.get_time() + 2 * period)
+        end = context.get_time() + duration
+        while context.get_time() < end:
+            status = simulator.AdvanceTo(end)
+            if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+                assert on_termination(context)
         return diagram.get_output_port(0).Eval(context)
 
     observation = send(GET_SPONGE, 1)

@@ -8,12 +8,12 @@ import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.models.drake_models import GRASP_HEIGHTS, suction_cup_force_limit
+from apprentice.models.drake_models import GRASP_HEIGHTS, suction_pull
 from apprentice.systems.baxter.arm_planner import ArmPlanner, PlanningError
 from apprentice.systems.baxter.dirt_wiper import DirtField
 from apprentice.systems.baxter.skill_executor import plan_seed
 from apprentice.systems.baxter.skills import wiping_strokes
-from apprentice.systems.baxter.suction_cup import hold_wrench, seal_failure
+from apprentice.systems.baxter.suction_cup import hold_demand, seal_failure
 from apprentice.systems.baxter.task_state_estimator import estimate_state
 from apprentice.systems.learning.policy_driver import PolicyEpisodes, optimal_policy
 from apprentice.systems.task.messages import RESET, Observation
@@ -97,21 +97,23 @@ def test_the_suction_cup_seals_only_close_square_and_centred():
     assert "mm from the face" in seal_failure(tip(rng + 0.001), X_WG, rng, side)
     assert "off the face's centre" in seal_failure(tip(0.002, 0.02), X_WG, rng, side)
     assert "degrees" in seal_failure(tip(0.002, 0.0, 0.5), X_WG, rng, side)
-    assert suction_cup_force_limit() == pytest.approx(np.pi * 0.02**2 * 30e3)
+    assert suction_pull(CONFIG) == pytest.approx(np.pi * 0.02**2 * 30e3)
 
 
-def test_the_suction_cups_wrench_is_bounded_by_its_area_times_its_vacuum():
-    M = np.diag([1e-4, 1e-4, 1e-4, 0.2, 0.2, 0.2])
-    weight = np.array([0, 0, 0, 0, 0, -0.2 * 9.81])
-    limit = suction_cup_force_limit()
-    small = hold_wrench(M, np.zeros(6), np.zeros(6), weight, 80.0, limit)
-    np.testing.assert_allclose(small, [0, 0, 0, 0, 0, 0.2 * 9.81])  # holds the weight up
-    pulled = hold_wrench(M, np.array([0, 0, 0, 0, 0, 0.5]), np.zeros(6), weight, 80.0, limit)
-    assert np.linalg.norm(pulled[3:]) == pytest.approx(limit)
-    twisted = hold_wrench(
-        np.eye(6), np.array([3.0, 0, 0, 0, 0, 0]), np.zeros(6), weight, 80.0, limit
-    )
-    assert np.linalg.norm(twisted[:3]) <= limit * 0.02 + 1e-9
+def test_the_hold_demand_is_newton_and_euler_about_the_grasp_point():
+    """Held still, the cup carries the weight and, with the centre of mass off to the side of
+    the grasp point, its moment; accelerated up, more; spun up, the inertia's moment."""
+    I_C = np.diag([1e-3, 2e-3, 3e-3])
+    zero = np.zeros(3)
+    force, moment = hold_demand(2.0, I_C, zero, zero, zero, zero)
+    np.testing.assert_allclose(force, [0, 0, 2.0 * 9.81])
+    np.testing.assert_allclose(moment, zero)
+    _, moment = hold_demand(2.0, I_C, np.array([0.1, 0, 0]), zero, zero, zero)
+    np.testing.assert_allclose(moment, [0, -0.1 * 2.0 * 9.81, 0])  # p_GC x F
+    force, _ = hold_demand(2.0, I_C, zero, np.array([0, 0, 1.0]), zero, zero)
+    np.testing.assert_allclose(force, [0, 0, 2.0 * 10.81])
+    _, moment = hold_demand(2.0, I_C, zero, zero, zero, np.array([0, 0, 5.0]))
+    np.testing.assert_allclose(moment, [0, 0, 3e-3 * 5.0], atol=1e-12)
 
 
 def test_estimator_reads_the_scene():

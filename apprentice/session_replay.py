@@ -60,8 +60,9 @@ ADVICE_COLUMNS = (
     "for_decision",
     "applied_to",
     "fate",
+    "reaction_time",
 )
-"""The advice columns replay reads (the file has more: nbest, reaction_time)."""
+"""The advice columns read (the file has more: nbest, detail)."""
 PANEL_PATH = "/replay/panel"
 RECORDING_FPS = 64.0
 """Frames per second of the replay's Meshcat recording (Meshcat's default)."""
@@ -89,7 +90,7 @@ class Decision:
 
 @dataclasses.dataclass(frozen=True)
 class Advice:
-    """One row of ``advice.csv`` (the columns replay shows)."""
+    """One row of ``advice.csv`` (the columns replay shows, and the reaction time)."""
 
     advice: int
     arrived_at: float
@@ -100,6 +101,7 @@ class Advice:
     for_decision: int | None
     applied_to: int | None
     fate: str
+    reaction_time: float | None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -243,6 +245,7 @@ def load_session(folder: str | Path) -> SessionRecords:
                     for_decision=get("for_decision", _optional_int),
                     applied_to=get("applied_to", _optional_int),
                     fate=row["fate"] or "",
+                    reaction_time=get("reaction_time", _optional_float),
                 )
             )
     return SessionRecords(folder, session, tuple(decisions), tuple(advice))

@@ -57,14 +57,17 @@ class LearnerConfig:
 class HumanTeacherConfig:
     """A person in the teacher's and the hearing's place (``teacher.kind: human``; one run).
 
-    ``pace``: seconds the robot waits for advice before each decision (0: no waiting).
+    ``pace``: seconds the robot waits for advice on each decision, 0 (no waiting) to 600
+    (default 5: human reaction times, see ``human_teacher.DEFAULT_PACE``); ``until_advised``:
+    wait until advice comes or the person says "go on" (``pace`` is then unused).
     ``channels``: where the person speaks: ``buttons`` (Meshcat), ``keyboard`` (lines typed in
     the terminal), ``voice`` (WAV files appearing in the folder ``listen``), ``microphone`` (a
     live device through sounddevice; ``microphone_device`` names it, empty: the default),
     ``scripted`` (a person who advises a shortest-path action at every decision).
     """
 
-    pace: float = 3.0
+    pace: float = 5.0
+    until_advised: bool = False
     channels: list[str] = dataclasses.field(default_factory=lambda: ["buttons", "keyboard"])
     listen: str = ""
     microphone_device: str = ""
@@ -344,10 +347,10 @@ def _check_human_teacher(config: ExperimentConfig) -> None:
         "runs_per_task: 1)",
     )
     _check(
-        isinstance(human.pace, (int, float)) and human.pace >= 0,
+        isinstance(human.pace, (int, float)) and 0 <= human.pace <= 600,
         "teacher.human.pace",
         human.pace,
-        "at least 0 seconds",
+        "from 0 to 600 seconds",
     )
     _check(
         len(human.channels) >= 1

@@ -168,13 +168,13 @@ def mean_and_error(values: np.ndarray) -> tuple[float, float]:
 
 
 def _steps_summary(steps: list) -> str:
+    """The median over every run (one that never got there counts as beyond all the others)
+    and how many got there."""
     reached = [s for s in steps if s is not None]
-    if not reached:
-        return "not reached"
-    return (
-        f"median {np.median(reached):,.0f}, mean {np.mean(reached):,.0f} "
-        f"({len(reached)}/{len(steps)} runs)"
-    )
+    ordered = sorted(reached) + [float("inf")] * (len(steps) - len(reached))
+    median = ordered[(len(ordered) - 1) // 2]
+    shown = f"{median:,.0f}" if median != float("inf") else "not reached"
+    return f"median {shown} ({len(reached)}/{len(steps)} runs got there)"
 
 
 def compare_sarsa(setups, runs: int, episodes: int, marks=(1, 2, 5, 10)) -> None:

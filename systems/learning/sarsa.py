@@ -27,7 +27,6 @@ epsilon a uniformly random afforded action, else a greedy one, ties broken unifo
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 
 import numpy as np
@@ -293,8 +292,3 @@ def _record_episodes(learner: SarsaState, runs: np.ndarray, rewards: np.ndarray)
     learner.put("episode_rewards", index, rewards)
     learner.episode[runs] += 1
     learner.actions_in_episode[runs] = 0
-
-
-def copy_state(learner: SarsaState) -> SarsaState:
-    """An independent copy (what Drake does to abstract state; handy in tests)."""
-    return copy.deepcopy(learner)

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- Our own Baxter model for the apprentice (primitive geometry, authored for this project).
-     Facts from Rethink Robotics' published description (BSD-3), tabulated in docs/baxter_station.md:
+     Facts from Rethink Robotics' published description (BSD-3), checked by tests/models/:
      the joint frames (every joint rotates about its local +z), limits, efforts, velocities and
      damping; the arm links' masses (rounded to 10 g), centres of mass and inertia tensors (about
      the centre of mass, in the link frame); the torso's, pedestal's, head's and screen's

@@ -7,5 +7,6 @@ on the plant's applied-force port), ``dirt_wiper`` (dirt on the zones, wiped by 
 sliding sponge), ``task_state_estimator`` (the scene read back into the symbolic state the
 learner sees), ``tip_command`` (the executor's pose message), ``free_body`` (an object's
 pose and velocity read from the plant's state), ``vector_math`` (plain-numpy rotation and
-cross-product helpers for the per-step code).
+cross-product helpers for the per-step code), ``baxter_face`` (the eyes and status line on the
+robot's display, in Meshcat).
 """

@@ -510,5 +510,8 @@ class BaxterReplayScene:
         elif frame.kind in ("advice", "end"):
             self.driver.advance_to(self.driver.time + self.ADVICE_GAP)
         elif frame.kind == "acted" and decision is not None:
+            # The panel names the action while the arm carries it out.
+            self.panel.show(frame.lines, self.driver.time)
             self.driver.execute(decision.action)
+            return
         self.panel.show(frame.lines, self.driver.time)

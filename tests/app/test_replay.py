@@ -231,3 +231,44 @@ def test_a_folder_that_is_not_a_session_is_refused_in_one_line(tmp_path, capsys,
 def test_a_plain_folder_is_refused(tmp_path, capsys):
     assert main(["replay", str(tmp_path), "--html", str(tmp_path / "r.html")]) == 2
     assert "is not a teaching session" in capsys.readouterr().err
+
+
+def test_a_real_scripted_session_replays_every_decision_in_order(tmp_path):
+    """A short session of ``TeachingSession`` with a scripted person (simulated time): its
+    records replay, each decision's state drawn in the order the robot took them."""
+    from pydrake.geometry import Meshcat
+
+    from apprentice.diagrams.config import SetupConfig, load_config
+    from apprentice.systems.learning.advice_channels import DelayedPerson
+    from apprentice.systems.learning.human_teacher import SimulatedClock
+    from apprentice.teaching import TeachingSession
+
+    config = load_config(
+        None,
+        [
+            "robot=symbolic",
+            "runs=1",
+            "runs_per_task=1",
+            "episodes=2",
+            "seed=0",
+            "teacher.kind=human",
+            "teacher.human.channels=[scripted]",
+        ],
+    )
+    config.setups = [SetupConfig(name="teach")]
+    person = DelayedPerson(lambda rng: rng.uniform(1.5, 4.5), seed=1)
+    folder = tmp_path / "session"
+    TeachingSession(
+        config, folder, channels=[person], announce=lambda line: None, clock=SimulatedClock()
+    ).run()
+    records = load_session(folder)
+    assert len(records.decisions) >= 26 and records.advice
+    frames = final_frames(records, timeline(records))
+    shown = [frame.state for frame in frames if frame.kind == "shown"]
+    assert shown == [d.state for d in records.decisions]
+    scene = SymbolicReplayScene(Meshcat(), frames)
+    play(scene, frames)
+    assert scene.drawn.count(FINAL) == 2
+    page = tmp_path / "replay.html"
+    assert main(["replay", str(folder), "--html", str(page)]) == 0
+    assert "/table_drawing/hand" in animation_of(page.read_text())

@@ -1,10 +1,10 @@
 """A headless Chromium driven over WebDriver, with the standard library only.
 
-The teaching page is a Meshcat page; the tests click its buttons in a real browser and the
-README's screenshot is taken the same way. This module starts Debian's ``chromedriver``
-(package chromium-driver), opens one headless Chromium session with a fresh profile, and speaks
-the W3C WebDriver protocol (JSON over HTTP) to it: open a page, find an element by XPath, click,
-press a key, take a screenshot. No selenium: the protocol is a few HTTP calls.
+The teaching page shows the Meshcat view beside its panel; the tests read it and click its
+buttons in a real browser, and the README's screenshot is taken the same way. This module starts
+Debian's ``chromedriver`` (package chromium-driver), opens one headless Chromium session with a
+fresh profile, and speaks the W3C WebDriver protocol (JSON over HTTP) to it: open a page, find
+an element by XPath, read its text, click, press a key, take a screenshot. No selenium: the protocol is a few HTTP calls.
 """
 
 from __future__ import annotations
@@ -151,6 +151,14 @@ class HeadlessChromium:
     def click(self, xpath: str, timeout: float | None = None) -> None:
         """Click the first element matching ``xpath`` (waiting for it to appear)."""
         self._session_call("POST", f"/element/{self.find(xpath, timeout)}/click", {})
+
+    def text(self, xpath: str, timeout: float | None = None) -> str:
+        """The visible text of the first element matching ``xpath`` (waiting for it)."""
+        return self._session_call("GET", f"/element/{self.find(xpath, timeout)}/text")
+
+    def displayed(self, xpath: str, timeout: float | None = None) -> bool:
+        """Whether the first element matching ``xpath`` is displayed (a person can see it)."""
+        return bool(self._session_call("GET", f"/element/{self.find(xpath, timeout)}/displayed"))
 
     def press_key(self, key: str) -> None:
         """Press and release one key on the page (e.g. "g"), as a person at the keyboard."""

@@ -1,32 +1,42 @@
-"""A person teaches one robot live: the session loop of ``apprentice teach`` and what it keeps.
+"""A person teaches one robot live: the session loop of ``apprentice teach`` and its records.
 
 ``TeachingSession`` builds the learning Diagram with ``teacher.kind: human`` (the learner, the
 affordance predictor and the robot as in every experiment; a ``HumanTeacher`` in the teacher's
-and the hearing's place), runs it until every episode is done or the person stops, and after
-every finished action writes the run folder whole (each file atomically):
+and the hearing's place), runs it until every episode is done or the person stops, and keeps
+a study's records in its folder, each row written and flushed as its event happens (so a
+killed session keeps everything up to its last row, and a tool can follow a session live):
 
-- ``advice.csv``: everything said, typed or clicked, one row each: time (s since the session
-  began), episode, step (the action of the episode it was for), state, channel, said,
-  understood (the class; empty if not understood), confidence, followed (yes/no), note;
-- ``episodes.csv``: ``setup,run,episode,actions,reward`` as ``apprentice reproduce`` writes it
-  (set-up ``teach``), finished episodes only;
-- ``qtable.npz``: the learner's Q-table as ``reproduce``'s ``qtables.npz`` holds them, one
-  (1, 46, 8) array under the key ``teach`` (``apprentice simulate --policy qtable --qtable
-  DIR/qtable.npz --qtable-setup teach`` replays it);
-- ``actions_per_episode.png``: actions per finished episode, with the advice followed and not
-  followed in each;
-- ``config.yaml`` and ``command.txt``: the resolved config and the owning command (``teach``),
-  as every run folder has them (``apprentice.results.RunFolder``).
+- ``session.json``: participant, wall-clock start (ISO 8601 with zone), software version and
+  git commit, the config's SHA-256, robot, channels, pace, episodes, seed;
+- ``decisions.csv``: one row per decision the robot took, advised or not
+  (``DecisionRecord.FIELDS``);
+- ``advice.csv``: one row per piece of advice, written when its fate is known
+  (``AdviceRecord.FIELDS``);
+- ``events.csv``: ``at,event,detail`` (start, page_connected, pause, resume, go_on, stop,
+  interrupt, channel_error, episode_end, error, end);
+- ``heard/``: every WAV file heard, as ``advice_NNNN_<name>``; ``qtables/episode_NNNN.npy``:
+  the learner's (46, 8) Q-table after each finished episode;
+- ``episodes.csv`` (``setup,run,episode,actions,reward`` as ``apprentice reproduce`` writes
+  it, set-up ``teach``), ``qtable.npz`` (the newest Q-table, as ``reproduce``'s
+  ``qtables.npz`` holds them, under the key ``teach``), ``actions_per_episode.png``,
+  ``config.yaml`` and ``command.txt`` (``apprentice.results.RunFolder``).
 
-So a session stopped by Ctrl-C, the stop button or a crash keeps everything up to its last
-finished action. The plot is redrawn at the end of each episode and when the session ends.
+Times in the CSV files are seconds since the session opened its folder (``started_at``), on a
+monotonic clock. The README's teaching section documents every column and the rule that binds
+advice to decisions.
 """
 
 from __future__ import annotations
 
 import csv
 import dataclasses
+import datetime
+import hashlib
 import io
+import json
+import re
+import shutil
+import subprocess
 import typing
 from pathlib import Path
 
@@ -36,10 +46,19 @@ from apprentice.results import RunFolder, npz_bytes
 from apprentice.sweep_summary import OPTIMUM
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import UsageError
+from apprentice.systems.learning.human_teacher import (
+    UNTIL_ADVISED,
+    AdviceRecord,
+    DecisionRecord,
+    SessionRecords,
+)
 
 SETUP = "teach"
 COMMAND = "teach"
 """The command that owns a teaching session's folder (its ``command.txt``)."""
+QTABLE_BYTES = 46 * 8 * 8 + 128
+"""The size of one ``qtables/episode_NNNN.npy``."""
+DISK_SHARE = 0.8
 
 
 @dataclasses.dataclass
@@ -51,34 +70,27 @@ class SessionResult:
     followed: int
     ended: str  # "done" | "stopped" | "interrupted"
     out: Path
+    records: SessionRecords
 
 
-def advice_csv(records: typing.Sequence) -> str:
-    """The advice records as CSV text (columns ``AdviceRecord.FIELDS``)."""
-    from apprentice.systems.learning.human_teacher import AdviceRecord
-
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(AdviceRecord.FIELDS)
-    for record in records:
-        row = dataclasses.asdict(record)
-        row["followed"] = "yes" if record.followed else "no"
-        writer.writerow([row[field] for field in AdviceRecord.FIELDS])
-    return buffer.getvalue()
-
-
-def actions_plot_png(episode_actions: np.ndarray, records: typing.Sequence) -> bytes:
-    """Actions per episode (log scale past 260) with the advice of each episode marked below:
-    the instructions understood, followed and not followed."""
+def actions_plot_png(
+    episode_actions: np.ndarray,
+    records: typing.Sequence[AdviceRecord],
+    decisions: typing.Sequence[DecisionRecord],
+) -> bytes:
+    """Actions per episode (log scale past 260) with the advice applied in each episode
+    marked below: followed, and not possible where it was applied."""
     from matplotlib.figure import Figure
     from matplotlib.ticker import MaxNLocator
 
+    episode_of = {decision.decision: decision.episode for decision in decisions}
     episodes = np.arange(1, len(episode_actions) + 1)
     followed = np.zeros(len(episode_actions), dtype=int)
     ignored = np.zeros(len(episode_actions), dtype=int)
     for record in records:
-        if 1 <= record.episode <= len(episode_actions) and record.understood:
-            (followed if record.followed else ignored)[record.episode - 1] += 1
+        episode = episode_of.get(record.applied_to, 0)
+        if 1 <= episode <= len(episode_actions):
+            (followed if record.followed else ignored)[episode - 1] += 1
     figure = Figure(figsize=(7.5, 5.0))
     top, bottom = figure.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 1.4]})
     top.plot(episodes, episode_actions, "o-", color="tab:blue", label="actions")
@@ -91,7 +103,7 @@ def actions_plot_png(episode_actions: np.ndarray, records: typing.Sequence) -> b
     top.legend(loc="best", fontsize=8)
     top.set_title("Teaching session: actions per episode and the person's advice")
     bottom.bar(episodes, followed, color="tab:green", label="followed")
-    bottom.bar(episodes, ignored, bottom=followed, color="tab:red", label="not followed")
+    bottom.bar(episodes, ignored, bottom=followed, color="tab:red", label="not possible")
     bottom.set_ylabel("advice")
     bottom.set_xlabel("episode")
     bottom.xaxis.set_major_locator(MaxNLocator(integer=True))
@@ -105,8 +117,109 @@ def actions_plot_png(episode_actions: np.ndarray, records: typing.Sequence) -> b
     return buffer.getvalue()
 
 
+class _CsvLog:
+    """A CSV file written row by row, each row flushed to the file as it is written."""
+
+    def __init__(self, path: Path, fields: typing.Sequence[str]):
+        self._handle = open(path, "w", newline="", encoding="utf-8")
+        self._writer = csv.writer(self._handle, lineterminator="\n")
+        self._writer.writerow(fields)
+        self._handle.flush()
+
+    def row(self, values: typing.Sequence) -> None:
+        self._writer.writerow(values)
+        self._handle.flush()
+
+    def close(self) -> None:
+        self._handle.close()
+
+
+def _safe_name(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]", "_", name)[:80] or "heard.wav"
+
+
+class FolderRecords(SessionRecords):
+    """``SessionRecords`` that also write each row to the session folder as it comes."""
+
+    def __init__(self, out: Path):
+        super().__init__()
+        self.out = out
+        (out / "heard").mkdir(exist_ok=True)
+        (out / "qtables").mkdir(exist_ok=True)
+        self._decisions = _CsvLog(out / "decisions.csv", DecisionRecord.FIELDS)
+        self._advice = _CsvLog(out / "advice.csv", AdviceRecord.FIELDS)
+        self._events = _CsvLog(out / "events.csv", ("at", "event", "detail"))
+        self._open = True
+
+    def decision(self, record: DecisionRecord) -> None:
+        super().decision(record)
+        self._decisions.row([getattr(record, field) for field in DecisionRecord.FIELDS])
+
+    def advice_done(self, record: AdviceRecord) -> None:
+        super().advice_done(record)
+        if record.audio:
+            name = _safe_name(record.said.split(":", 1)[0])
+            (self.out / "heard" / f"advice_{record.advice:04d}_{name}").write_bytes(record.audio)
+        self._advice.row([getattr(record, field) for field in AdviceRecord.FIELDS])
+
+    def event(self, at: float, event: str, detail: str = "") -> None:
+        super().event(at, event, detail)
+        if self._open:
+            self._events.row([at, event, detail])
+
+    def close(self) -> None:
+        if self._open:
+            self._open = False
+            for log in (self._decisions, self._advice, self._events):
+                log.close()
+
+
+def git_commit() -> str:
+    """The git commit of the source tree this package runs from, or "" if unknown."""
+    try:
+        done = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            timeout=5,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    return done.stdout.strip() if done.returncode == 0 else ""
+
+
+def check_size(config, out: Path) -> None:
+    """Refuse, before any work, a session whose episodes cannot fit this machine's memory (the
+    learner's records, ``size_plan``) or the disk (a Q-table per episode)."""
+    from apprentice.size_plan import Block, check_fits
+
+    episodes = int(config.episodes)
+    what = f"a teaching session of {episodes} episodes"
+    check_fits([Block(1, episodes, 1)], 1, what, remedy="use fewer --episodes")
+    folder = out
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    try:
+        free = shutil.disk_usage(folder).free
+    except OSError:
+        return
+    need = episodes * QTABLE_BYTES
+    if need > DISK_SHARE * free:
+        raise UsageError(
+            f"{what} would write about {need / 2**30:.1f} GiB of Q-tables "
+            f"(qtables/, one per episode) but {folder} has {free / 2**30:.1f} GiB free: "
+            "use fewer --episodes"
+        )
+
+
 class TeachingSession:
-    """One learning run taught by a person; ``run()`` steps it until done, stopped or Ctrl-C."""
+    """One learning run taught by a person; ``run()`` steps it until done, stopped or Ctrl-C.
+
+    ``channels`` default to the config's (``MakeAdviceChannels``); ``clock`` (default the
+    wall clock) may be a ``SimulatedClock`` for scripted persons; ``participant`` goes to
+    session.json.
+    """
 
     def __init__(
         self,
@@ -115,9 +228,13 @@ class TeachingSession:
         meshcat=None,
         channels=None,
         announce: typing.Callable[[str], None] = print,
+        clock=None,
+        participant: str = "",
     ):
-        from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram
+        from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, setup_run_keys
         from apprentice.diagrams.config import dump_config
+        from apprentice.diagrams.human_teaching import MakeAdviceChannels
+        from apprentice.systems.learning.human_teacher import explore_flags
 
         self.out = Path(out)
         if (self.out / "advice.csv").exists():
@@ -125,27 +242,71 @@ class TeachingSession:
                 f"--out {str(out)!r} already holds a teaching session "
                 "(advice.csv); choose another folder"
             )
-        RunFolder(self.out, COMMAND).claim(dump_config(config))
+        check_size(config, self.out)
+        config_text = dump_config(config)
+        # The channels first: one that cannot listen (a microphone) leaves no folder behind.
+        own_channels = channels is None
+        if own_channels:
+            channels = MakeAdviceChannels(config, meshcat)
+        try:
+            RunFolder(self.out, COMMAND).claim(config_text)
+        except BaseException:
+            if own_channels:
+                for channel in channels:
+                    channel.close()
+            raise
         self.config = config
         self._announce = announce
+        human = config.teacher.human
+        pace = UNTIL_ADVISED if human.until_advised else float(human.pace)
+        started = datetime.datetime.now().astimezone()
+        write_atomically(
+            self.out / "session.json",
+            json.dumps(
+                {
+                    "participant": participant,
+                    "started_at": started.isoformat(timespec="milliseconds"),
+                    "software_version": _version(),
+                    "git_commit": git_commit(),
+                    "config_sha256": hashlib.sha256(config_text.encode()).hexdigest(),
+                    "robot": config.robot,
+                    "channels": list(human.channels),
+                    "pace": pace,
+                    "episodes": int(config.episodes),
+                    "seed": int(config.seed),
+                    "max_actions_per_episode": int(config.max_actions_per_episode),
+                },
+                indent=2,
+            )
+            + "\n",
+        )
+        self.records = FolderRecords(self.out)
+        for channel in channels:
+            if getattr(channel, "url", None):
+                announce(f"Teaching page (open it to start): {channel.url}")
+        keys = setup_run_keys(config, config.setup(SETUP), [0])
         self.cleaning = MakeCleaningDiagram(
-            config, SETUP, [0], meshcat=meshcat, human={"channels": channels, "announce": announce}
+            config,
+            SETUP,
+            [0],
+            meshcat=meshcat,
+            human={
+                "channels": channels,
+                "announce": announce,
+                "clock": clock,
+                "records": self.records,
+                "explored": explore_flags(keys, config.learner.epsilon),
+            },
         )
-        self.teacher = next(
-            system
-            for system in self.cleaning.diagram.GetSystems()
-            if system.get_name() == "human_teacher"
-        )
+        self.teacher = self.cleaning.diagram.GetSubsystemByName("human_teacher")
         self._written_sequence = -1
-        self._plotted_episodes = -1
+        self._episodes_kept = 0
 
     def _write(self, state, plot: bool) -> None:
         from apprentice.experiment import episodes_csv
 
         finished = int(state.episode[0])
         actions = state.episode_actions[:, :finished]
-        records = list(self.teacher.desk.records)
-        write_atomically(self.out / "advice.csv", advice_csv(records))
         write_atomically(
             self.out / "episodes.csv",
             episodes_csv(
@@ -159,13 +320,16 @@ class TeachingSession:
             ),
         )
         write_atomically(self.out / "qtable.npz", npz_bytes({SETUP: state.q.copy()}))
-        if finished > max(self._plotted_episodes, 0):
+        new_episode = finished > self._episodes_kept
+        if new_episode:
+            np.save(self.out / "qtables" / f"episode_{finished:04d}.npy", state.q[0])
             self._announce(f"episode {finished}: {int(actions[0, -1])} actions")
-        if plot or finished != self._plotted_episodes:
+            self._episodes_kept = finished
+        if plot or new_episode:
             write_atomically(
-                self.out / "actions_per_episode.png", actions_plot_png(actions[0], records)
+                self.out / "actions_per_episode.png",
+                actions_plot_png(actions[0], self.records.advice, self.records.decisions),
             )
-            self._plotted_episodes = finished
 
     def run(self) -> SessionResult:
         """Step until every episode is done, the person stops, or Ctrl-C; keep the results."""
@@ -175,6 +339,7 @@ class TeachingSession:
 
         simulator = Simulator(self.cleaning.diagram)
         learner = self.cleaning.learner
+        desk = self.teacher.desk
         ended = "done"
 
         def done(context) -> bool:
@@ -199,17 +364,30 @@ class TeachingSession:
                 ended = "stopped"
         except KeyboardInterrupt:
             ended = "interrupted"
+            self.records.event(desk.seconds(desk.clock.now()), "interrupt", "Ctrl-C")
+        except Exception as error:
+            self.records.event(desk.seconds(desk.clock.now()), "error", repr(error)[:500])
+            raise
         finally:
-            self.teacher.desk.close()
+            desk.close()
+            self.records.event(desk.seconds(desk.clock.now()), "end", ended)
+            self.records.close()
         # The learner state of the last finished step (an event interrupted half-way leaves
         # the context as it was).
         state = learner.learner_state(learner.GetMyContextFromRoot(simulator.get_context()))
         self._write(state, plot=True)
-        records = self.teacher.desk.records
+        advice = self.records.advice
         return SessionResult(
             episode_actions=state.episode_actions[0, : int(state.episode[0])].copy(),
-            advice=sum(1 for record in records if record.understood),
-            followed=sum(1 for record in records if record.followed),
+            advice=sum(1 for record in advice if record.understood),
+            followed=sum(1 for record in advice if record.followed),
             ended=ended,
             out=self.out,
+            records=self.records,
         )
+
+
+def _version() -> str:
+    from apprentice import __version__
+
+    return __version__

@@ -2,10 +2,12 @@
 
 One learning run (SARSA, as in every experiment) with a ``HumanTeacher`` in the artificial
 teacher's place. The robot is drawn in Meshcat (the symbolic table, or the Baxter station); the
-page's URL is printed, and its buttons (one per action class, with keyboard shortcuts, plus
-pause, resume and stop) are one channel; lines typed in this terminal another; WAV files put in
-``--listen DIR`` a third; ``--microphone`` a fourth. Before each decision the robot waits up to
-``--pace`` seconds for advice. Results go to ``--out`` after every action (see
+teaching page's URL is printed: it shows the Meshcat view beside the decision on show, the
+countdown and the buttons (one per action class, with keyboard shortcuts, plus pause, resume,
+go on and stop), and the session starts when it connects. Lines typed in this terminal are
+another channel (alone, the session starts at once); WAV files put in ``--listen DIR`` a
+third; ``--microphone`` a fourth. On each decision the robot waits ``--pace`` seconds for
+advice (or until advised). The records go to ``--out`` row by row (see
 ``apprentice.teaching``).
 """
 
@@ -13,6 +15,12 @@ import argparse
 
 from apprentice.commands.reproduce import add_config_arguments
 from apprentice.systems.errors import UsageError
+from apprentice.systems.learning.human_teacher import (
+    DEFAULT_PACE,
+    MAX_PACE,
+    UNTIL_ADVISED,
+    check_pace,
+)
 
 NAME = "teach"
 HELP = "Teach the robot live: click in Meshcat, type, or speak; it learns from your advice."
@@ -28,18 +36,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--episodes", type=int, default=20, help="episodes to teach (default 20)")
     parser.add_argument(
         "--pace",
-        type=float,
-        default=3.0,
+        default=str(DEFAULT_PACE),
         metavar="SECONDS",
-        help="how long the robot waits for advice before each decision "
-        "(default 3; 0 = do not wait)",
+        help=f"how long the robot waits for advice on each decision, 0 (no waiting) to "
+        f"{MAX_PACE:g} s, or {UNTIL_ADVISED} (wait until advised; 'go on' lets it decide "
+        f"alone); default {DEFAULT_PACE:g}, from human reaction times (see the README)",
+    )
+    parser.add_argument(
+        "--participant",
+        default="",
+        metavar="ID",
+        help="the participant's id, kept in session.json (default empty)",
     )
     parser.add_argument(
         "--out",
         metavar="DIR",
         default="results/teach",
-        help="where advice.csv, episodes.csv, qtable.npz and the plot go "
-        "(default results/teach; must not hold a session already)",
+        help="where the session's records go (session.json, decisions.csv, advice.csv, "
+        "events.csv, heard/, qtables/, ...; default results/teach; must not hold a "
+        "session already)",
     )
     parser.add_argument(
         "--channels",
@@ -85,8 +100,14 @@ def _config(args):
 
     if args.episodes < 1:
         raise UsageError(f"--episodes {args.episodes} must be at least 1")
-    if args.pace < 0:
-        raise UsageError(f"--pace {args.pace:g} must be at least 0 seconds (0 = do not wait)")
+    try:
+        pace = check_pace(args.pace)
+    except UsageError:
+        raise UsageError(
+            f"--pace {args.pace!r} is invalid: give the seconds the robot waits for advice "
+            f"on each decision, 0 to {MAX_PACE:g}, or {UNTIL_ADVISED}"
+        ) from None
+    until_advised = pace == UNTIL_ADVISED
     overrides = list(args.overrides) + [
         f"robot={args.robot}",
         "runs=1",
@@ -94,7 +115,8 @@ def _config(args):
         f"episodes={args.episodes}",
         f"seed={args.seed}",
         "teacher.kind=human",
-        f"teacher.human.pace={args.pace}",
+        f"teacher.human.pace={0.0 if until_advised else pace}",
+        f"teacher.human.until_advised={str(until_advised).lower()}",
         f"teacher.human.channels=[{','.join(_channels(args))}]",
     ]
     if args.listen:
@@ -116,16 +138,19 @@ def run(args: argparse.Namespace) -> int:
     from apprentice.teaching import TeachingSession
 
     meshcat = Meshcat()
-    print(f"Meshcat (the teaching page): {meshcat.web_url()}", flush=True)
+    print(f"Meshcat (the robot's view alone): {meshcat.web_url()}", flush=True)
 
     def announce(text: str) -> None:
         print(text, flush=True)
 
-    session = TeachingSession(config, args.out, meshcat=meshcat, announce=announce)
-    channels = ", ".join(config.teacher.human.channels)
+    session = TeachingSession(
+        config, args.out, meshcat=meshcat, announce=announce, participant=args.participant
+    )
+    human = config.teacher.human
+    wait = "until advised" if human.until_advised else f"{human.pace:g} s"
     print(
-        f"listening on: {channels}; the robot waits {args.pace:g} s for advice before each "
-        f"decision; Ctrl-C or the stop button ends the session",
+        f"listening on: {', '.join(human.channels)}; the robot waits {wait} for advice on "
+        f"each decision; Ctrl-C or the stop button ends the session",
         flush=True,
     )
     result = session.run()
@@ -135,8 +160,13 @@ def run(args: argparse.Namespace) -> int:
         f"episode: {actions or '-'}",
         flush=True,
     )
+    fates = {}
+    for record in result.records.advice:
+        fates[record.fate] = fates.get(record.fate, 0) + 1
+    counted = ", ".join(f"{fate} {count}" for fate, count in sorted(fates.items())) or "none"
     print(
-        f"advice understood: {result.advice}, followed: {result.followed}; results: {result.out}",
+        f"advice understood: {result.advice}, followed: {result.followed} (fates: {counted}); "
+        f"records: {result.out}",
         flush=True,
     )
     if result.ended == "interrupted":

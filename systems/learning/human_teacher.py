@@ -3,37 +3,44 @@
 The system's output is the hearing's message, ``HeardInstruction`` on port "heard", so the
 ``Learner`` is unchanged: advice the learner hears about its current observation replaces its
 own choice when it is afforded (Algorithm 1, lines 19-24). The person speaks through channels
-(``advice_channels``): Meshcat buttons, a line typed in the terminal, WAV files appearing in a
-folder, a microphone. A channel turns what the person did into a ``HumanAdvice``: the class
-understood (or ``NO_ACTION`` with a reason when it was not an instruction) and a confidence.
+(``advice_channels``, ``teaching_page``): buttons and shortcut keys in the teaching page, a line
+typed in the terminal, WAV files appearing in a folder, a microphone. A channel turns what the
+person did into a ``HumanAdvice``: the class understood (or ``NO_ACTION`` with a reason) and a
+confidence, stamped with the time it was given.
 
-Pacing. The learner decides at mid-period. At a quarter period the teacher looks at the
-robot's observation; when it is fresh and the learner will take advice on it, the teacher waits
-up to ``pace`` seconds of wall-clock time for advice (0: no waiting), and stops waiting as soon
-as an instruction is understood. The teacher relays the observation it has dealt with on its
-own "observation" output, and the learner and the affordance predictor read that one: a robot
-whose observation changes at any instant (the Baxter station finishes an action when its
-physics does) can then never be decided on before the person had their say about it.
-"pause" holds the robot before its next decision until "resume"; "stop" ends the session
-(``stopped`` becomes True and the owner of the Simulator stops stepping).
+Decisions. Every action the robot takes is a decision with an id (1, 2, ... over the session),
+shown to the person (page and terminal) at ``shown_at`` and taken at ``decided_at``. The first
+action of an episode is the learner's own (Algorithm 1 takes no advice for it): it is shown and
+taken at once. At every other decision the robot waits ``pace`` seconds for advice (a countdown
+on the page), or with ``pace = "until_advised"`` until advice comes or the person presses "go
+on". An instruction understood ends the wait, after ``correction`` seconds more (0.5 s) for a
+click or key press, so that a quick correction still counts. "pause" holds the robot before
+its next decision until "resume" (the countdown starts again); "stop" ends the session.
 
-The rule for advice that comes while the robot is busy (executing, or while the learner
-decides): it is kept and counts for the robot's next decision at which the learner takes
-advice, in the same episode. Of several pieces of advice that count for one decision the
-newest instruction understood wins; the earlier ones are logged as superseded. Advice that was
-not understood is logged and changes nothing. The first action of an episode is the learner's
-own (Algorithm 1 takes no advice for it), so advice waiting then counts for the episode's
-second action; advice still waiting when an episode ends is logged as dropped.
+The rule that binds advice to a decision (``TeachingDesk``):
 
-Everything said, typed or clicked is kept in ``records`` (one ``AdviceRecord`` each), with
-whether the learner followed it: the learner's next command equals the advised class exactly
-when it followed the advice (it follows afforded advice, and it never chooses an action that is
-not afforded).
+1. A piece of advice is *for* the decision on show at the time it was given, less
+   ``PERCEPTION_SECONDS`` (no one reacts to a new state sooner) (``for_decision``).
+2. Advice for the decision on show, before the robot takes it, is applied to it; a second
+   instruction for the same decision replaces the first (fate ``replaced``, naming the newer).
+3. Advice for a decision already taken is *late*. It is applied to the next decision only when
+   that decision is in the same state (the robot's action failed, or changed nothing the person
+   could see), and never across an episode's end; otherwise its fate is ``late`` and it is
+   applied to nothing.
+4. The fate of advice applied to a decision is ``followed`` when the learner did the advised
+   action, ``impossible`` when it was not afforded there (the learner then chooses its own).
+   Input that is no instruction is ``not_understood``; input refused before understanding (too
+   long, not text, not a WAV of an utterance, more than the channel's rate) is ``refused``.
+
+What happens is kept by a ``SessionRecords`` (decision rows, advice rows, events; the session
+folder writes them as CSV, ``apprentice.teaching``).
 """
 
 from __future__ import annotations
 
+import collections
 import dataclasses
+import math
 import time
 import typing
 
@@ -51,220 +58,622 @@ from apprentice.systems.task.messages import (
 )
 from apprentice.systems.task.task_model import ACTIONS, FINAL, OPTIMAL_ACTIONS, START, STATES
 
-PAUSE, RESUME, STOP = "pause", "resume", "stop"
-CONTROLS = (PAUSE, RESUME, STOP)
+PAUSE, RESUME, STOP, GO_ON, START_SESSION = "pause", "resume", "stop", "go on", "start"
+CONTROLS = (PAUSE, RESUME, STOP, GO_ON, START_SESSION)
+UNTIL_ADVISED = "until_advised"
+DEFAULT_PACE = 5.0
+"""Seconds the robot waits for advice on a decision. Human reaction times, from the
+keystroke-level model (Card, Moran and Newell, "The keystroke-level model for user performance
+time with interactive systems", Communications of the ACM 23(7), 1980): mental preparation
+M = 1.35 s, pointing with the mouse P = 1.1 s, a button press 0.2 s, so a considered click takes
+about 2.65 s after the state is read; scripted persons here click 1.5-4.5 s after a state is
+shown. 5 s lets the slowest of them (4.5 s) still land, with half a second to spare."""
+MAX_PACE = 600.0
+"""The longest wait a pace may ask (10 minutes); use ``until_advised`` to wait for ever."""
+CORRECTION_SECONDS = 0.5
+"""How long the robot still listens after a click or key press, for a correction (two key
+presses of the keystroke-level model). A typed line or an utterance takes seconds to give, so
+the robot does not wait for a correction of one."""
+CORRECTED_CHANNELS = ("button", "key", "scripted")
+PERCEPTION_SECONDS = 0.25
+"""No person reacts to a state sooner than this after it is shown (the Model Human
+Processor's perceive-decide-move cycle, 100 + 70 + 70 ms: Card, Moran and Newell, The
+Psychology of Human-Computer Interaction, 1983): advice that comes sooner after a decision is
+shown is for the one before. A channel with ``reaction_floor = 0`` (a program) is exempt."""
 POLL_SECONDS = 0.05
 """How often the channels are polled while the teacher waits."""
+FATES = ("followed", "impossible", "refused", "not_understood", "late", "replaced")
+
+
+def check_pace(pace) -> float | str:
+    """``pace`` as the desk uses it: seconds in [0, ``MAX_PACE``] or ``UNTIL_ADVISED``."""
+    if isinstance(pace, str):
+        text = pace.strip().lower().replace("-", "_").replace(" ", "_")
+        if text == UNTIL_ADVISED:
+            return UNTIL_ADVISED
+        try:
+            pace = float(text)
+        except ValueError:
+            pace = math.nan
+    if isinstance(pace, bool) or not isinstance(pace, (int, float)) or not 0 <= pace <= MAX_PACE:
+        raise UsageError(
+            f"pace = {pace!r} is invalid: give the seconds the robot waits for advice on each "
+            f"decision, from 0 (no waiting) to {MAX_PACE:g}, or {UNTIL_ADVISED!r}"
+        )
+    return float(pace)
+
+
+class WallClock:
+    """The clock of a live session: monotonic seconds, and real sleeping."""
+
+    now = staticmethod(time.monotonic)
+    sleep = staticmethod(time.sleep)
+
+
+class SimulatedClock:
+    """A clock whose ``sleep`` only advances its time: a session with scripted persons runs at
+    full speed with every wait and reaction time as a live one would have them."""
+
+    def __init__(self, start: float = 0.0):
+        self.time = float(start)
+
+    def now(self) -> float:
+        return self.time
+
+    def sleep(self, seconds: float) -> None:
+        self.time += max(float(seconds), 1e-3)
 
 
 @dataclasses.dataclass(frozen=True)
 class HumanAdvice:
-    """One thing the person did: advice (``action`` a class, or ``NO_ACTION`` when nothing was
-    understood, with ``reason``) or a control (``control`` one of pause, resume, stop)."""
+    """One thing a channel reports: advice (``action`` a class, or ``NO_ACTION`` with
+    ``reason``; ``refused`` when the input itself was refused before understanding), a control
+    (``control`` one of ``CONTROLS``), or a notice that is not advice (``event``:
+    ``page_connected`` or ``channel_error``, with ``reason``). ``channel`` is how it came:
+    button, key, typed, voice, microphone or scripted. ``time`` is when it was given (the
+    desk's clock)."""
 
     channel: str
     said: str
     action: int = NO_ACTION
     confidence: float = 0.0
     reason: str = ""
+    refused: bool = False
     control: str = ""
+    event: str = ""
+    nbest: tuple[str, ...] = ()
+    audio: bytes = b""
     time: float = dataclasses.field(default_factory=time.monotonic)
 
 
+@dataclasses.dataclass(frozen=True)
+class DeskView:
+    """What a channel may know when polled: the decision on show (0 before the first), its
+    state, when it was shown (clock time), whether it is open for advice (``waiting``: shown,
+    not yet taken, and not an episode's first action), and the time."""
+
+    decision: int
+    state: int
+    shown_at: float
+    waiting: bool
+    now: float
+
+
 class AdviceChannel(typing.Protocol):
-    """Where a person's advice comes from. ``poll`` returns what arrived since the last call
-    without blocking; ``state`` is the state code the robot waits in (None while busy)."""
+    """Where a person's advice comes from. ``poll`` returns what arrived since the last call,
+    without blocking. A channel with a ``show(status)`` method is also a display."""
 
     name: str
 
-    def poll(self, state: int | None) -> list[HumanAdvice]: ...
+    def poll(self, view: DeskView) -> list[HumanAdvice]: ...
 
     def close(self) -> None: ...
 
 
 @dataclasses.dataclass
-class AdviceRecord:
-    """One row of ``advice.csv``: what was said, about which decision, and what came of it."""
+class DecisionRecord:
+    """One row of ``decisions.csv``: a decision the robot took (times in s since the start)."""
 
-    time: float  # seconds since the session began
-    episode: int  # 1-based
-    step: int  # the action of the episode the advice was for (1-based)
-    state: str  # the state the robot was in, described
-    channel: str
-    said: str
-    understood: str  # the action class, or "" when not understood
-    confidence: float
-    followed: bool
-    note: str = ""
+    decision: int
+    episode: int
+    step: int  # the action of the episode (1-based)
+    state: int
+    shown_at: float
+    decided_at: float | None = None
+    action: str = ""
+    explored: int | str = ""
+    advice_applied: int | str = ""
+    reward: float | str = ""
 
     FIELDS: typing.ClassVar[tuple[str, ...]] = (
-        "time",
+        "decision",
         "episode",
         "step",
         "state",
-        "channel",
-        "said",
-        "understood",
-        "confidence",
-        "followed",
-        "note",
+        "shown_at",
+        "decided_at",
+        "action",
+        "explored",
+        "advice_applied",
+        "reward",
     )
 
 
+@dataclasses.dataclass
+class AdviceRecord:
+    """One row of ``advice.csv``: a piece of advice, the decision on show when it came, the
+    decision it was applied to, and its fate (``FATES``; ``detail`` says why)."""
+
+    advice: int
+    arrived_at: float
+    channel: str
+    said: str
+    nbest: str
+    understood: str
+    confidence: float | str
+    for_decision: int | str
+    applied_to: int | str = ""
+    fate: str = ""
+    reaction_time: float | str = ""
+    detail: str = ""
+    action: int = dataclasses.field(default=NO_ACTION, repr=False)
+    audio: bytes = dataclasses.field(default=b"", repr=False)
+
+    FIELDS: typing.ClassVar[tuple[str, ...]] = (
+        "advice",
+        "arrived_at",
+        "channel",
+        "said",
+        "nbest",
+        "understood",
+        "confidence",
+        "for_decision",
+        "applied_to",
+        "fate",
+        "reaction_time",
+        "detail",
+    )
+
+    @property
+    def followed(self) -> bool:
+        return self.fate == "followed"
+
+    def describe(self) -> str:
+        """One line for the person: what was said, understood as what, and what came of it."""
+        understood = (
+            f" -> {self.understood} {float(self.confidence):.2f}" if self.understood else ""
+        )
+        fate = {
+            "followed": f"followed at decision {self.applied_to}",
+            "impossible": f"not possible in this state (decision {self.applied_to})",
+            "refused": "refused",
+            "not_understood": "not understood",
+            "late": f"late: decision {self.for_decision} was already taken",
+            "replaced": "replaced",
+        }.get(self.fate, self.fate)
+        detail = f" ({self.detail})" if self.detail else ""
+        return f"advice {self.advice} [{self.channel}] {self.said!r}{understood}: {fate}{detail}"
+
+
+class SessionRecords:
+    """What a session did, kept in memory (tests, the final summary); ``apprentice.teaching``
+    subclasses it to write each row to the session folder as it comes."""
+
+    def __init__(self):
+        self.decisions: list[DecisionRecord] = []
+        self.advice: list[AdviceRecord] = []
+        self.events: list[tuple[float, str, str]] = []
+
+    def decision(self, record: DecisionRecord) -> None:
+        self.decisions.append(record)
+
+    def advice_done(self, record: AdviceRecord) -> None:
+        """``record``'s fate is known (its ``audio``, the WAV heard if any, is dropped next)."""
+        self.advice.append(record)
+
+    def event(self, at: float, event: str, detail: str = "") -> None:
+        self.events.append((at, event, detail))
+
+
 class TeachingDesk:
-    """The plain core of the human teacher: collects advice from the channels, applies the
-    busy rule, waits for the person, and keeps the records. One robot, one run."""
+    """The plain core of the human teacher: collects what the channels report, binds advice to
+    decisions by the rule of the module docstring, waits for the person, keeps the records.
+    One robot, one run."""
 
     def __init__(
         self,
         channels: typing.Sequence[AdviceChannel],
-        pace: float,
+        pace: float | str,
         announce: typing.Callable[[str], None] | None = None,
-        clock: typing.Callable[[], float] = time.monotonic,
-        sleep: typing.Callable[[float], None] = time.sleep,
+        clock=None,
+        records: SessionRecords | None = None,
+        waits_for_start: bool = False,
+        correction: float = CORRECTION_SECONDS,
     ):
-        if pace < 0:
-            raise UsageError(
-                f"pace = {pace!r} is invalid: the robot waits at least 0 seconds "
-                "for advice (0 = no waiting)"
-            )
+        self.pace = check_pace(pace)
         self.channels = list(channels)
-        self.pace = float(pace)
-        self.records: list[AdviceRecord] = []
+        self.clock = clock or WallClock()
+        self.log = records if records is not None else SessionRecords()
+        self.correction = float(correction)
+        self.origin = self.clock.now()
+        self.started = not waits_for_start
         self.paused = False
         self.stopped = False
-        self.last_advice = ""
         self._announce = announce or (lambda text: None)
-        self.on_control: typing.Callable[[], None] = lambda: None
-        """Called after pause, resume or stop changed the desk (to redraw a status)."""
-        self._clock = clock
-        self._sleep = sleep
-        self._started = clock()
-        self._pending: list[HumanAdvice] = []
-        self._awaiting: AdviceRecord | None = None
-        self._awaiting_action = NO_ACTION
+        self._displays = [channel for channel in self.channels if hasattr(channel, "show")]
+        self._next_advice = 1
+        self._next_decision = 1
+        self._shown: DecisionRecord | None = None
+        self._recent: collections.deque[DecisionRecord] = collections.deque(maxlen=16)
+        self._candidate: AdviceRecord | None = None
+        self._late: list[AdviceRecord] = []
+        self._applied: AdviceRecord | None = None
+        self._go_on = False
+        self._open = False
+        self._waiting = False
+        self._deadline: float | None = None
+        self._phase = "not started" if waits_for_start else "starting"
+        self._last_action = ""
+        self._fates: collections.deque[str] = collections.deque(maxlen=8)
+        if self.started:
+            self._event("start", "at once")
 
-    def _collect(self, state: int | None) -> None:
+    # -- time and output ---------------------------------------------------------------
+
+    def seconds(self, at: float) -> float:
+        """A clock time as seconds since the desk was made (3 decimals)."""
+        return round(at - self.origin, 3)
+
+    @property
+    def records(self) -> list[AdviceRecord]:
+        """The advice whose fate is known, in that order."""
+        return self.log.advice
+
+    def _event(self, event: str, detail: str = "") -> None:
+        self.log.event(self.seconds(self.clock.now()), event, detail)
+
+    def status(self) -> dict:
+        """What the page shows: the decision on show, what the robot does, the countdown, the
+        newest fates."""
+        shown = self._shown
+        remaining = None
+        if self._waiting and self._deadline is not None and not self.paused:
+            remaining = round(max(self._deadline - self.clock.now(), 0.0), 2)
+        if self.stopped:
+            phase = "stopped"
+        elif self.paused:
+            phase = "paused: press resume"
+        else:
+            phase = self._phase
+        return {
+            "decision": shown.decision if shown else 0,
+            "episode": shown.episode if shown else 0,
+            "step": shown.step if shown else 0,
+            "state": STATES[shown.state].describe() if shown else "",
+            "phase": phase,
+            "waiting": self._waiting and not self.paused,
+            "remaining": remaining,
+            "pace": self.pace,
+            "last_action": self._last_action,
+            "advice": list(self._fates),
+            "started": self.started,
+        }
+
+    def _display(self) -> None:
+        if self._displays:
+            status = self.status()
+            for display in self._displays:
+                display.show(status)
+
+    def _done(self, record: AdviceRecord) -> None:
+        """The fate of ``record`` is known: keep it, and show it on the page and terminal."""
+        assert record.fate in FATES, record.fate
+        self.log.advice_done(record)
+        record.audio = b""
+        line = record.describe()
+        self._fates.appendleft(line)
+        self._announce(line)
+
+    # -- what the channels report --------------------------------------------------------
+
+    def _view(self) -> DeskView:
+        shown = self._shown
+        return DeskView(
+            decision=shown.decision if shown else 0,
+            state=shown.state if shown else START,
+            shown_at=shown.shown_at + self.origin if shown else self.origin,
+            waiting=self._open,
+            now=self.clock.now(),
+        )
+
+    def _collect(self) -> None:
+        view = self._view()
         for channel in self.channels:
-            for advice in channel.poll(state):
-                if advice.control:
+            floor = getattr(channel, "reaction_floor", PERCEPTION_SECONDS)
+            for advice in channel.poll(view):
+                if advice.event:
+                    self._notice(advice)
+                elif advice.control:
                     self._control(advice)
                 else:
-                    self._pending.append(advice)
+                    self._arrive(advice, floor)
+
+    def _notice(self, advice: HumanAdvice) -> None:
+        self._event(advice.event, f"{advice.channel}: {advice.reason}".strip(": "))
+        self._announce(f"{advice.channel}: {advice.reason or advice.event}")
+        if advice.event == "page_connected" and not self.started:
+            self._start(f"page connected ({advice.channel})")
+
+    def _start(self, why: str) -> None:
+        self.started = True
+        self._phase = "starting"
+        self._event("start", why)
+        self._announce(f"the session starts: {why}")
+        self._display()
 
     def _control(self, advice: HumanAdvice) -> None:
-        if advice.control == STOP and not self.stopped:
+        control = advice.control
+        if control == STOP and not self.stopped:
             self.stopped = True
+            self._event("stop", advice.channel)
             self._announce(f"stop ({advice.channel}): the session ends")
-        elif advice.control == PAUSE and not self.paused:
+        elif control == PAUSE and not self.paused:
             self.paused = True
+            self._event("pause", advice.channel)
             self._announce(f"paused ({advice.channel}): resume to go on")
-        elif advice.control == RESUME and self.paused:
+        elif control == RESUME and self.paused:
             self.paused = False
+            self._event("resume", advice.channel)
             self._announce(f"resumed ({advice.channel})")
+        elif control == START_SESSION and not self.started:
+            self._start(f"start ({advice.channel})")
+            return
+        elif control == GO_ON and self._waiting:
+            self._go_on = True
+            self._event("go_on", advice.channel)
         else:
             return
-        self.on_control()
+        self._display()
 
-    def _record(self, advice: HumanAdvice, decision: tuple, note: str = "") -> AdviceRecord:
-        episode, step, state = decision
+    def _decision_at(self, at: float) -> DecisionRecord | None:
+        """The decision advice given at clock time ``at`` is for: the newest shown at or
+        before it (``at`` is already less the reaction floor)."""
+        seconds = self.seconds(at)
+        for decision in reversed(self._recent):
+            if decision.shown_at <= seconds:
+                return decision
+        return None
+
+    def _arrive(self, advice: HumanAdvice, floor: float) -> None:
+        shown = self._decision_at(advice.time - floor)
         record = AdviceRecord(
-            time=round(advice.time - self._started, 3),
-            episode=episode,
-            step=step,
-            state=STATES[state].describe(),
+            advice=self._next_advice,
+            arrived_at=self.seconds(advice.time),
             channel=advice.channel,
             said=advice.said,
+            nbest="|".join(advice.nbest),
             understood=ACTIONS[advice.action] if advice.action >= 0 else "",
             confidence=round(float(advice.confidence), 4),
-            followed=False,
-            note=note or ("" if advice.action >= 0 else f"not understood: {advice.reason}"),
+            for_decision=shown.decision if shown else "",
+            reaction_time=round(self.seconds(advice.time) - shown.shown_at, 3) if shown else "",
+            action=advice.action,
+            audio=advice.audio,
         )
-        self.records.append(record)
-        return record
+        self._next_advice += 1
+        if advice.action < 0:
+            record.fate = "refused" if advice.refused else "not_understood"
+            record.detail = advice.reason
+            self._done(record)
+        elif shown is None:
+            record.fate = "refused"
+            record.detail = (
+                "no decision was on show" if self.started else "the session had not started"
+            )
+            self._done(record)
+        elif shown is self._shown and self._open:
+            self._replace_candidate(record)
+        elif shown is self._shown:
+            self._late.append(record)  # the next decision's state decides (rule 3)
+        else:
+            record.fate = "late"
+            record.detail = f"decision {shown.decision} was already taken"
+            self._done(record)
+        self._display()
+
+    def _replace_candidate(self, record: AdviceRecord) -> None:
+        if self._candidate is not None:
+            old = self._candidate
+            old.fate = "replaced"
+            old.detail = f"replaced by advice {record.advice}"
+            self._done(old)
+        self._candidate = record
+
+    # -- the decisions -------------------------------------------------------------------
+
+    def wait_to_start(self) -> None:
+        """Hold until the session has started (the page connected, or "start"), or stop."""
+        announced = False
+        while not self.started and not self.stopped:
+            if not announced:
+                self._announce("waiting for the teaching page to connect (or type start)")
+                self._display()
+                announced = True
+            self._collect()
+            if not self.started:
+                self.clock.sleep(POLL_SECONDS)
 
     def poll_while_busy(self) -> None:
-        """Collect what arrived while the robot was busy (it counts for the next decision)."""
-        self._collect(None)
+        """Collect what arrived while the robot acts (advice for a decision already taken)."""
+        self._collect()
 
-    def decide(self, state: int, episode: int, step: int) -> HumanAdvice | None:
-        """The advice for the decision on action ``step`` of ``episode`` in ``state``: wait up to
-        ``pace`` seconds (however long a pause lasts) and apply the busy rule."""
-        self._collect(state)
-        deadline = self._clock() + self.pace
-        waiting_said = False
-        while not self.stopped:
-            if self.paused:
-                self._sleep(POLL_SECONDS)
-                self._collect(state)
-                deadline = self._clock() + self.pace
-                continue
-            if any(advice.action >= 0 for advice in self._pending):
-                break
-            if self._clock() >= deadline:
-                break
-            if not waiting_said:
-                self._announce(
-                    f"episode {episode}, action {step}: {STATES[state].describe()}"
-                    f" | waiting {self.pace:g} s for advice"
+    def show(self, state: int, episode: int, step: int, takes_advice: bool) -> DecisionRecord:
+        """A new decision, on show from now: the state the robot is in, action ``step`` of
+        ``episode``. Late advice for the previous decision is settled here (rule 3)."""
+        self._collect()
+        previous = self._shown
+        decision = DecisionRecord(
+            decision=self._next_decision,
+            episode=episode,
+            step=step,
+            state=state,
+            shown_at=self.seconds(self.clock.now()),
+        )
+        self._next_decision += 1
+        self._shown = decision
+        self._recent.append(decision)
+        self._settle_late(previous, decision if takes_advice else None)
+        self._phase = "waiting for advice" if takes_advice else "the robot's own first action"
+        self._open = takes_advice
+        self._waiting = takes_advice and self.pace != 0
+        self._deadline = None
+        if self._waiting and self.pace != UNTIL_ADVISED:
+            self._deadline = self.clock.now() + float(self.pace)
+        wait = (
+            f"waiting {self.pace:g} s for advice"
+            if isinstance(self.pace, float)
+            else "waiting until advised (go on: the robot decides alone)"
+        )
+        doing = (wait if self.pace != 0 else "not waiting") if takes_advice else "its own action"
+        self._announce(
+            f"decision {decision.decision} (episode {episode}, action {step}): "
+            f"{STATES[state].describe()} | {doing}"
+        )
+        self._display()
+        return decision
+
+    def _settle_late(self, previous: DecisionRecord | None, new: DecisionRecord | None) -> None:
+        late, self._late = self._late, []
+        carries = (
+            new is not None
+            and previous is not None
+            and previous.state == new.state
+            and previous.episode == new.episode
+        )
+        for record in late:
+            if carries:
+                record.detail = (
+                    f"late for decision {record.for_decision}; decision {new.decision} is in "
+                    "the same state"
                 )
-                waiting_said = True
-            self._sleep(min(POLL_SECONDS, max(deadline - self._clock(), 0.0)))
-            self._collect(state)
-        return self._take(state, episode, step)
+                self._replace_candidate(record)
+            else:
+                record.fate = "late"
+                record.detail = f"decision {record.for_decision} was already taken"
+                self._done(record)
 
-    def _take(self, state: int, episode: int, step: int) -> HumanAdvice | None:
-        decision = (episode, step, state)
-        self._pending.sort(key=lambda advice: advice.time)
-        understood = [advice for advice in self._pending if advice.action >= 0]
-        chosen = understood[-1] if understood else None
-        for advice in self._pending:
-            if advice is chosen:
+    def decide(self) -> HumanAdvice | None:
+        """Wait for advice on the decision on show (see the module docstring); return the
+        advice applied to it, or None. Holds however long a pause lasts."""
+        decision = self._shown
+        while not self.stopped:
+            self._collect()
+            if self.paused:
+                self._display()
+                self.clock.sleep(POLL_SECONDS)
+                if self._deadline is not None:
+                    self._deadline = self.clock.now() + float(self.pace)  # afresh on resume
                 continue
-            note = "superseded by later advice" if advice.action >= 0 else ""
-            self._record(advice, decision, note)
-        self._pending = []
-        if chosen is not None:
-            self._awaiting = self._record(chosen, decision)
-            self._awaiting_action = chosen.action
-            self.last_advice = (
-                f"{chosen.said} ({chosen.channel}) -> {ACTIONS[chosen.action]}"
-                f" {chosen.confidence:.2f}"
-            )
-            self._announce(
-                f"advice: {chosen.said!r} ({chosen.channel}) -> "
-                f"{ACTIONS[chosen.action]}, confidence {chosen.confidence:.2f}"
-            )
-        return chosen
+            if not self._waiting or self._go_on:
+                break
+            now = self.clock.now()
+            ends = self._deadline if self._deadline is not None else math.inf
+            if self._candidate is not None:
+                window = self.correction if self._candidate.channel in CORRECTED_CHANNELS else 0
+                ends = min(ends, self._candidate.arrived_at + self.origin + window)
+            if now >= ends:
+                break
+            self.clock.sleep(min(POLL_SECONDS, max(ends - now, 0.0)))
+        self._go_on = False
+        self._open = self._waiting = False
+        decision.decided_at = self.seconds(self.clock.now())
+        applied, self._candidate = self._candidate, None
+        self._phase = "acting"
+        if applied is None:
+            self._display()
+            return None
+        applied.applied_to = decision.decision
+        decision.advice_applied = applied.advice
+        self._applied = applied
+        self._display()
+        return HumanAdvice(
+            channel=applied.channel,
+            said=applied.said,
+            action=applied.action,
+            confidence=float(applied.confidence),
+        )
 
-    def skip(self, state: int, episode: int, step: int, why: str) -> None:
-        """A decision the learner takes no advice for: drop pending advice at an episode's end
-        (``why`` = "dropped: ...") or keep it for the next decision (any other ``why``)."""
-        self._collect(None)
-        if why.startswith("dropped"):
-            for advice in self._pending:
-                self._record(advice, (episode, step, state), why)
-            self._pending = []
+    def acted(self, action: int, explored: bool | None = None) -> None:
+        """The learner's command for the decision on show: settles the applied advice's fate."""
+        decision = self._shown
+        if decision is None or decision.action:
+            return
+        followed = self._applied is not None and action == self._applied.action
+        decision.action = ACTIONS[action] if action >= 0 else ("reset" if action == RESET else "")
+        decision.explored = "" if explored is None else int(bool(explored) and not followed)
+        self._last_action = decision.action
+        if self._applied is not None:
+            record, self._applied = self._applied, None
+            if followed:
+                record.fate = "followed"
+            else:
+                record.fate = "impossible"
+                record.detail = f"not afforded in this state; the robot chose {decision.action}"
+            self._done(record)
+        self._display()
 
-    def learner_acted(self, action: int) -> None:
-        """The learner's command for the decision the last advice was for."""
-        if self._awaiting is not None:
-            self._awaiting.followed = action == self._awaiting_action
-            if action == RESET:
-                self._awaiting.note = "the episode was cut at its action limit"
-            elif not self._awaiting.followed:
-                self._awaiting.note = "not afforded here: the learner chose its own action"
-            self._awaiting = None
+    def outcome(self, reward: float) -> None:
+        """The reward after the decision on show: its row is complete."""
+        decision = self._shown
+        if decision is not None and decision.action and decision.reward == "":
+            decision.reward = float(reward)
+            self.log.decision(decision)
+
+    def episode_ended(self, episode: int, why: str) -> None:
+        """No decision follows in this episode (the table is clean, or the episode was cut)."""
+        self._collect()
+        self._settle_late(self._shown, None)
+        self._phase = f"episode {episode} {why}"
+        self._event("episode_end", f"episode {episode} {why}")
+        self._display()
 
     def close(self) -> None:
+        """Settle what is still open (the last decision's row, late advice) and close the
+        channels."""
+        self._collect()
+        self._settle_late(self._shown, None)
+        if self._candidate is not None:
+            record, self._candidate = self._candidate, None
+            record.fate = "late"
+            record.detail = "the session ended before the robot took it"
+            self._done(record)
+        decision = self._shown
+        if decision is not None and decision.action and decision.reward == "":
+            self.log.decision(decision)
+        self._phase = "ended"
+        self._display()
         for channel in self.channels:
             channel.close()
+
+
+def explore_flags(keys: np.ndarray, epsilon: float) -> typing.Callable[[int], bool]:
+    """Whether the learner of run key ``keys[0]`` explored at the observation ``step`` (its
+    epsilon-greedy draw; see ``learning_rules.epsilon_greedy``)."""
+    from apprentice.systems.learning.learning_rules import STREAM_EXPLORE
+    from apprentice.systems.task import counter_rng
+
+    keys = np.asarray(keys[:1], dtype=np.uint64)
+
+    def explored(step: int) -> bool:
+        draw = counter_rng.uniform_streams(keys, np.array([step]), (STREAM_EXPLORE,))
+        return bool(draw[0, 0] < epsilon)
+
+    return explored
 
 
 @dataclasses.dataclass
 class _Progress:
     """The teacher's view of the run: the newest observation step handled, the command
-    sequence seen, the episode and the action being decided."""
+    sequence seen, the episode and the action being decided, the step decided on."""
 
     heard: HeardInstruction
     observation: Observation
@@ -272,7 +681,7 @@ class _Progress:
     command_sequence: int = 0
     episode: int = 1
     step: int = 1
-    last_action: str = ""
+    decision_step: int = -1
 
     def __deepcopy__(self, memo):
         return dataclasses.replace(self)
@@ -281,22 +690,22 @@ class _Progress:
 class HumanTeacher(LeafSystem):
     """Inputs "observation" (the robot's) and "command" (the learner's); outputs "heard" and
     "observation" (the robot's, once the teacher has dealt with it: connect the learner and the
-    affordance predictor to it).
-
-    ``status`` (optional) is called with the lines to show the person (e.g. a Meshcat text
-    panel's ``SetText``) whenever something changes.
+    affordance predictor to it, so the robot is never decided on before the person had their
+    say). ``max_actions``: the learner's episode limit (no decision is shown past it);
+    ``explored``: the learner's exploration draw per observation step (for the records).
     """
 
     def __init__(
         self,
         desk: TeachingDesk,
         period: float,
-        status: typing.Callable[[list[str]], None] | None = None,
+        max_actions: int,
+        explored: typing.Callable[[int], bool] | None = None,
     ):
         super().__init__()
-        self.set_name("human_teacher")
         self.desk = desk
-        self._status = status
+        self._max_actions = int(max_actions)
+        self._explored = explored
         self._state = self.DeclareAbstractState(
             AbstractValue.Make(
                 _Progress(
@@ -329,7 +738,15 @@ class HumanTeacher(LeafSystem):
     def stopped(self) -> bool:
         return self.desk.stopped
 
+    def _acted(self, progress: _Progress, command: ActionCommand) -> None:
+        action = int(command.action[0])
+        explored = None
+        if self._explored is not None and action >= 0:
+            explored = self._explored(progress.decision_step)
+        self.desk.acted(action, explored)
+
     def _listen(self, context, state) -> None:
+        self.desk.wait_to_start()
         progress = dataclasses.replace(context.get_abstract_state(self._state).get_value())
         observation = self._observation.Eval(context)
         command = self._command.Eval(context)
@@ -341,10 +758,8 @@ class HumanTeacher(LeafSystem):
         robot_state = int(observation.state[0])
         if int(command.sequence[0]) > progress.command_sequence:
             progress.command_sequence = int(command.sequence[0])
-            self.desk.learner_acted(int(command.action[0]))
-            progress.last_action = _describe_command(
-                int(command.action[0]), bool(observation.succeeded[0])
-            )
+            self._acted(progress, command)
+        self.desk.outcome(float(observation.reward[0]))
         reset = int(command.action[0]) == RESET or step == 0
         if reset and step > 0:
             progress.episode += 1
@@ -352,17 +767,13 @@ class HumanTeacher(LeafSystem):
             progress.step = 1
         heard = HeardInstruction.silent(1)
         if bool(observation.terminated[0]) or robot_state == FINAL:
-            self.desk.skip(
-                robot_state, progress.episode, progress.step, "dropped: the episode ended"
-            )
-        elif reset:
-            self.desk.skip(robot_state, progress.episode, progress.step, "episode start")
-            progress.step = 2
+            self.desk.episode_ended(progress.episode, "finished: the table is clean")
+        elif progress.step > self._max_actions:
+            self.desk.episode_ended(progress.episode, f"cut at {self._max_actions} actions")
         else:
-            self.desk.on_control = lambda: self._show(progress, robot_state, waiting=True)
-            if self.desk.pace > 0:
-                self._show(progress, robot_state, waiting=True)
-            advice = self.desk.decide(robot_state, progress.episode, progress.step)
+            self.desk.show(robot_state, progress.episode, progress.step, takes_advice=not reset)
+            progress.decision_step = step
+            advice = self.desk.decide()
             if advice is not None:
                 heard = HeardInstruction(
                     action=np.array([advice.action]),
@@ -371,50 +782,20 @@ class HumanTeacher(LeafSystem):
                     correct=np.array([bool(OPTIMAL_ACTIONS[robot_state, advice.action])]),
                     step=np.array([step]),
                 )
-            self.desk.on_control = lambda: None
             progress.step += 1
         progress.heard = heard
         progress.observation = observation
-        self._show(progress, robot_state, waiting=False)
         state.get_mutable_abstract_state(self._state).set_value(progress)
 
     def _after_decision(self, context) -> None:
-        """Resolve whether the learner followed the last advice as soon as it has decided."""
+        """Settle the applied advice's fate as soon as the learner has decided."""
         progress = context.get_abstract_state(self._state).get_value()
         command = self._command.Eval(context)
         if int(command.sequence[0]) > progress.command_sequence:
-            self.desk.learner_acted(int(command.action[0]))
-
-    def _show(self, progress: _Progress, robot_state: int, waiting: bool) -> None:
-        if self._status is None:
-            return
-        if self.desk.stopped:
-            doing = "stopped"
-        elif self.desk.paused:
-            doing = "paused: press resume"
-        elif waiting and self.desk.pace > 0:
-            doing = f"waiting {self.desk.pace:g} s for advice"
-        else:
-            doing = "acting"
-        self._status(
-            [
-                f"episode {progress.episode}, action {progress.step}: {doing}",
-                f"state: {STATES[robot_state].describe()}",
-                f"last action: {progress.last_action or '-'}",
-                f"last advice: {self.desk.last_advice or '-'}",
-            ]
-        )
+            self._acted(progress, command)
 
     def _calc_observation(self, context, output) -> None:
         output.set_value(context.get_abstract_state(self._state).get_value().observation)
 
     def _calc_heard(self, context, output) -> None:
         output.set_value(context.get_abstract_state(self._state).get_value().heard)
-
-
-def _describe_command(action: int, succeeded: bool) -> str:
-    if action == RESET:
-        return "new episode"
-    if action < 0:
-        return "-"
-    return ACTIONS[action] + ("" if succeeded else " (failed)")

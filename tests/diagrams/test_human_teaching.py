@@ -14,6 +14,7 @@ from apprentice.systems.task.task_model import (
     DROP_CUP,
     FINAL,
     START,
+    STATES,
     TRANSITIONS,
 )
 
@@ -52,10 +53,16 @@ def greedy_actions(q, limit=100):
 def test_a_person_advising_the_optimal_action_teaches_the_13_action_policy(seed):
     state, teacher = teach(human_config(12, seed), [ScriptedPerson()])
     assert greedy_actions(state.q[0]) == 13
-    # The learner followed every piece of advice, and the records say so.
+    # The learner followed every piece of advice, on the decision it was given for.
     records = teacher.desk.records
     assert len(records) == state.advice_heard[0] == state.advice_followed[0] > 0
     assert all(record.followed for record in records)
+    assert all(record.applied_to == record.for_decision for record in records)
+    decisions = teacher.desk.log.decisions
+    assert len(decisions) == state.episode_actions[0].sum()
+    assert [d.advice_applied for d in decisions if d.advice_applied != ""] == [
+        r.advice for r in records
+    ]
     assert state.advice_correct[0] == state.advice_followed[0]
     # Only the first action of an episode is the learner's own; the rest is a shortest path.
     worst_start = max(
@@ -68,11 +75,17 @@ def test_advice_that_is_not_afforded_is_logged_and_not_followed():
     class DropCup:
         name = "test"
 
-        def poll(self, robot_state):
-            if robot_state is None:
+        reaction_floor = 0.0
+
+        def __init__(self):
+            self.advised = 0
+
+        def poll(self, view):
+            if not view.waiting or view.decision == self.advised:
                 return []
+            self.advised = view.decision
             return [
-                HumanAdvice(channel=self.name, said="drop the cup", action=DROP_CUP, confidence=0.9)
+                HumanAdvice(channel="typed", said="drop the cup", action=DROP_CUP, confidence=0.9)
             ]
 
         def close(self):
@@ -85,16 +98,16 @@ def test_advice_that_is_not_afforded_is_logged_and_not_followed():
     records = teacher.desk.records
     followed = [r for r in records if r.followed]
     assert len(followed) == state.advice_followed[0]
-    cut = [r for r in records if r.note == "the episode was cut at its action limit"]
-    assert len(cut) == 2
-    records = [r for r in records if r not in cut]
     assert state.advice_heard[0] == len(records)
+    # No decision is shown past the episode limit: the learner ends the episode there.
+    assert [e for e in teacher.desk.log.events if e[1] == "episode_end"][0][2] == (
+        "episode 1 cut at 300 actions"
+    )
+    state_of = {d.decision: STATES[d.state] for d in teacher.desk.log.decisions}
     for record in records:
-        held_cup = "held=cup" in record.state and "hand=home" not in record.state
-        assert record.followed == held_cup
-        assert record.note == (
-            "" if held_cup else "not afforded here: the learner chose its own action"
-        )
+        shown = state_of[record.applied_to]
+        held_cup = shown.held == "cup" and shown.hand != "home"
+        assert record.fate == ("followed" if held_cup else "impossible")
 
 
 def test_the_teacher_speaks_the_hearing_message():
@@ -102,16 +115,20 @@ def test_the_teacher_speaks_the_hearing_message():
     cleaning = MakeCleaningDiagram(config, "teach", [0], human={"channels": [ScriptedPerson()]})
     teacher = cleaning.diagram.GetSubsystemByName("human_teacher")
     context = teacher.CreateDefaultContext()
-    assert isinstance(teacher.GetOutputPort("heard").Allocate().get_value(), HeardInstruction)
+    heard = teacher.GetOutputPort("heard").Eval(context)
+    assert isinstance(heard, HeardInstruction) and heard.action.tolist() == [-1]
+    relayed = teacher.GetOutputPort("observation").Eval(context)
+    assert relayed.state.tolist() == [START] and relayed.step.tolist() == [0]
     assert (
         cleaning.learner.GetInputPort("heard").Allocate().get_value().__class__ is HeardInstruction
     )
-    assert context is not None
 
 
 def test_a_human_teacher_config_is_checked():
     with pytest.raises(ConfigError, match="teacher.human.pace"):
         human_config(1, pace=-1)
+    with pytest.raises(ConfigError, match="teacher.human.pace"):
+        human_config(1, pace=1e308)
     with pytest.raises(ConfigError, match="teacher.human.channels"):
         human_config(1, channels="[telepathy]")
     with pytest.raises(ConfigError, match="teacher.human.listen"):

@@ -1,7 +1,10 @@
-"""The person's channels: keyboard through a pipe, WAV files in a folder, the scripted person,
-utterance cutting for the microphone, and clear errors where a channel cannot listen."""
+"""The person's channels: keyboard through a pipe, WAV files in a folder, the scripted
+persons, utterance cutting for the microphone, clear errors where a channel cannot listen, and
+hostile input held (oversized or undecodable lines, floods, huge or unreadable WAV entries)."""
 
+import io
 import os
+import struct
 import time
 
 import numpy as np
@@ -9,7 +12,9 @@ import pytest
 
 from apprentice.systems.learning.advice_channels import (
     ACTION_KEYS,
+    MAX_LINE_BYTES,
     ChannelError,
+    DelayedPerson,
     KeyboardChannel,
     MicrophoneChannel,
     ScriptedPerson,
@@ -17,6 +22,7 @@ from apprentice.systems.learning.advice_channels import (
     button_label,
     split_utterances,
 )
+from apprentice.systems.learning.human_teacher import DeskView
 from apprentice.systems.task.task_model import ACTIONS, GET_SPONGE, OPTIMAL_ACTIONS, START
 
 
@@ -46,7 +52,7 @@ def test_keyboard_lines_through_a_pipe_are_understood_in_free_words(understandin
         channel.close()
     grab, question, pause, resume = said
     assert (grab.channel, grab.said, grab.action) == (
-        "keyboard",
+        "typed",
         "could you grab the sponge",
         GET_SPONGE,
     )
@@ -117,11 +123,27 @@ def test_utterances_are_cut_at_half_a_second_of_silence():
     assert [(round(a / rate, 2), round(b / rate, 2)) for a, b in spans] == [(0.4, 1.8)]
 
 
-def test_the_scripted_person_advises_a_shortest_path_action_only_when_asked():
+def view(decision, waiting=True, shown_at=10.0, now=10.0, state=START):
+    return DeskView(decision=decision, state=state, shown_at=shown_at, waiting=waiting, now=now)
+
+
+def test_the_scripted_person_advises_once_per_decision_open_for_advice():
     person = ScriptedPerson()
-    assert person.poll(None) == []
-    (advice,) = person.poll(START)
+    assert person.poll(None) == [] and person.poll(view(1, waiting=False)) == []
+    (advice,) = person.poll(view(2))
     assert OPTIMAL_ACTIONS[START, advice.action] and advice.confidence == 1.0
+    assert person.poll(view(2)) == []
+
+
+def test_the_delayed_person_advises_its_reaction_time_after_a_decision_is_shown():
+    person = DelayedPerson(lambda rng: 2.0, seed=0)
+    assert person.poll(view(1, shown_at=10.0, now=10.5)) == []
+    assert person.poll(view(1, shown_at=10.0, now=11.9)) == []
+    (advice,) = person.poll(view(1, shown_at=10.0, now=12.05))
+    assert advice.time == 12.0 and OPTIMAL_ACTIONS[START, advice.action]
+    # The robot moved on without waiting: the person still clicks for what they saw.
+    assert person.poll(view(2, shown_at=13.0, now=13.0, state=3)) == []
+    assert len(person.poll(view(3, shown_at=16.0, now=16.0, state=5))) == 1
 
 
 def test_every_button_has_its_own_shortcut():
@@ -130,3 +152,76 @@ def test_every_button_has_its_own_shortcut():
     assert "KeyH" not in ACTION_KEYS.values()  # the Meshcat page hides its controls on H
     assert button_label("go left") == "go left [arrow left]"
     assert button_label("pause") == "pause [p]"
+    assert button_label("go on") == "go on [n]"
+
+
+def keyboard_from(data: bytes, understanding, count, timeout=30.0):
+    channel = KeyboardChannel(io.BytesIO(data), understanding)
+    said = poll_until(channel, count, timeout)
+    channel.close()
+    return said
+
+
+def test_an_undecodable_or_oversized_line_is_refused_by_itself(understanding):
+    data = b"go left\n\xff\xfe go right\n" + b"x" * (10 * 2**20) + b"\nget the sponge\n"
+    said = keyboard_from(data, understanding, 4)
+    assert [(a.refused, a.action) for a in said] == [
+        (False, ACTIONS.index("go left")),
+        (True, -1),
+        (True, -1),
+        (False, GET_SPONGE),
+    ]
+    assert "not UTF-8" in said[1].reason
+    assert f"longer than {MAX_LINE_BYTES} bytes" in said[2].reason
+    assert len(said[2].said) < 40
+
+
+def test_a_flood_of_lines_is_bounded_without_understanding_each(understanding):
+    started = time.monotonic()
+    said = keyboard_from(b"go left\n" * 1_000_000, understanding, 12, timeout=20.0)
+    time.sleep(0.5)
+    assert time.monotonic() - started < 20.0
+    understood = [a for a in said if not a.refused]
+    dropped = [a for a in said if a.refused]
+    assert 1 <= len(understood) <= 12
+    assert dropped and "dropped" in dropped[0].reason
+
+
+def sparse_wav(path, data_bytes):
+    """A 16 kHz mono 16-bit WAV whose header says ``data_bytes`` of samples, written sparse."""
+    header = b"RIFF" + struct.pack("<I", 36 + data_bytes) + b"WAVEfmt "
+    header += struct.pack("<IHHIIHH", 16, 1, 1, 16000, 32000, 2, 16)
+    header += b"data" + struct.pack("<I", data_bytes)
+    with open(path, "wb") as handle:
+        handle.write(header)
+        handle.truncate(len(header) + data_bytes)
+
+
+def test_a_huge_wav_is_refused_by_its_header_without_being_read(tmp_path, monkeypatch):
+    import soundfile
+
+    def no_reading(*args, **kwargs):
+        raise AssertionError("the samples were read")
+
+    monkeypatch.setattr(soundfile, "read", no_reading)
+    channel = WavFolderChannel(tmp_path, understanding=None, poll_seconds=0.02)
+    sparse_wav(tmp_path / "huge.wav", 2**30)
+    (advice,) = poll_until(channel, 1, timeout=10.0)
+    channel.close()
+    assert advice.refused and advice.said == "huge.wav"
+    assert "by its header" in advice.reason and "not read" in advice.reason
+
+
+def test_a_dangling_link_or_a_fifo_is_skipped_and_listening_goes_on(tmp_path):
+    channel = WavFolderChannel(tmp_path, understanding=None, poll_seconds=0.02)
+    (tmp_path / "gone.wav").symlink_to(tmp_path / "nowhere.wav")
+    os.mkfifo(tmp_path / "pipe.wav")
+    time.sleep(0.2)
+    (tmp_path / "late.wav").write_bytes(b"not a wav file")
+    said = poll_until(channel, 3, timeout=10.0)
+    channel.close()
+    notices = sorted(a.reason for a in said if a.event == "channel_error")
+    assert notices[0].startswith("skipped gone.wav")
+    assert notices[1] == "skipped pipe.wav: not a regular file (a FIFO, device or folder)"
+    (heard,) = [a for a in said if not a.event]
+    assert heard.said == "late.wav" and "not a readable WAV file" in heard.reason

@@ -109,6 +109,23 @@ def prepare_reproduce(config: ExperimentConfig, out: str | Path, workers: int) -
     return folder
 
 
+def replayed_speech(config: ExperimentConfig) -> dict[str, dict]:
+    """Per set-up with a teacher, which speech cache entries its hearing replayed: the hash of
+    them all and how many came from the user's cache in place of shipped ones."""
+    from apprentice.diagrams.speech_settings import load_replay_table, speech_settings
+
+    settings = speech_settings(config.hearing)
+    replayed = {}
+    for setup in config.setups:
+        if setup.teacher:
+            table = load_replay_table(settings, setup.microphone, setup.placement)
+            replayed[setup.name] = {
+                "replayed_sha256": table.replayed_sha256,
+                "user_entries": table.user_entries,
+            }
+    return replayed
+
+
 def reproduce(
     config: ExperimentConfig, out: str | Path, workers: int, progress: bool = True
 ) -> dict:
@@ -118,8 +135,15 @@ def reproduce(
     tasks = plan_tasks(config, names)
     run_missing_tasks(config, folder, tasks, workers, progress)
     results = {name: gather_setup(folder, tasks, name) for name in names}
+    answers = load_affordance_answers(config.affordance.model, config.affordance.weights)
     summary = {
         "config": "config.yaml",
+        "affordance": {
+            "model": answers.model,
+            "weights": str(answers.weights),
+            "weights_sha256": answers.weights_sha256,
+            "answers_sha256": answers.answers_sha256,
+        },
         "setups": {
             name: summarise_setup(
                 config, config.setup(name), arrays, setup_sentence_accuracy(config, name)
@@ -127,6 +151,8 @@ def reproduce(
             for name, arrays in results.items()
         },
     }
+    if config.hearing.mode == "speech" and config.hearing.speech != "live":
+        summary["speech_cache"] = replayed_speech(config)
     write_atomically(folder.root / "episodes.csv", episodes_csv(results))
     write_atomically(
         folder.root / "qtables.npz",

@@ -27,6 +27,7 @@ from apprentice.systems.learning.learning_rules import LEARNING_RULES
 from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS
 from apprentice.systems.speech.voices import ENGINES as VOICE_ENGINES
 from apprentice.systems.speech.voices import is_voice_name
+from apprentice.systems.yaml_file import read_bytes_at_most
 
 SPEECH_VOICES = ("piper:joe", "flite:slt", "flite:rms", "flite:awb", "flite:kal16")
 """The teacher's default voices on the speech path (flite's need Debian's flite to render; the
@@ -402,9 +403,14 @@ def load_config(
     return validate(config)
 
 
+SCENARIO_LIMIT = 4 * 1024 * 1024
+"""The largest scenario file read (bytes): the shipped ones are a few kB; a larger file is
+refused by its size before it is read."""
+
+
 def _read_text(path: Path) -> str:
     try:
-        return path.read_bytes().decode("utf-8")
+        return read_bytes_at_most(path, SCENARIO_LIMIT, "scenario file", ConfigError).decode()
     except UnicodeDecodeError as error:
         raise ConfigError(
             f"scenario file {path}: not UTF-8 text (byte {error.start}); save it as UTF-8"
@@ -416,14 +422,20 @@ def _read_text(path: Path) -> str:
 def _check_sections(data, schema, origin: str, where: str = "") -> None:
     """YAML data for the dataclass ``schema`` must be a mapping, and so must each section and
     each element of a list of sections inside it (Drake's loader asserts rather than saying
-    which). Unknown keys are left to Drake's loader, which names them."""
+    which), and a key that is no field is named with the known ones (as ``--grid`` does)."""
     if not isinstance(data, dict):
         raise ConfigError(
             f"{origin}: {where or 'the file'} must be a mapping of fields "
             f"(field: value), not {data!r}"
         )
     hints = typing.get_type_hints(schema)
+    known = [field.name for field in dataclasses.fields(schema)]
     for key, value in data.items():
+        if key not in known:
+            raise ConfigError(
+                f"{origin}: {where or 'the config'} has no field {key!r} (known: "
+                f"{', '.join(known)})"
+            )
         hint = hints.get(key)
         name = f"{where}.{key}" if where else str(key)
         if dataclasses.is_dataclass(hint):

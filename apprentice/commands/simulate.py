@@ -133,6 +133,7 @@ def _qtable_values(args) -> np.ndarray:
     try:
         if not zipfile.is_zipfile(path):
             raise ValueError("not an .npz archive, or a truncated one")
+        _check_qtable_size(path)
         with np.load(path) as tables:
             if args.qtable_setup not in tables:
                 raise UsageError(
@@ -170,6 +171,23 @@ def _qtable_values(args) -> np.ndarray:
             f"the table; give the Q-tables of a finished run"
         )
     return values
+
+
+QTABLE_LIMIT = 256 * 1024 * 1024
+"""The largest Q-tables file read, and the largest table in it once unpacked (bytes): a
+reproduce run's is 46 x 8 x 8 bytes per run and set-up (294 kB for 100 runs)."""
+
+
+def _check_qtable_size(path: Path) -> None:
+    """Refuse by size, before anything is read whole: the file, and each table unpacked."""
+    with zipfile.ZipFile(path) as archive:
+        largest = max((member.file_size for member in archive.infolist()), default=0)
+    if max(path.stat().st_size, largest) > QTABLE_LIMIT:
+        raise UsageError(
+            f"--qtable {path} holds {max(path.stat().st_size, largest) / 2**20:.0f} MB, more "
+            f"than the {QTABLE_LIMIT / 2**20:.0f} MB Q-tables can be; give the qtables.npz of "
+            f"a run folder of `apprentice reproduce`"
+        )
 
 
 def _first_line(error: BaseException) -> str:

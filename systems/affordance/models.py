@@ -8,10 +8,13 @@ trained by Levenberg-Marquardt, and ``onehot``, our one-hot classifier. Trained 
 A predictor's answer depends only on (state, action), 368 inputs, so all a learner needs of a
 network is its (46, 8) table of answers (``AffordanceAnswers``). ``load_affordance_answers``
 keeps that table beside the weights, in ``<weights>.answers.json``, keyed by the SHA-256 of the
-weights file: while the weights are unchanged it is read back without importing torch (torch's
-import is most of a run's start-up); when it is missing, stale (other weights, another format
-or task size) or damaged, the network is loaded with torch, evaluated on the 368 inputs, and the
-table written again. The shipped weights ship with their tables.
+weights file, with the table's own hash (``table_sha256``): while the weights are unchanged
+and the table matches its hash it is read back without importing torch (torch's import is most
+of a run's start-up); when it is missing, stale (other weights, another format or task size),
+damaged or edited (a table that does not match its hash; said on stderr), the network is loaded
+with torch, evaluated on the 368 inputs, and the table written again. The shipped weights ship
+with their tables. ``AffordanceAnswers.answers_sha256`` names the table a run used (recorded in
+``summary.json``).
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import dataclasses
 import hashlib
 import json
 import pathlib
+import sys
 
 import numpy as np
 
@@ -28,11 +32,19 @@ from apprentice.systems.affordance.common import AffordanceModel, AffordanceWeig
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import UsageError
 from apprentice.systems.task.task_model import NOT_AFFORDED, NUM_ACTIONS, NUM_STATES
+from apprentice.systems.yaml_file import read_bytes_at_most
 
 MODEL_NAMES = ("dmlp", "onehot")
 
-ANSWERS_FORMAT = 1
-"""Version of the answers file; bump it when a predictor's decoding of its outputs changes."""
+WEIGHTS_LIMIT = 64 * 1024 * 1024
+"""The largest weights file read (bytes; the shipped ones are 7 and 21 kB): a larger one is
+refused by its size before it is read."""
+
+ANSWERS_FORMAT = 2
+"""Version of the answers file; bump it when a predictor's decoding of its outputs changes
+(2: the table's own hash, ``table_sha256``)."""
+ANSWERS_LIMIT = 1024 * 1024
+"""An answers file larger than this (bytes; they are about 1.3 kB) is not read: recomputed."""
 
 
 def check_model_name(name: str) -> None:
@@ -89,6 +101,11 @@ class AffordanceAnswers:
     weights_sha256: str
     table: np.ndarray
 
+    @property
+    def answers_sha256(self) -> str:
+        """The table's hash (``table_sha256``): which answers a run used."""
+        return table_sha256(self.weights_sha256, self.table)
+
     def predict_table(self) -> np.ndarray:
         """The table, as ``AffordanceModel.predict_table`` gives it (a fresh copy)."""
         return self.table.copy()
@@ -110,7 +127,15 @@ def load_affordance_answers(name: str, weights: str = "") -> AffordanceAnswers:
             f"affordance weights file {path} does not exist; run "
             f"`apprentice train-affordances` to write it again"
         )
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    try:
+        weights_bytes = read_bytes_at_most(
+            path, WEIGHTS_LIMIT, "affordance weights file", AffordanceWeightsError
+        )
+    except OSError as error:
+        raise AffordanceWeightsError(
+            f"affordance weights file {path} cannot be read ({error.strerror})"
+        ) from None
+    digest = hashlib.sha256(weights_bytes).hexdigest()
     table = _read_answers(answers_path(path), name, digest)
     if table is None:
         table = np.asarray(load_affordance_model(name, str(path)).predict_table(), np.int64)
@@ -120,9 +145,12 @@ def load_affordance_answers(name: str, weights: str = "") -> AffordanceAnswers:
 
 
 def _read_answers(path: pathlib.Path, name: str, digest: str) -> np.ndarray | None:
-    """The table of an answers file that belongs to these weights, or None (missing, stale or
-    damaged: the caller computes it again)."""
+    """The table of an answers file that belongs to these weights and is whole, or None
+    (missing, stale, damaged, or a table that does not match its own hash: the caller computes
+    it again from the weights)."""
     try:
+        if path.stat().st_size > ANSWERS_LIMIT:
+            return None
         entry = json.loads(path.read_text())
         if (
             entry.get("format") != ANSWERS_FORMAT
@@ -139,7 +167,22 @@ def _read_answers(path: pathlib.Path, name: str, digest: str) -> np.ndarray | No
         or table.max() >= NUM_STATES
     ):
         return None
+    if entry.get("table_sha256") != table_sha256(digest, table):
+        print(
+            f"affordance answers {path} do not match their own hash (edited?); computing them "
+            f"again from {path.name.removesuffix('.answers.json')}",
+            file=sys.stderr,
+        )
+        return None
     return table
+
+
+def table_sha256(weights_sha256: str, table: np.ndarray) -> str:
+    """The hash of an answers table, tied to its weights: SHA-256 over the weights' hash and
+    the table's int64 values in row order (what ``summary.json`` records as
+    ``affordance.answers_sha256``)."""
+    values = np.ascontiguousarray(table, dtype="<i8").tobytes()
+    return hashlib.sha256(weights_sha256.encode() + values).hexdigest()
 
 
 def _write_answers(path: pathlib.Path, name: str, digest: str, table: np.ndarray) -> None:
@@ -149,6 +192,7 @@ def _write_answers(path: pathlib.Path, name: str, digest: str, table: np.ndarray
                 "format": ANSWERS_FORMAT,
                 "model": name,
                 "weights_sha256": digest,
+                "table_sha256": table_sha256(digest, table),
                 "table": table.tolist(),
             },
             separators=(",", ":"),

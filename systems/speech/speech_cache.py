@@ -32,6 +32,7 @@ import hashlib
 import io
 import json
 import os
+import sys
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 
@@ -40,7 +41,12 @@ import numpy as np
 from apprentice.models import MODELS_DIR
 from apprentice.systems.atomic_file import write_atomically
 from apprentice.systems.errors import ApprenticeError
-from apprentice.systems.speech.audio import FAILURE_NONE, FAILURE_REJECTED, audio_hash
+from apprentice.systems.speech.audio import (
+    FAILURE_NAMES,
+    FAILURE_NONE,
+    FAILURE_REJECTED,
+    audio_hash,
+)
 from apprentice.systems.speech.instructions import Instructions
 from apprentice.systems.speech.microphone_model import MicrophoneModel, noise_generator
 from apprentice.systems.speech.phonetic_matcher import PhoneticMatcher
@@ -89,6 +95,16 @@ class SpeechCache:
     dropped: set = dataclasses.field(default_factory=set)
     """Render keys ``drop`` removed since the last save: the merge in ``save`` must not bring
     them back from the file."""
+    under: SpeechCache | None = None
+    """The shipped cache this one is laid over (``open_cache``), to tell which replayed
+    entries are the user's own."""
+
+    def replaces_shipped(self, key: str, decoder_key: str) -> bool:
+        """Whether the entry of render key ``key`` replayed from this cache differs from the
+        one the shipped cache under it would replay (or that one has none)."""
+        if self.under is None:
+            return False
+        return self.lookup(key, decoder_key) != self.under.lookup(key, decoder_key)
 
     @staticmethod
     def load(path: str | Path = SHIPPED_CACHE) -> SpeechCache:
@@ -207,7 +223,7 @@ class SpeechCache:
 def _first_mistyped(data: dict) -> str | None:
     """What is wrong with the first entry of a wrong type in a cache file's maps, or None.
     renders and identities map text to text; a recognition is {"h": [text, ...], "f": a
-    failure code}."""
+    failure code of ``audio.FAILURE_NAMES``}."""
     for section in ("renders", "identities"):
         for key, value in data[section].items():
             if not isinstance(value, str):
@@ -220,9 +236,11 @@ def _first_mistyped(data: dict) -> str | None:
             and all(isinstance(h, str) for h in entry["h"])
             and isinstance(entry["f"], int)
             and not isinstance(entry["f"], bool)
+            and entry["f"] in FAILURE_NAMES
         ):
             return (
-                f'recognitions[{key!r}] = {entry!r} is not {{"h": [hypotheses], "f": failure code}}'
+                f'recognitions[{key!r}] = {entry!r} is not {{"h": [hypotheses], "f": failure '
+                f"code}} (the codes are {min(FAILURE_NAMES)} to {max(FAILURE_NAMES)})"
             )
     return None
 
@@ -243,8 +261,26 @@ def open_cache(path: str | Path | None = None) -> SpeechCache:
     if path is not None:
         return SpeechCache.load(path)
     shipped, user = SpeechCache.load(SHIPPED_CACHE), SpeechCache.load(user_cache_path())
+    replacing = sum(
+        1
+        for section in ("renders", "recognitions")
+        for key, value in getattr(user, section).items()
+        if getattr(shipped, section).get(key, value) != value
+    )
+    if replacing and user.path not in _SAID_REPLACING:
+        _SAID_REPLACING.add(user.path)
+        print(
+            f"speech cache: {replacing} entries of {user.path} replace shipped ones; runs that "
+            f"replay them record it (summary.json: speech_cache)",
+            file=sys.stderr,
+        )
     user._fill_from(shipped)
+    user.under = shipped
     return user
+
+
+_SAID_REPLACING: set[Path] = set()
+"""User caches whose replacing entries this process has already said (once is enough)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -340,6 +376,11 @@ class ReplayTable:
     failure: np.ndarray
     hypotheses: np.ndarray
     intended: np.ndarray
+    replayed_sha256: str = ""
+    """SHA-256 of every replayed entry in pool order (render key, audio hash, n-best list,
+    failure code): equal for two runs exactly when they replayed the same recognitions."""
+    user_entries: int = 0
+    """How many replayed entries came from the user's cache where the shipped one differs."""
 
     @property
     def correct(self) -> np.ndarray:
@@ -370,7 +411,7 @@ def replay_table(
     hypotheses = np.empty(shape, dtype=object)
     synthesizer = synthesizer or shared_synthesizer(instructions)
     identities = [cache.identity(v, synthesizer) for v in voices]
-    missing = 0
+    missing, user_entries, replayed = 0, 0, hashlib.sha256()
     for entry in pool_entries(instructions, voices, draws):
         sentence = instructions.sentences[entry.sentence]
         key = render_key(
@@ -380,6 +421,9 @@ def replay_table(
         if recognition is None:
             missing += 1
             continue
+        record = [key, cache.renders[key], list(recognition.hypotheses), recognition.failure]
+        replayed.update(json.dumps(record).encode() + b"\n")
+        user_entries += cache.replaces_shipped(key, decoder_key)
         index = (entry.sentence, entry.voice, entry.draw)
         hypotheses[index] = recognition.hypotheses
         if recognition.failure != FAILURE_NONE:
@@ -404,4 +448,6 @@ def replay_table(
         failure=failure,
         hypotheses=hypotheses,
         intended=np.asarray(instructions.classes),
+        replayed_sha256=replayed.hexdigest(),
+        user_entries=user_entries,
     )

@@ -557,3 +557,168 @@ def test_other_comma_lists_refuse_an_empty_entry(tmp_path, capsys, command, name
     assert main([*command, "--out", str(out)]) == 2
     one_line_error(capsys, named)
     assert not out.exists()
+
+
+# Second round: an edited affordance answers table is not used, and results name the answers.
+
+
+def test_an_edited_answers_table_is_recomputed_said_and_recorded(tmp_path, capsys):
+    from apprentice.systems.affordance.models import answers_path, shipped_weights_folder
+
+    weights = tmp_path / "dmlp.pt"
+    weights.write_bytes((shipped_weights_folder() / "dmlp.pt").read_bytes())
+    shipped = json.loads(answers_path(shipped_weights_folder() / "dmlp.pt").read_text())
+    edited = dict(shipped, table=[[0 if v == -1 else v for v in row] for row in shipped["table"]])
+    answers_path(weights).write_text(json.dumps(edited))
+    arguments = ["reproduce", *SMALL, "--setups", "rl"]
+    assert main([*arguments, "--out", str(tmp_path / "shipped")]) == 0
+    capsys.readouterr()
+    own = ["--set", f"affordance.weights={weights}", "--out", str(tmp_path / "edited")]
+    assert main([*arguments, *own]) == 0
+    assert "do not match their own hash" in capsys.readouterr().err
+    episodes = [(tmp_path / name / "episodes.csv").read_text() for name in ("shipped", "edited")]
+    assert episodes[0] == episodes[1]  # the table recomputed from the weights, not the edit
+    recorded = [
+        json.loads((tmp_path / name / "summary.json").read_text())["affordance"]
+        for name in ("shipped", "edited")
+    ]
+    assert recorded[0]["answers_sha256"] == recorded[1]["answers_sha256"] == shipped["table_sha256"]
+    assert json.loads(answers_path(weights).read_text())["table"] == shipped["table"]
+
+
+# Second round: a user speech cache that replaces shipped entries is said and recorded.
+
+
+def _user_cache_replacing_one_entry(xdg, failure=None):
+    """A user cache whose one recognition (of the pro1 1 m pool) differs from the shipped."""
+    from apprentice.diagrams.config import load_config
+    from apprentice.diagrams.speech_settings import speech_settings
+    from apprentice.systems.speech.microphone_model import microphone_key
+    from apprentice.systems.speech.speech_cache import SpeechCache, render_key, user_cache_path
+
+    settings = speech_settings(load_config().hearing)
+    shipped = SpeechCache.load()
+    voice = settings.voices[0]
+    key = render_key(
+        settings.instructions.sentences[0],
+        voice,
+        shipped.identities[voice],
+        microphone_key("pro1", "1m"),
+        0,
+    )
+    audio = shipped.renders[key]
+    recognition = f"{settings.decoder.settings_key}/{audio}"
+    entry = {"h": ["go home"], "f": 0 if failure is None else failure}
+    user = SpeechCache(
+        renders={key: audio},
+        recognitions={recognition: entry},
+        identities={voice: shipped.identities[voice]},
+        path=user_cache_path(),
+    )
+    user._write()
+
+
+@pytest.fixture
+def xdg(tmp_path, monkeypatch):
+    from apprentice.diagrams import speech_settings
+    from apprentice.systems.speech import speech_cache
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    speech_settings._cache.cache_clear()
+    speech_settings._REPLAY_TABLES.clear()
+    speech_cache._SAID_REPLACING.clear()
+    yield tmp_path / "xdg"
+    speech_settings._cache.cache_clear()
+    speech_settings._REPLAY_TABLES.clear()
+
+
+def test_a_user_speech_cache_replacing_shipped_entries_is_said_and_recorded(xdg, capsys):
+    arguments = ["reproduce", *SMALL, "--setups", "irl_pro1_1m"]
+    assert main([*arguments, "--out", str(xdg.parent / "shipped")]) == 0
+    capsys.readouterr()
+    from apprentice.diagrams import speech_settings
+
+    speech_settings._cache.cache_clear()
+    speech_settings._REPLAY_TABLES.clear()
+    _user_cache_replacing_one_entry(xdg)
+    assert main([*arguments, "--out", str(xdg.parent / "user")]) == 0
+    said = [line for line in capsys.readouterr().err.splitlines() if "speech cache" in line]
+    assert len(said) == 1 and "1 entries of" in said[0] and "replace shipped ones" in said[0]
+    records = [
+        json.loads((xdg.parent / name / "summary.json").read_text())["speech_cache"]["irl_pro1_1m"]
+        for name in ("shipped", "user")
+    ]
+    assert records[0]["user_entries"] == 0 and records[1]["user_entries"] == 1
+    assert records[0]["replayed_sha256"] != records[1]["replayed_sha256"]
+
+
+@pytest.mark.parametrize("failure", [999, -1])
+def test_a_speech_cache_with_an_unknown_failure_code_is_refused(xdg, capsys, failure):
+    _user_cache_replacing_one_entry(xdg, failure)
+    out = xdg.parent / "R"
+    assert main(["reproduce", *SMALL, "--setups", "irl_pro1_1m", "--out", str(out)]) == 2
+    one_line_error(capsys, "speech_cache.json.gz", str(failure), "failure")
+    assert not out.exists()
+
+
+# Second round: input files are refused by their size before they are read.
+
+
+def _sparse(path, size):
+    with open(path, "wb") as handle:
+        handle.truncate(size)  # a hole: no disk used, and read whole it would be `size` bytes
+    return path
+
+
+@pytest.mark.parametrize(
+    "arguments, named",
+    [
+        (["--scenario", "{big}"], "scenario file"),
+        (["--set", "affordance.weights={big}"], "affordance weights file"),
+    ],
+)
+def test_a_huge_input_file_is_refused_by_its_size_before_it_is_read(
+    tmp_path, capsys, arguments, named
+):
+    big = _sparse(tmp_path / "big", 1 << 30)
+    arguments = [argument.replace("{big}", str(big)) for argument in arguments]
+    out = tmp_path / "out"
+    assert main(["reproduce", *SMALL, "--out", str(out), *arguments]) == 2
+    one_line_error(capsys, named, str(big), "1024.0 MB")
+    assert not out.exists()
+
+
+def test_huge_qtables_are_refused_by_their_size_unpacked(tmp_path, capsys):
+    tables = tmp_path / "qtables.npz"
+    np.savez_compressed(tables, rl=np.zeros((400, 46, 8, 800)))  # 0.9 MB, 900 MB unpacked
+    assert main(["simulate", "--policy", "qtable", "--qtable", str(tables)]) == 2
+    one_line_error(capsys, str(tables), "more than the 256 MB")
+
+
+def test_a_scenario_that_is_a_fifo_is_refused_not_waited_on(tmp_path, capsys):
+    os.mkfifo(tmp_path / "scenario.yaml")
+    assert main(["reproduce", *SMALL, "--scenario", str(tmp_path / "scenario.yaml")]) == 2
+    one_line_error(capsys, "scenario")
+
+
+# Second round: a --set typo names the known fields, as --grid does.
+
+
+@pytest.mark.parametrize(
+    "override, named",
+    [
+        ("learner.alpah=0.3", "learner has no field 'alpah' (known: alpha, gamma, epsilon"),
+        ("lerner.alpha=0.3", "the config has no field 'lerner' (known: runs, episodes"),
+        ("setups=[{name: x, placment: 1m}]", "setups[0] has no field 'placment' (known: name"),
+        ("teacher.human.pacee=3", "teacher.human has no field 'pacee' (known: pace"),
+    ],
+)
+def test_a_set_typo_names_the_known_fields(tmp_path, capsys, override, named):
+    assert main(["reproduce", *SMALL, "--set", override, "--out", str(tmp_path / "o")]) == 2
+    one_line_error(capsys, named)
+
+
+def test_a_scenario_typo_names_the_known_fields(tmp_path, capsys):
+    (tmp_path / "s.yaml").write_text("learner:\n  epsilom: 0.1\n")
+    assert main(["reproduce", *SMALL, "--scenario", str(tmp_path / "s.yaml")]) == 2
+    one_line_error(capsys, "learner has no field 'epsilom'")

@@ -1,48 +1,37 @@
-"""Speed of the one-Diagram Baxter station, against the bare plant in the same run.
+"""Speed of the one-Diagram Baxter station, against Drake-native yardsticks in the same run.
 
-Goals (issue 10): the full station's real-time factor at least 0.7 of the bare plant's (the same
-plant, controller and objects, without the skill executor, differential IK, suction cup, dirt
-and estimator; measured both with the objects left lying and doing the same manipulation
-through the suction cup) and at least 2; OMPL time per ``go`` with a median of at most 50 ms;
-one optimal episode in at most 30 s of wall time.
+Goals: the full station's rate (simulated s per CPU s) at least 0.7 of the bare plant's doing
+the same manipulation with Drake's own weld constraints, and its real-time factor at least 2;
+OMPL time per ``go`` with a median of at most 50 ms; one optimal episode in at most 30 s of
+wall time. Also printed: the station against the bare plant with the objects lying still.
 
 - rounds: ``--rounds`` times, a fresh station runs ``--episodes`` optimal episodes (13 actions
   and a RESET each, ``BaxterDriver``), timed whole: simulated seconds over wall and CPU
-  seconds, planning included. The arm's desired state is logged every 20 ms, the suction
-  switch and what the cup holds at their systems' period (12 ms; they change only then).
-  Then, in the same round, the bare plant (the plant with gravity compensation and PD joint
-  control, the sponge and the cup) replays the logged desired state (a C++ trajectory
-  source), each episode from its start state as the station's RESET leaves it; and so does
-  the bare plant with the station's suction cup replaying the logged switch, which picks up,
-  carries and presses the objects as the station does (it must hold in as many samples as
-  the station's cup did: printed). The rounds alternate the three, and the ratios are of the
-  best rates (simulated s per CPU s) over the rounds, each round's printed too: the machine
-  is shared and noisy.
+  seconds, planning included. The arm's desired state and the plant's state are logged every
+  20 ms, what the cup holds at its period (it changes only then). Then, in the same round, two
+  yardsticks replay the logged desired state (a C++ trajectory source), each episode from its
+  start state as the station's RESET leaves it: the bare plant (the plant with gravity
+  compensation and PD joint control, the sponge and the cup) with the objects left lying, and
+  the bare plant holding the objects with its weld constraints, switched on and off at the
+  logged times (``AdvanceTo`` each switch, ``SetConstraintActiveStatus``; no Python per
+  step), which picks up, carries and presses the objects as the station does: the objects'
+  largest distance from where the station had them is printed. The rounds alternate the
+  three, and the ratios are of the best rates over the rounds, each round's printed too: the
+  machine is shared and noisy.
 - planning: every ``go`` between the three spots, with nothing / the sponge / the cup held
   (the other objects standing at their start places), ``--repeats`` times each, each plan
   seeded as the executor seeds it (RRTConnect, simplification and dense re-check included).
 - ``--profile``: the Python functions that take the most time in one more episode (cProfile).
-- ``--floor``: where the station's cost beyond the bare plant comes from, over the same logged
-  motion, each variant against the bare plant (best of 3, alternating): the desired state from
-  a minimal Python system instead of the C++ trajectory source (what any Python source of the
-  arm's command costs per step); that and a minimal Python system on the applied-spatial-force
-  input (an empty force list that reads the plant's state); and the bare plant with the
-  station's suction cup replaying the executor's logged suction switch, so that it picks up,
-  carries and presses the objects as the station does (the cup's Python force and the physics
-  of held and pressed objects). What the last leaves to the station's rate is the executor,
-  the differential IK, the dirt and the estimator.
 
 Prints the machine's calibration line (``benchmarks/calibration.py``) first and the load
 average between the parts: the machine is shared. Beside each wall-clock real-time factor it
 prints the same per CPU second of this process (what the run would take on a core of its own,
 whatever the other load).
 
-    python benchmarks/baxter_speed.py [--episodes 2] [--rounds 3] [--repeats 10] [--floor]
-        [--profile]
+    python benchmarks/baxter_speed.py [--episodes 2] [--rounds 3] [--repeats 10] [--profile]
 """
 
 import argparse
-import contextlib
 import cProfile
 import itertools
 import os
@@ -52,26 +41,22 @@ import time
 
 import numpy as np
 from calibration import print_calibration
-from pydrake.common.value import Value
-from pydrake.multibody.plant import ExternallyAppliedSpatialForce
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from apprentice.diagrams.baxter_driver import BaxterDriver
 from apprentice.diagrams.baxter_plant import AddBaxterPlant
-from apprentice.diagrams.baxter_station import AddSuctionCup, MakeBaxterStation
+from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.baxter.skill_executor import plan_seed
-from apprentice.systems.baxter.suction_cup import PERIOD as CUP_PERIOD
-from apprentice.systems.baxter.suction_cup import SuctionCup
 from apprentice.systems.task.messages import RESET
 from apprentice.systems.task.task_model import CLEAN, GET_SPONGE, GO_RIGHT, optimal_plan
 
 LOG_PERIOD = 0.02
-"""The desired-state log's period (s): a multiple of the 4 ms plant step, so that logging adds
-no Simulator steps of its own."""
+"""The desired-state and plant-state logs' period (s): a multiple of the 4 ms plant step, so
+that logging adds no Simulator steps of its own."""
 
 
 def run_episodes(driver: BaxterDriver, episodes: int) -> list:
@@ -94,37 +79,6 @@ def run_episodes(driver: BaxterDriver, episodes: int) -> list:
     return results
 
 
-class PythonTrajectorySource(LeafSystem):
-    """The desired state from a trajectory, evaluated in Python at every step (``--floor``)."""
-
-    def __init__(self, trajectory):
-        super().__init__()
-        self._trajectory = trajectory
-        self.DeclareVectorOutputPort(
-            "desired_state",
-            trajectory.rows(),
-            self._calc,
-            prerequisites_of_calc={self.time_ticket()},
-        )
-
-    def _calc(self, context, output) -> None:
-        output.SetFromVector(self._trajectory.value(context.get_time()).ravel())
-
-
-class NoForces(LeafSystem):
-    """An empty applied-force list that depends on the plant's state (``--floor``)."""
-
-    def __init__(self, plant):
-        super().__init__()
-        self._state = self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
-        self.DeclareAbstractOutputPort(
-            "applied_forces",
-            lambda: Value([ExternallyAppliedSpatialForce()]),
-            lambda context, output: output.set_value([]),
-            prerequisites_of_calc={self._state.ticket()},
-        )
-
-
 def replay_segments(driver: BaxterDriver, began: float) -> list:
     """The (start, end) simulated times of the station's run since ``began`` between the
     RESETs that put its scene back: the bare plant replays each from the episode's start
@@ -143,128 +97,88 @@ def logged_segment(log, began: float, ended: float) -> tuple:
     return np.concatenate([[began], times]), np.hstack([data[:, :1], data])
 
 
-def bare_plant_speed(
-    config,
-    start_arm,
-    log,
-    segments,
-    python_source=False,
-    python_forces=False,
-    suction_log=None,
-) -> tuple:
-    """(wall s, simulated s, CPU s, held share) of the bare plant replaying the logged desired
-    state over ``segments`` (``replay_segments``), each from the episode's start state;
-    ``python_source``, ``python_forces``, ``suction_log``: see ``--floor``. Only ``AdvanceTo``
-    is timed. The held share: with the cup, the share of its logged samples in which it held
-    an object (``held_share``); else None."""
+def weld_switches(held_log, began: float, ended: float, period: float) -> list:
+    """``(time, name index or -1)`` at which the station's cup changed what it holds within
+    ``(began, ended]``, from ``held_log`` (sampled every ``period``, the cup's own period): a
+    change first logged at t was made by the driver at t - period, before that instant's plant
+    step, which is where the replay makes it too."""
+    times, held = held_log.sample_times(), held_log.data()[0]
+    switches, before = [], -1
+    for t, h in zip(times, held):
+        if began < t <= ended + 1e-9 and h != before:
+            switches.append((max(began, t - period), int(h)))
+        if t > began:
+            before = h
+    return switches
+
+
+def bare_plant_speed(config, start_arm, log, segments, held_log=None, state_log=None) -> tuple:
+    """(wall s, simulated s, CPU s, largest object offset m) of the bare plant replaying the
+    logged desired state over ``segments`` (``replay_segments``), each from the episode's start
+    state; given ``held_log`` it holds the objects with its welds switched where the station's
+    cup switched, and the largest distance between the objects' positions in the replay and in
+    the station's ``state_log`` (at the same samples) is returned; else the objects lie still
+    (welds off) and the offset is None. Only ``AdvanceTo`` is timed."""
     wall = simulated = cpu = 0.0
-    held = []
+    offset = 0.0
     for began, ended in segments:
         builder = DiagramBuilder()
         physics = AddBaxterPlant(builder, config)
         physics.set_start_as_default(config, start_arm)
         trajectory = PiecewisePolynomial.FirstOrderHold(*logged_segment(log, began, ended))
-        source = builder.AddSystem(
-            PythonTrajectorySource(trajectory) if python_source else TrajectorySource(trajectory)
-        )
+        source = builder.AddSystem(TrajectorySource(trajectory))
         builder.Connect(
             source.get_output_port(), physics.plant.get_desired_state_input_port(physics.baxter)
         )
-        if suction_log is not None:
-            switch = builder.AddSystem(
-                TrajectorySource(
-                    PiecewisePolynomial.ZeroOrderHold(*logged_segment(suction_log, began, ended))
-                )
-            )
-            cup = AddSuctionCup(builder, physics, config)
-            builder.Connect(switch.get_output_port(), cup.GetInputPort("suction_on"))
-            held_log = LogVectorOutput(cup.GetOutputPort("held"), builder, CUP_PERIOD)
-        elif python_forces:
-            forces = builder.AddSystem(NoForces(physics.plant))
-            builder.Connect(physics.plant.get_state_output_port(), forces.get_input_port())
-            builder.Connect(
-                forces.get_output_port(), physics.plant.get_applied_spatial_force_input_port()
-            )
+        replay_log = None
+        if held_log is not None:
+            replay_log = LogVectorOutput(physics.plant.get_state_output_port(), builder, LOG_PERIOD)
         simulator = Simulator(builder.Build())
-        simulator.get_mutable_context().SetTime(began)
+        context = simulator.get_mutable_context()
+        plant_context = physics.plant.GetMyMutableContextFromRoot(context)
+        physics.set_weld(plant_context, None)
+        context.SetTime(began)
         simulator.Initialize()
+        names = tuple(physics.bodies)
+        switches = (
+            [] if held_log is None else weld_switches(held_log, began, ended, config.suction_period)
+        )
         wall_start, cpu_start = time.perf_counter(), time.process_time()
+        for at, held in switches:
+            simulator.AdvanceTo(at)
+            physics.set_weld(plant_context, names[held] if held >= 0 else None)
         simulator.AdvanceTo(ended)
         wall += time.perf_counter() - wall_start
         cpu += time.process_time() - cpu_start
         simulated += ended - began
-        if suction_log is not None:
-            held.append(held_log.FindLog(simulator.get_context()).data()[0])
-    return wall, simulated, cpu, held_share(np.concatenate(held)) if held else None
+        if replay_log is not None:
+            offset = max(offset, object_offset(physics, state_log, replay_log.FindLog(context)))
+    return wall, simulated, cpu, offset if held_log is not None else None
+
+
+def object_offset(physics, station_log, replay_log) -> float:
+    """The largest distance (m) between an object's position in ``replay_log`` and in
+    ``station_log`` (plant-state logs of the same plant) at the samples they share."""
+    plant = physics.plant
+    station_times = np.round(station_log.sample_times(), 9)
+    column = {t: i for i, t in enumerate(station_times)}
+    largest = 0.0
+    for j, t in enumerate(np.round(replay_log.sample_times(), 9)):
+        i = column.get(t)
+        if i is None:
+            continue
+        for body in physics.bodies.values():
+            start = body.floating_positions_start() + 4
+            a = station_log.data()[start : start + 3, i]
+            b = replay_log.data()[start : start + 3, j]
+            largest = max(largest, float(np.linalg.norm(a - b)))
+    del plant
+    return largest
 
 
 def held_share(held: np.ndarray) -> float:
     """The share of logged samples in which the cup held an object (``held`` >= 0)."""
     return float(np.mean(held >= 0))
-
-
-def print_floor(config, station, driver, segments, station_rate: float) -> None:
-    """``--floor``: each variant's CPU-second rate against the bare plant's (best of 3 each,
-    the variants alternating, none of them timed inside), the full station's
-    (``station_rate``, simulated s per CPU s) against the bare plant with and without the cup,
-    and, from one more run of the cup variant with its callbacks timed, an extrapolation of
-    that variant without the cup's Python time."""
-    log = station.command_log.FindLog(driver.context)
-    with_cup = dict(suction_log=station.suction_log.FindLog(driver.context))
-    variants = {
-        "bare plant (C++ trajectory source)": {},
-        "desired state from a Python system": dict(python_source=True),
-        "... and an empty Python force list": dict(python_source=True, python_forces=True),
-        "bare plant with the suction cup, replaying its switch": with_cup,
-    }
-    best = dict.fromkeys(variants, 0.0)
-    for _ in range(3):
-        for label, kwargs in variants.items():
-            _, sim, cpu, _ = bare_plant_speed(config, station.start_arm, log, segments, **kwargs)
-            best[label] = max(best[label], sim / cpu)
-    bare = best["bare plant (C++ trajectory source)"]
-    cup = best["bare plant with the suction cup, replaying its switch"]
-    for label, rate in best.items():
-        print(f"floor: {label}: {rate:.2f} simulated s per CPU s, {rate / bare:.2f} of the bare")
-    print(
-        f"floor: the full station: {station_rate:.2f} simulated s per CPU s, "
-        f"{station_rate / bare:.2f} of the bare plant, {station_rate / cup:.2f} of the bare "
-        "plant with the suction cup"
-    )
-    with timed_suction_callbacks() as in_cup:
-        _, _, cpu, _ = bare_plant_speed(config, station.start_arm, log, segments, **with_cup)
-    share = in_cup[0] / cpu
-    print(
-        f"floor: in a further timed run, {100 * share:.0f} % of the cup variant's CPU time "
-        f"was inside the cup's Python callbacks; without it (extrapolated, not measured) "
-        f"{cup / (1 - share):.2f} simulated s per CPU s, {cup / (1 - share) / bare:.2f} of "
-        "the bare plant"
-    )
-
-
-@contextlib.contextmanager
-def timed_suction_callbacks():
-    """Accumulate the CPU time spent inside ``SuctionCup``'s force and update callbacks."""
-    spent = [0.0]
-    originals = {name: getattr(SuctionCup, name) for name in ("_calc_forces", "_update")}
-
-    def timed(method):
-        def wrapper(*args):
-            began = time.process_time()
-            try:
-                return method(*args)
-            finally:
-                spent[0] += time.process_time() - began
-
-        return wrapper
-
-    for name, method in originals.items():
-        setattr(SuctionCup, name, timed(method))
-    try:
-        yield spent
-    finally:
-        for name, method in originals.items():
-            setattr(SuctionCup, name, method)
 
 
 def planning_times(station, driver, repeats: int) -> list:
@@ -287,10 +201,9 @@ def planning_times(station, driver, repeats: int) -> list:
 
 
 def measure_round(config, episodes: int) -> tuple:
-    """One round: a fresh station runs ``episodes`` optimal episodes, then the bare plant
-    and the bare plant with the cup replay its motion. Returns the station and its driver
-    (for what follows), the replay's segments and the simulated seconds per CPU second of
-    the three."""
+    """One round: a fresh station runs ``episodes`` optimal episodes, then the still-object
+    bare plant and the weld replay replay its motion. Returns the station and its driver (for
+    what follows) and the simulated seconds per CPU second of the three."""
     began = time.perf_counter()
     station = MakeBaxterStation(config, log_period=LOG_PERIOD)
     driver = BaxterDriver(station)
@@ -306,22 +219,26 @@ def measure_round(config, episodes: int) -> tuple:
     wall, sim, cpu = (sum(r[i] for r in results) for i in range(3))
     segments = replay_segments(driver, sim_began)
     log = station.command_log.FindLog(driver.context)
-    suction_log = station.suction_log.FindLog(driver.context)
+    held_log = station.held_log.FindLog(driver.context)
     _, bare_sim, bare_cpu, _ = bare_plant_speed(config, station.start_arm, log, segments)
-    _, cup_sim, cup_cpu, replay_held = bare_plant_speed(
-        config, station.start_arm, log, segments, suction_log=suction_log
+    _, weld_sim, weld_cpu, offset = bare_plant_speed(
+        config,
+        station.start_arm,
+        log,
+        segments,
+        held_log=held_log,
+        state_log=station.state_log.FindLog(driver.context),
     )
-    station_held = held_share(station.held_log.FindLog(driver.context).data()[0])
-    rates = (sim / cpu, bare_sim / bare_cpu, cup_sim / cup_cpu)
+    rates = (sim / cpu, bare_sim / bare_cpu, weld_sim / weld_cpu)
     print(
         f"round: simulated s per CPU s: full station {rates[0]:.2f} (real-time factor "
-        f"{sim / wall:.2f} over {sim:.1f} s), bare plant {rates[1]:.2f}, bare plant with the "
-        f"cup {rates[2]:.2f}; station / bare {rates[0] / rates[1]:.2f}, station / bare with "
-        f"the cup {rates[0] / rates[2]:.2f}; the cup held an object in "
-        f"{100 * station_held:.1f} % of the station's samples and "
-        f"{100 * replay_held:.1f} % of the replay's"
+        f"{sim / wall:.2f} over {sim:.1f} s), weld replay {rates[2]:.2f}, still-object bare "
+        f"plant {rates[1]:.2f}; station / weld replay {rates[0] / rates[2]:.2f}, station / "
+        f"still plant {rates[0] / rates[1]:.2f}; the cup held an object in "
+        f"{100 * held_share(held_log.data()[0]):.1f} % of the samples; the replay's objects "
+        f"at most {1000 * offset:.1f} mm from the station's"
     )
-    return station, driver, segments, rates
+    return station, driver, rates
 
 
 def positive_int(text: str) -> int:
@@ -338,11 +255,6 @@ def main() -> None:
     parser.add_argument("--rounds", type=positive_int, default=3)
     parser.add_argument("--repeats", type=positive_int, default=10)
     parser.add_argument(
-        "--floor",
-        action="store_true",
-        help="measure the bare plant with minimal Python systems on its per-step inputs",
-    )
-    parser.add_argument(
         "--profile",
         action="store_true",
         help="profile one more episode and print the top Python functions",
@@ -352,17 +264,16 @@ def main() -> None:
     config = ExperimentConfig().baxter
     rounds = []
     for _ in range(args.rounds):
-        station, driver, segments, rates = measure_round(config, args.episodes)
+        station, driver, rates = measure_round(config, args.episodes)
         rounds.append(rates)
     best = [max(r[i] for r in rounds) for i in range(3)]
     print(
         f"best of {len(rounds)} rounds, simulated s per CPU s: full station {best[0]:.2f}, "
-        f"bare plant {best[1]:.2f}, bare plant with the cup {best[2]:.2f}; station / bare "
-        f"{best[0] / best[1]:.2f}, station / bare with the cup {best[0] / best[2]:.2f} "
-        f"(per round {', '.join(f'{r[0] / r[2]:.2f}' for r in rounds)})"
+        f"weld replay {best[2]:.2f}, still-object bare plant {best[1]:.2f}; station / weld "
+        f"replay {best[0] / best[2]:.2f} (goal >= 0.7; per round "
+        f"{', '.join(f'{r[0] / r[2]:.2f}' for r in rounds)}), station / still plant "
+        f"{best[0] / best[1]:.2f}"
     )
-    if args.floor:
-        print_floor(config, station, driver, segments, best[0])
     print(f"load average now {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     times = planning_times(station, driver, args.repeats)
     print(

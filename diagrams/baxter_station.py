@@ -51,10 +51,11 @@ class BaxterStation(Diagram):
     def __init__(
         self, config, planner: ArmPlanner, key: int, meshcat=None, log_period: float | None = None
     ):
-        """``log_period``: given, the arm's desired state (the switch's output) is logged at
-        that period into ``command_log``, and the suction switch and what the cup holds into
-        ``suction_log`` and ``held_log`` (the speed benchmark replays the first two on the
-        bare plant and checks the replay against the third)."""
+        """``log_period``: given, the arm's desired state (the switch's output) and the
+        plant's state are logged at that period into ``command_log`` and ``state_log``, the
+        suction switch and what the cup holds at their systems' periods into ``suction_log``
+        and ``held_log`` (the speed benchmark replays the desired state and the holds on the
+        bare plant and checks the objects' positions against the plant's state)."""
         super().__init__()
         self.config = config
         self.planner = planner
@@ -144,9 +145,10 @@ class BaxterStation(Diagram):
         builder.ExportInput(executor.GetInputPort("command"), "command")
         builder.ExportOutput(executor.GetOutputPort("observation"), "observation")
         builder.ExportOutput(executor.GetOutputPort("busy"), "busy")
-        self.command_log = self.suction_log = self.held_log = None
+        self.command_log = self.suction_log = self.held_log = self.state_log = None
         if log_period is not None:
             self.command_log = LogVectorOutput(switch.get_output_port(), builder, log_period)
+            self.state_log = LogVectorOutput(state_port, builder, log_period)
             # Each changes only at its system's events: logged at their period, it is exact.
             self.suction_log = LogVectorOutput(
                 executor.GetOutputPort("suction_on"), builder, config.executor_period

@@ -1,7 +1,7 @@
-"""The yardstick of ``benchmarks/baxter_speed.py``: the bare plant with the suction cup, replaying
-the station's logged arm motion and suction switch episode by episode, does the same
-manipulation as the station (its cup holds in as many samples), so that its speed is a fair
-comparison. (A replay that did not put the scene back at each RESET held in half as many.)"""
+"""The yardstick of ``benchmarks/baxter_speed.py``: the bare plant holding the objects with its
+weld constraints switched where the station's cup switched, replaying the station's logged arm
+motion episode by episode, does the same manipulation as the station (the objects end where the
+station had them, within a few mm), so that its speed is a fair comparison."""
 
 import sys
 from pathlib import Path
@@ -17,10 +17,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 from baxter_speed import (  # noqa: E402
     LOG_PERIOD,
     bare_plant_speed,
-    held_share,
     logged_segment,
     replay_segments,
     run_episodes,
+    weld_switches,
 )
 
 
@@ -44,8 +44,15 @@ def test_a_segment_keeps_its_own_samples_held_back_to_its_start():
     np.testing.assert_array_equal(data, [[3, 3, 4]])  # not the sample of the episode before
 
 
+def test_a_weld_switch_is_made_one_period_before_it_is_first_logged():
+    log = _Log([0.0, 0.5, 1.0, 1.5, 2.0, 2.5], [[-1, -1, 1, 1, -1, 0]])
+    assert weld_switches(log, 0.0, 2.5, 0.5) == [(0.5, 1), (1.5, -1), (2.0, 0)]
+    # An episode starts with nothing held (the RESET let go): only later changes count.
+    assert weld_switches(log, 1.5, 2.5, 0.5) == [(2.0, 0)]
+
+
 @pytest.mark.slow
-def test_the_replay_with_the_cup_holds_as_the_station_did_in_every_episode():
+def test_the_weld_replay_puts_the_objects_where_the_station_did_in_every_episode():
     config = ExperimentConfig().baxter
     station = MakeBaxterStation(config, log_period=LOG_PERIOD)
     driver = BaxterDriver(station)
@@ -53,14 +60,13 @@ def test_the_replay_with_the_cup_holds_as_the_station_did_in_every_episode():
     assert all(succeeded == 13 and final for _, _, _, succeeded, final in results)
     segments = replay_segments(driver, 0.0)
     assert len(segments) == 3  # two RESETs
-    _, simulated, _, replay_held = bare_plant_speed(
+    _, simulated, _, offset = bare_plant_speed(
         config,
         station.start_arm,
         station.command_log.FindLog(driver.context),
         segments,
-        suction_log=station.suction_log.FindLog(driver.context),
+        held_log=station.held_log.FindLog(driver.context),
+        state_log=station.state_log.FindLog(driver.context),
     )
-    station_held = held_share(station.held_log.FindLog(driver.context).data()[0])
     assert simulated == pytest.approx(driver.time)
-    assert station_held > 0.5
-    assert replay_held == pytest.approx(station_held, abs=0.01)
+    assert offset < 0.005

@@ -8,7 +8,7 @@ runs in the same process, and the wall time of the default reproduction.
 
 Before a rate is printed, the kernel's and the reference loop's per-run arrays (episode
 lengths and rewards, Q-tables, advice counts) are checked equal to the Diagram's.
-Goals (issue 12): the Diagram at least a third of the kernel's rate, for RL and for IRL with
+Goals: the Diagram at least a third of the kernel's rate, for RL and for IRL with
 speech hearing (cached); the default `apprentice reproduce` (100 runs x 100 episodes x 3
 set-ups, all cores) in at most 10 s on a 2-core machine.
 """

@@ -42,6 +42,8 @@ def test_updates_at_the_same_instant_change_only_simulated_time(monkeypatch, set
         return Learner(*args, **{**kwargs, "offset": 0.0})
 
     monkeypatch.setattr(cleaning_diagram, "Learner", learner_at_the_robots_instant)
+    # The wiring check refuses this timing (it doubles the time taken); here it is built anyway.
+    monkeypatch.setattr(cleaning_diagram, "CheckWiring", lambda diagram, *args, **kwargs: diagram)
     same = cleaning_diagram.MakeCleaningDiagram(config, setup, range(4))
     same_learner, same_end = _learn(dataclasses.replace(same, time_bound=2 * same.time_bound))
     assert np.array_equal(same_learner.episode_actions, offset_learner.episode_actions)

@@ -29,8 +29,9 @@ def run_missing_tasks(
     tasks: typing.Sequence[Task],
     workers: int,
     progress: bool = True,
-) -> None:
-    """Run the tasks that have no part file yet, saving each as it finishes."""
+) -> int:
+    """Run the tasks that have no part file yet, saving each as it finishes; return how many
+    runs were computed now (0 when every task was already done)."""
     pending = [task for task in tasks if folder.load_part(task) is None]
     total_runs = sum(len(task.runs) for task in tasks)
     done_runs = total_runs - sum(len(task.runs) for task in pending)
@@ -55,6 +56,7 @@ def run_missing_tasks(
             on_done,
             on_retry=lambda line: tqdm.write(line, file=sys.stderr),
         )
+    return total_runs - done_runs
 
 
 def gather_setup(
@@ -128,12 +130,13 @@ def replayed_speech(config: ExperimentConfig) -> dict[str, dict]:
 
 def reproduce(
     config: ExperimentConfig, out: str | Path, workers: int, progress: bool = True
-) -> dict:
-    """Run (or finish) the experiment of ``config`` in ``out``; return the summary."""
+) -> tuple[dict, int]:
+    """Run (or finish) the experiment of ``config`` in ``out``; return the summary and how many
+    runs were computed now (the others were already kept in ``out``)."""
     folder = prepare_reproduce(config, out, workers)
     names = [setup.name for setup in config.setups]
     tasks = plan_tasks(config, names)
-    run_missing_tasks(config, folder, tasks, workers, progress)
+    runs_now = run_missing_tasks(config, folder, tasks, workers, progress)
     results = {name: gather_setup(folder, tasks, name) for name in names}
     answers = load_affordance_answers(config.affordance.model, config.affordance.weights)
     summary = {
@@ -162,4 +165,4 @@ def reproduce(
     from apprentice.plots import fig11_png  # matplotlib: not needed before the runs are done
 
     write_atomically(folder.root / "fig11.png", fig11_png(summary))
-    return summary
+    return summary, runs_now

@@ -7,8 +7,9 @@ import numpy as np
 from apprentice.diagrams.config import ExperimentConfig, SetupConfig
 from apprentice.models.paper_numbers import INTERACTIVE_FEEDBACK_RATE
 
-# The paper reports Fig. 11 only as a plot; these are the reference simulation's figures of
-# SPEC 2 (actions per episode at episodes 1 / 10 / 100), printed for orientation.
+# The paper reports Fig. 11 only as a plot; these are the figures of an independent reference
+# simulation of the same task model (not the authors'): mean actions per episode at episodes
+# 1 / 10 / 100, printed for orientation (README: "What the table says").
 SPEC_REFERENCE = {
     "rl": (225.0, 110.0, 17.0),
     "irl_pro1_1m": (100.0, 55.0, 16.5),
@@ -78,7 +79,7 @@ def format_table(summary: dict) -> str:
     header = (
         f"{'set-up':<18} {'ep 1':>7} {'ep 10':>7} {'ep 100':>7} {'last 10':>8}   "
         f"{'S_acc':>8} {'I=L*C*S':>9} {'I measured':>10} {'I paper':>9}   "
-        f"spec reference ep 1/10/100"
+        f"reference ep 1/10/100"
     )
     lines = [header, "-" * len(header)]
     for name, row in summary["setups"].items():

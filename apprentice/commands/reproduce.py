@@ -153,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
         write_setup_graphs(config, args.graphviz)
     started = time.perf_counter()
     try:
-        summary = reproduce(config, args.out, workers, progress=not args.quiet)
+        summary, runs_now = reproduce(config, args.out, workers, progress=not args.quiet)
     except KeyboardInterrupt:
         from apprentice.results import interrupted_note
 
@@ -166,9 +166,18 @@ def run(args: argparse.Namespace) -> int:
         )
         return 1
     print(format_table(summary))
+    size = f"{config.runs} runs x {config.episodes} episodes per set-up"
+    total = config.runs * len(config.setups)
+    if runs_now == 0:
+        done = f"{size}: every run was already done in {args.out}/ (none computed now)"
+    else:
+        kept = f" ({total - runs_now} were kept from before)" if runs_now < total else ""
+        done = (
+            f"{size}: {runs_now} of {total} runs computed now{kept} on {workers} worker(s) in "
+            f"{time.perf_counter() - started:.1f} s"
+        )
     print(
-        f"\n{config.runs} runs x {config.episodes} episodes per set-up on {workers} "
-        f"worker(s) in {time.perf_counter() - started:.1f} s; results in {args.out}/ "
-        f"(fig11.png, episodes.csv, summary.json, qtables.npz, config.yaml)"
+        f"\n{done}; results in {args.out}/ (fig11.png, episodes.csv, summary.json, "
+        f"qtables.npz, config.yaml)"
     )
     return 0

@@ -1,6 +1,8 @@
-"""What a hostile user tried on the commands (issue 11): folders of another command, crafted
-files and values, damaged or foreign files in a run folder, sizes that cannot fit. Each is a
-one-line error and exit 2 that touches nothing, or a result computed again, never a traceback.
+"""What hostile users tried on the commands, in two rounds: folders of another command,
+crafted files and values, damaged or foreign files in a run folder, sizes that cannot fit,
+FIFOs and folders where files belong, huge inputs, edited caches and answers, Ctrl-C at any
+moment. Each is a one-line error and exit 2 that touches nothing (130 for Ctrl-C), or a result
+computed again, never a traceback or a hang.
 """
 
 import csv

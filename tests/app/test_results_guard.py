@@ -218,3 +218,19 @@ def test_an_asr_eval_folder_is_its_own_and_refused_by_reproduce(tmp_path, capsys
     assert "`apprentice asr-eval`" in one_line_error(capsys)
     assert main(["asr-eval", "--out", str(out), "--set", "hearing.language_model=grammar"]) == 2
     assert "different config" in one_line_error(capsys)
+
+
+# The closing line counts only the work done now.
+
+
+def test_a_finished_folder_reports_no_work_and_a_partial_one_the_runs_it_computed(tmp_path, capsys):
+    out = tmp_path / "R"
+    arguments = ["reproduce", *SMALL, "--runs", "3", "--setups", "rl", "--out", str(out)]
+    assert main(arguments) == 0
+    assert "3 of 3 runs computed now on 1 worker(s) in" in capsys.readouterr().out
+    assert main(arguments) == 0
+    printed = capsys.readouterr().out
+    assert "every run was already done" in printed and " s;" not in printed
+    next((out / "parts" / "rl").glob("*.npz")).unlink()
+    assert main(arguments) == 0
+    assert "1 of 3 runs computed now (2 were kept from before)" in capsys.readouterr().out

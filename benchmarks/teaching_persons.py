@@ -6,7 +6,9 @@ For each person and run it prints the episodes to the 13-action greedy policy (t
 episode after which the Q-table's greedy policy over the afforded actions, read from
 ``qtables/episode_NNNN.npy``, cleans the table in 13 actions), the advice given, followed,
 late and replaced (``advice.csv``'s fate), and the advice misapplied: applied to a decision
-other than the one the person saw when it chose it, and of those, applied in another state.
+other than the one the person saw when it chose it; of those, the ones applied in another
+state, and of these the ones the robot followed there (it was taught an action meant for
+another state; the others were not afforded there and changed nothing).
 
     python benchmarks/teaching_persons.py                  # 4 persons x 3 runs x 20 episodes
     python benchmarks/teaching_persons.py --runs 5 --episodes 30 --pace 3
@@ -150,7 +152,7 @@ def measure(folder: Path, person) -> dict:
     intended = {}
     for seen, at, action in given_times(person, shown_at):
         intended[(round(at, 3), ACTIONS[action])] = seen
-    misapplied = other_state = unmatched = 0
+    misapplied = other_state = followed_there = unmatched = 0
     for row in advice:
         if not row["applied_to"]:
             continue
@@ -164,6 +166,7 @@ def measure(folder: Path, person) -> dict:
             misapplied += 1
             if decisions[applied]["state"] != decisions[seen]["state"]:
                 other_state += 1
+                followed_there += row["fate"] == "followed"
     fates = [row["fate"] for row in advice]
     return {
         "episodes": episodes_to_policy(folder),
@@ -173,6 +176,7 @@ def measure(folder: Path, person) -> dict:
         "replaced": fates.count("replaced"),
         "misapplied": misapplied,
         "other_state": other_state,
+        "followed_there": followed_there,
         "unmatched": unmatched,
         "session_s": max((float(r["decided_at"]) for r in decisions.values()), default=0.0),
     }
@@ -239,7 +243,8 @@ def main() -> None:
     )
     header = (
         f"{'person':<40} {'episodes to 13-action policy':<30} {'advice':>6} {'followed':>8} "
-        f"{'late':>5} {'replaced':>8} {'misapplied':>10} {'other state':>11} {'wall s':>6}"
+        f"{'late':>5} {'replaced':>8} {'misapplied':>10} {'other state':>11} {'followed there':>14} "
+        f"{'wall s':>6}"
     )
     print(header)
     started_all = time.perf_counter()
@@ -261,6 +266,7 @@ def main() -> None:
                 f"{label:<40} {describe([r['episodes'] for r in results]):<30} "
                 f"{total['given']:>6} {total['followed']:>8} {total['late']:>5} "
                 f"{total['replaced']:>8} {total['misapplied']:>10} {total['other_state']:>11} "
+                f"{total['followed_there']:>14} "
                 f"{time.perf_counter() - started:>6.1f}"
             )
     print(f"total wall time {time.perf_counter() - started_all:.1f} s")

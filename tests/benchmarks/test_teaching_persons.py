@@ -96,6 +96,7 @@ def test_advice_applied_to_a_later_decision_is_misapplied(tmp_path):
     )
     figures = teaching_persons.measure(tmp_path / "s", person)
     assert figures["misapplied"] == 1 and figures["other_state"] == 1
+    assert figures["followed_there"] == 1  # the robot was taught 'go right' in state 12
     assert figures["followed"] == 2 and figures["late"] == 1 and figures["given"] == 3
     assert figures["unmatched"] == 0
 

@@ -243,8 +243,8 @@ def main() -> None:
     )
     header = (
         f"{'person':<40} {'episodes to 13-action policy':<30} {'advice':>6} {'followed':>8} "
-        f"{'late':>5} {'replaced':>8} {'misapplied':>10} {'other state':>11} {'followed there':>14} "
-        f"{'wall s':>6}"
+        f"{'late':>5} {'replaced':>8} {'misapplied':>10} {'other state':>11} "
+        f"{'followed there':>14} {'wall s':>6}"
     )
     print(header)
     started_all = time.perf_counter()

@@ -131,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
             check_voice(voice, settings.instructions)
     except VoiceError as error:
         raise UsageError(f"hearing.voices: {error}") from None
-    decoded = 0
+    decoded, saved = 0, False
     for microphone_name, placement, draws in pools(config, args.corpus):
         try:
             microphone = MicrophoneModel(microphone_name, placement)
@@ -150,11 +150,14 @@ def run(args: argparse.Namespace) -> int:
             print(f"{microphone_name} {placement}: {len(stale)} re-rendered entries differ")
             if stale:
                 cache.save()
-        bar = tqdm(
+                saved = True
+        bar = tqdm(  # shown only for a pool that takes a while, and cleared when done
             total=len(entries),
             desc=f"{microphone_name} {placement}",
             unit="utt",
             disable=args.quiet,
+            delay=0.5,
+            leave=False,
         )
         per_sentence = len(settings.voices) * draws
         for start in range(0, len(entries), per_sentence):
@@ -172,7 +175,21 @@ def run(args: argparse.Namespace) -> int:
             )
             if len(cache.renders) != renders:
                 cache.save()
+                saved = True
             bar.update(len(chunk))
         bar.close()
-    print(f"decoded {decoded} utterance(s); cache: {cache.path}")
+    if saved:
+        print(f"decoded {decoded} utterance(s); written to {cache.path}")
+    else:
+        print(
+            f"decoded 0 utterances: every one needed is already in {cache_sources(cache)}; "
+            f"nothing written"
+        )
     return 0
+
+
+def cache_sources(cache) -> str:
+    """The cache files that exist among those ``cache`` was read from."""
+    files = [cache.path] + ([cache.under.path] if cache.under is not None else [])
+    existing = [str(path) for path in files if path.exists()]
+    return " and ".join(existing) if existing else "the caches"

@@ -724,3 +724,18 @@ def test_a_scenario_typo_names_the_known_fields(tmp_path, capsys):
     (tmp_path / "s.yaml").write_text("learner:\n  epsilom: 0.1\n")
     assert main(["reproduce", *SMALL, "--scenario", str(tmp_path / "s.yaml")]) == 2
     one_line_error(capsys, "learner has no field 'epsilom'")
+
+
+# Second round: build-speech-cache names only a file it wrote, and leaves no blank lines.
+
+
+def test_build_speech_cache_with_nothing_to_decode_names_no_file_it_did_not_write(xdg, capsys):
+    from apprentice.systems.speech.speech_cache import SHIPPED_CACHE, user_cache_path
+
+    assert main(["build-speech-cache", "--corpus", "reproduce"]) == 0
+    printed = capsys.readouterr()
+    assert printed.out.strip().splitlines() == [
+        f"decoded 0 utterances: every one needed is already in {SHIPPED_CACHE}; nothing written"
+    ]
+    assert not user_cache_path().exists()
+    assert "\n" not in printed.err  # a bar, if one was shown, is cleared: no line left behind

@@ -1,6 +1,6 @@
 """Make docs/teach_meshcat.png: the teaching page of ``apprentice teach`` in headless Chromium.
 
-Starts ``apprentice teach`` (symbolic robot, the buttons channel), opens its Meshcat page in
+Starts ``apprentice teach`` (symbolic robot, the buttons channel), opens its teaching page in
 headless Chromium (Debian's chromium and chromium-driver), clicks the optimal action's button at
 the first decisions as a person would, photographs the page while the robot waits for the next
 advice, and clicks stop.
@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from apprentice.browser import HeadlessChromium
-from apprentice.systems.learning.advice_channels import button_label
+from apprentice.systems.learning.teaching_page import element_id
 from apprentice.systems.task.task_model import ACTIONS, OPTIMAL_ACTIONS, STATES
 
 HERE = Path(__file__).resolve().parent
@@ -34,8 +34,8 @@ def next_waiting_state(lines) -> int:
     raise RuntimeError("apprentice teach ended before waiting for advice")
 
 
-def button(label: str) -> str:
-    return f"//li[contains(@class,'function')][.//span[normalize-space()='{label}']]"
+def button(name: str) -> str:
+    return f"//*[@id='{element_id(name)}']"
 
 
 def main() -> int:
@@ -74,20 +74,18 @@ def main() -> int:
         )
         try:
             lines = iter(teach.stdout)
-            url = next(line for line in lines if "teaching page" in line).split(": ", 1)[1]
+            url = next(line for line in lines if "Teaching page" in line).split(": ", 1)[1]
             with HeadlessChromium(width=1280, height=800) as browser:
                 browser.open(url.strip())
-                browser.click(
-                    "//div[contains(@class,'close-button')][normalize-space()='Open Controls']"
-                )
                 for _ in range(args.clicks):
                     state = next_waiting_state(lines)
                     action = ACTIONS[int(np.flatnonzero(OPTIMAL_ACTIONS[state])[0])]
-                    browser.click(button(button_label(action)))
+                    time.sleep(1.0)  # as a person would: read the state, then click
+                    browser.click(button(action))
                 next_waiting_state(lines)
                 time.sleep(1.0)  # let the page draw the last update
                 browser.screenshot(args.png)
-                browser.click(button(button_label("stop")))
+                browser.click(button("stop"))
             teach.wait(timeout=60)
         finally:
             if teach.poll() is None:

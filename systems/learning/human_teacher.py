@@ -248,7 +248,7 @@ class AdviceRecord:
             "impossible": f"not possible in this state (decision {self.applied_to})",
             "refused": "refused",
             "not_understood": "not understood",
-            "late": f"late: decision {self.for_decision} was already taken",
+            "late": "late",
             "replaced": "replaced",
         }.get(self.fate, self.fate)
         detail = f" ({self.detail})" if self.detail else ""

@@ -61,6 +61,9 @@ from apprentice.systems.speech.voices import (
 CACHE_NAME = "speech_cache.json.gz"
 SHIPPED_CACHE = MODELS_DIR / CACHE_NAME
 FORMAT = 1
+CACHE_LIMIT = 512 * 1024 * 1024
+"""The most a cache file may unpack to (bytes); the shipped one unpacks to 1.5 MB. A larger file
+is refused before it is parsed."""
 
 
 class SpeechCacheError(ApprenticeError, RuntimeError):
@@ -117,9 +120,17 @@ class SpeechCache:
         what_to_do = "delete it and run `apprentice build-speech-cache`"
         if path.resolve() == SHIPPED_CACHE.resolve():
             what_to_do = "reinstall the package (or `git checkout models/speech_cache.json.gz`)"
+        if not path.is_file():
+            raise SpeechCacheError(f"speech cache {path} is not a regular file; {what_to_do}")
         try:
-            with gzip.open(path, "rt", encoding="utf-8") as stream:
-                data = json.load(stream)
+            with gzip.open(path, "rb") as stream:
+                raw = stream.read(CACHE_LIMIT + 1)  # at most this much, however it unpacks
+            if len(raw) > CACHE_LIMIT:
+                raise SpeechCacheError(
+                    f"speech cache {path} unpacks to more than {CACHE_LIMIT // 2**20} MB, more "
+                    f"than any pool needs; {what_to_do}"
+                )
+            data = json.loads(raw.decode("utf-8"))
         except (OSError, EOFError, ValueError) as error:  # gzip EOF, bad gzip, bad JSON
             raise SpeechCacheError(
                 f"speech cache {path} is unreadable ({error}); {what_to_do}"

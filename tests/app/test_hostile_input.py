@@ -739,3 +739,20 @@ def test_build_speech_cache_with_nothing_to_decode_names_no_file_it_did_not_writ
     ]
     assert not user_cache_path().exists()
     assert "\n" not in printed.err  # a bar, if one was shown, is cleared: no line left behind
+
+
+def test_a_speech_cache_that_unpacks_too_large_is_refused_before_it_is_parsed(
+    xdg, capsys, monkeypatch
+):
+    import gzip
+
+    from apprentice.systems.speech import speech_cache
+
+    monkeypatch.setattr(speech_cache, "CACHE_LIMIT", 2 * 1024 * 1024)  # the shipped: 1.5 MB
+    path = speech_cache.user_cache_path()
+    path.parent.mkdir(parents=True)
+    path.write_bytes(gzip.compress(b" " * (3 * 1024 * 1024)))  # 3 kB on disk, 3 MB unpacked
+    out = xdg.parent / "R"
+    assert main(["reproduce", *SMALL, "--setups", "irl_pro1_1m", "--out", str(out)]) == 2
+    one_line_error(capsys, str(path), "unpacks to more than 2 MB")
+    assert not out.exists()

@@ -53,7 +53,7 @@ checked against ``command.txt`` (a YAML comment, so the file still loads as a sc
 MARKS = {
     "reproduce": ("qtables.npz", "fig11.png", "summary.json"),
     "sweep": ("grid.yaml", "points", "summary.csv", "curves.png", "heatmap.png"),
-    "teach": ("advice.csv", "session.json", "decisions.csv", "events.csv", "qtable.npz"),
+    "teach": ("advice.csv", "session.json", "decisions.csv", "events.csv", "heard", "qtables"),
     "asr-eval": ("table2.csv", "table2_by_voice.csv", "table2.png"),
     "train-affordances": ("report.json", "dmlp.pt", "onehot.pt"),
 }

@@ -47,6 +47,7 @@ def test_log_vector_output_logs_a_run():
     episodes = LogVectorOutput(inner.GetOutputPort("episode_results"), builder, 0.5)
     simulator = Simulator(builder.Build())
     simulator.AdvanceTo(cleaning.time_bound)
+    simulator.get_system().ForcedPublish(simulator.get_context())  # the last decision's sample
     learner = cleaning.learner.learner_state(
         cleaning.learner.GetMyContextFromRoot(simulator.get_context())
     )
@@ -62,13 +63,12 @@ def test_log_vector_output_logs_a_run():
     )
     assert set(np.unique(reward[state == FINAL])) == {1.0}
     finished = block(results, EPISODE_RESULTS, "episodes")
-    assert finished[:, 0].tolist() == [0, 0] and finished.max() <= CONFIG.episodes
+    assert finished[:, 0].tolist() == [0, 0] and finished[:, -1].tolist() == [3, 3]
     # Each episode's length is logged when its episode count steps up.
     last = block(results, EPISODE_RESULTS, "last_actions")
     for run in range(RUNS):
         ends = np.flatnonzero(np.diff(finished[run]) > 0) + 1
-        logged = last[run, ends].tolist()
-        assert logged == learner.episode_actions[run, : len(logged)].tolist()
+        assert last[run, ends].tolist() == learner.episode_actions[run].tolist()
 
 
 def test_a_teacher_of_ones_own_around_the_diagram_teaches_as_the_one_inside():

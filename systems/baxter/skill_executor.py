@@ -54,6 +54,12 @@ PERIOD = 0.012
 default 4 ms step, so that its events fall on plant steps and add no Simulator steps)."""
 ADMITTANCE = 0.01
 """m/s of tip height per N of pressing-force error while pressing and wiping."""
+PRESS_REACHED = 0.95
+"""The press has found its force at this share of the target: the admittance approaches the
+target from below and, where the contact does not chatter, only ever nears it."""
+PRESS_TIME = 3.0
+"""The longest (s) a press may look for its force before the ``clean`` gives up (going down at
+``PRESS_SPEED`` the tip passes ``press_depth`` well within it)."""
 PLAN_STREAM = 200
 """The counter_rng stream of the OMPL seeds (the learning systems use low streams)."""
 
@@ -374,12 +380,12 @@ class SkillExecutor(LeafSystem):
             actual = self._tip_pose(self._kinematics(context)).translation()[:2]
             s.tracking = s.tracking.add(float(np.linalg.norm(actual - desired)))
         if step.kind == "press":
-            if force >= step.force:
+            if force >= PRESS_REACHED * step.force:
                 s.line_from = s.line_to = self._line_pose(s, time)[0]
-            elif s.pressed_height < step.target.translation()[2]:
+            elif s.pressed_height < step.target.translation()[2] or elapsed > PRESS_TIME:
                 s.failure = (
                     f"the sponge pressed with less than {step.force:g} N within "
-                    f"baxter.press_depth of its resting height"
+                    f"baxter.press_depth of its resting height and {PRESS_TIME:g} s"
                 )
             else:
                 return pressing

@@ -82,3 +82,8 @@ def test_a_clean_that_loses_the_sponge_fails_and_reports_the_real_state(driver):
     assert after != before and after.held == "free"  # the state changed: the old rule passed
     assert _observed(driver) == STATE_CODE[after]
     assert driver.station.held(driver.context) is None
+    # The face's status: the clean is over and failed.
+    activity = driver.station.executor.GetOutputPort("activity").Eval(
+        driver.station.executor.GetMyContextFromRoot(driver.context)
+    )
+    assert activity.tolist() == [CLEAN, 0.0, 1.0]

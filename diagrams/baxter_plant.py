@@ -16,8 +16,6 @@ import dataclasses
 import numpy as np
 from pydrake.geometry import (
     Box,
-    CollisionFilterDeclaration,
-    GeometrySet,
     SceneGraph,
     SceneGraphConfig,
 )
@@ -149,17 +147,9 @@ def AddBaxterPlant(builder, config) -> BaxterPlant:
         for name, body in bodies.items()
     }
     plant.Finalize()
-    robot = GeometrySet(
-        [
-            g
-            for body_index in plant.GetBodyIndices(baxter)
-            for g in plant.GetCollisionGeometriesForBody(plant.get_body(body_index))
-        ]
-    )
-    # No self-contact inside the robot: the planner keeps the arm clear of the torso, the
-    # parked arm and its own links three or more joints apart. The gripper does touch the
-    # objects: a held object is pressed (and a sponge onto the table) through that contact.
-    scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(robot))
+    # Self-contact is on: the Baxter's links collide with each other except where its model's
+    # collision filter groups say they touch by design (neighbouring links of an arm, the
+    # shoulders in the torso), as the planner checks them.
 
     control_plant = MultibodyPlant(0.0)
     control_parser = Parser(control_plant)

@@ -1,7 +1,8 @@
 """``Teacher``: the advise teacher as a Drake LeafSystem (wraps ``advise.advise``).
 
 Stateless: the advice is a pure function of the robot's observation (randomness keyed by the
-observation step), so Drake computes it on demand and caches it. A teacher that takes no part
+observation step), so Drake computes it on demand and caches it. Its first computation checks
+that the observation is an ``Observation`` of its runs. A teacher that takes no part
 (``enabled=False``, the RL set-ups) says nothing whatever it observes: its output depends on
 nothing, so Drake computes it once, and the hearing systems behind it never recompute either.
 """
@@ -14,7 +15,7 @@ from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.learning.advise import AdviseParameters, advise
 from apprentice.systems.task import counter_rng
-from apprentice.systems.task.messages import Advice, Observation
+from apprentice.systems.task.messages import Advice, Observation, check_message
 from apprentice.systems.task.task_model import START
 
 
@@ -26,6 +27,7 @@ class Teacher(LeafSystem):
         self._params = params
         self._keys = counter_rng.check_keys(keys, "Teacher")
         runs = len(self._keys)
+        self._observation_checked = False
         self._observation = self.DeclareAbstractInputPort(
             "observation", AbstractValue.Make(Observation.initial(runs, START))
         )
@@ -41,7 +43,12 @@ class Teacher(LeafSystem):
         )
 
     def _calc_advice(self, context, output) -> None:
-        output.set_value(advise(self._params, self._keys, self._observation.Eval(context)))
+        observation = self._observation.Eval(context)
+        if not self._observation_checked:  # (once: a built Diagram's connections do not change)
+            where = f"{self.get_name()!r} (Teacher) input 'observation'"
+            check_message(observation, Observation, len(self._keys), where)
+            self._observation_checked = True
+        output.set_value(advise(self._params, self._keys, observation))
 
     def _calc_silence(self, context, output) -> None:
         output.set_value(Advice.silent(len(self._keys)))

@@ -26,6 +26,7 @@ from apprentice.systems.learning.sarsa import SarsaParameters
 from apprentice.systems.learning.teacher import Teacher
 from apprentice.systems.speech.recognition_channel import RecognitionChannel
 from apprentice.systems.task.counter_rng import run_keys
+from apprentice.systems.task.messages import Observation
 from apprentice.systems.task.symbolic_table import SymbolicTable
 
 PARAMS = SarsaParameters(episodes=2)
@@ -172,3 +173,11 @@ def test_make_cleaning_diagram_validates_its_config(change, field):
 def test_advise_parameters_of_a_config_are_the_teachers():
     config = dataclasses.replace(ExperimentConfig())
     assert advise_parameters(config, config.setup("rl")).enabled is False
+
+
+def test_the_teacher_checks_its_observation_at_its_first_advice():
+    teacher = Teacher(AdviseParameters(), keys(3))
+    context = teacher.CreateDefaultContext()
+    teacher.get_input_port().FixValue(context, Observation.initial(2, 0))
+    with pytest.raises(WiringError, match="'.*' \\(Teacher\\) input 'observation' .* 2 runs"):
+        teacher.get_output_port().Eval(context)

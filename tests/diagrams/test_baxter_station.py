@@ -303,11 +303,16 @@ def test_the_station_speaks_the_robot_protocol():
     assert observation.step[0] == 3 and observation.state[0] == START
 
 
-def test_the_learner_and_the_plant_run_in_one_diagram_under_one_simulator():
+def test_the_learner_and_the_plant_run_in_one_diagram_under_one_simulator(monkeypatch):
     """MakeCleaningDiagram with the Baxter: the plant is a subsystem of the learning Diagram,
     one Simulator runs the learner, teacher and hearing against it on the physical clock, and
     an episode cut short at 3 actions ends with a RESET done without a second Simulator."""
+    from apprentice.diagrams import cleaning_diagram
     from apprentice.diagrams.cleaning_diagram import MakeCleaningDiagram, SimulateUntilDone
+
+    # MakeCleaningDiagram validates its config as load_config does; this test goes below the
+    # floor of max_actions_per_episode on purpose.
+    monkeypatch.setattr(cleaning_diagram, "validate", lambda config: config)
 
     config = load_config(
         overrides=[

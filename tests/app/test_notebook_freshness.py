@@ -63,3 +63,13 @@ def test_the_committed_notebooks_record_their_horizon_free_cells():
     printed = [refresh_outputs.text_output(notebook.cells[index]) for index in same]
     assert any("symbolic_table" in text for text in printed)
     assert any("46 states" in text for text in printed)
+
+
+def test_no_notebook_leaves_files_in_the_temporary_folder():
+    # A notebook writes into a tempfile.TemporaryDirectory (removed with it), never into a
+    # folder of its own making under /tmp that outlives it.
+    for path in sorted(FOLDER.glob("*.ipynb")):
+        for cell in nbformat.read(path, as_version=4).cells:
+            if cell.cell_type == "code":
+                for leaving in ("mkdtemp(", "gettempdir()", '"/tmp', "'/tmp"):
+                    assert leaving not in cell.source, f"{path.name}: {leaving}"

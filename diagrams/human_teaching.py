@@ -9,9 +9,11 @@ Meshcat view beside the decision on show, the countdown, the buttons and the fat
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import typing
 
+import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
 from apprentice.systems.learning.advice_channels import (
@@ -24,12 +26,57 @@ from apprentice.systems.learning.advice_channels import (
 from apprentice.systems.learning.human_teacher import UNTIL_ADVISED, HumanTeacher, TeachingDesk
 
 
-def instruction_understanding():
+@dataclasses.dataclass(frozen=True)
+class HeardAdvice:
+    """What an utterance was understood as, with the recogniser's n-best list (best first)."""
+
+    text: str
+    action: int | None
+    confidence: float
+    reason: str
+    nbest: tuple[str, ...] = ()
+
+
+class SessionUnderstanding:
+    """The speech path's understanding of free instructions for a session: typed text as
+    ``InstructionUnderstanding`` reads it; audio decoded to its n-best list, which is kept
+    (advice.csv's ``nbest``), then understood from it."""
+
+    def __init__(self, understanding):
+        self.understanding = understanding
+        self._decoder = None
+
+    def understand_text(self, text: str):
+        return self.understanding.understand_text(text)
+
+    def understand_audio(self, samples: np.ndarray, sample_rate: int) -> HeardAdvice:
+        from apprentice.systems.speech.audio import FAILURE_NAMES, FAILURE_NONE
+        from apprentice.systems.speech.speech_decoder import SpeechDecoder
+
+        if self._decoder is None:
+            self._decoder = SpeechDecoder(
+                self.understanding.instructions, self.understanding.language_model
+            )
+        recognition = self._decoder.decode(np.asarray(samples, dtype=np.float32), sample_rate)
+        if recognition.failure != FAILURE_NONE:
+            reason = f"no speech understood: {FAILURE_NAMES[recognition.failure]}"
+            return HeardAdvice("", None, 0.0, reason)
+        understood = self.understanding.understand_hypotheses(recognition.hypotheses)
+        return HeardAdvice(
+            understood.text,
+            understood.action,
+            understood.confidence,
+            understood.reason,
+            tuple(recognition.hypotheses),
+        )
+
+
+def instruction_understanding() -> SessionUnderstanding:
     """The speech path's understanding of free instructions (typed text and audio)."""
     from apprentice.systems.speech.instructions import load_instructions
     from apprentice.systems.speech.understanding import InstructionUnderstanding
 
-    return InstructionUnderstanding(load_instructions())
+    return SessionUnderstanding(InstructionUnderstanding(load_instructions()))
 
 
 def MakeAdviceChannels(

@@ -287,3 +287,36 @@ def test_another_commands_folder_is_refused_untouched(capsys, tmp_path):
     assert main(["teach", "--out", str(tmp_path), "--channels", "scripted"]) == 2
     assert "holds the results of `apprentice reproduce`" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["command.txt", "episodes.csv"]
+
+
+def test_each_row_is_in_the_file_as_soon_as_its_event_happened(tmp_path):
+    from apprentice.systems.learning.human_teacher import AdviceRecord, DecisionRecord
+    from apprentice.teaching import FolderRecords
+
+    records = FolderRecords(tmp_path)
+    records.event(0.0, "start", "at once")
+    records.decision(DecisionRecord(1, 1, 1, 0, 0.1, 0.1, "get sponge", 1, "", 0.0))
+    heard = AdviceRecord(
+        1,
+        2.5,
+        "voice",
+        "1.wav: get the sponge",
+        "get the sponge|get a sponge",
+        "get sponge",
+        0.9,
+        2,
+        2,
+        "followed",
+        2.4,
+        audio=b"RIFF....",
+    )
+    records.advice_done(heard)
+    # Read while the session is still open (a tool following it live, or a killed session).
+    assert read_csv(tmp_path / "events.csv") == [
+        {"at": "0.0", "event": "start", "detail": "at once"}
+    ]
+    assert read_csv(tmp_path / "decisions.csv")[0]["action"] == "get sponge"
+    (row,) = read_csv(tmp_path / "advice.csv")
+    assert row["nbest"] == "get the sponge|get a sponge" and row["fate"] == "followed"
+    assert (tmp_path / "heard" / "advice_0001_1.wav").read_bytes() == b"RIFF...."
+    records.close()

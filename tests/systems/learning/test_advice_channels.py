@@ -81,6 +81,8 @@ def test_wav_files_appearing_in_the_folder_are_heard(tmp_path, understanding):
     heard, broken = said
     assert heard.channel == "voice" and heard.said.startswith("1.wav: ")
     assert heard.action == GET_SPONGE
+    assert heard.said.removeprefix("1.wav: ") in heard.nbest  # the n-best list is kept
+    assert heard.audio == (tmp_path / "1.wav").read_bytes()  # kept for the session folder
     assert broken.action == -1 and "not a readable WAV file" in broken.reason
 
 

@@ -12,6 +12,7 @@ another state; the others were not afforded there and changed nothing).
 
     python benchmarks/teaching_persons.py                  # 4 persons x 3 runs x 20 episodes
     python benchmarks/teaching_persons.py --runs 5 --episodes 30 --pace 3
+    python benchmarks/teaching_persons.py --persons slow --pace until_advised
 
 The persons: fast (0.5-1 s after a state is shown), human (1.5-4.5 s), slow (4-8 s), and a
 human who slips (one advice in ten is a wrong action, corrected 0.3-1 s later with the right
@@ -23,18 +24,19 @@ from __future__ import annotations
 
 import argparse
 import csv
-import os
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+from calibration import print_calibration
 
 from apprentice.diagrams.config import SetupConfig, load_config
 from apprentice.systems.learning.advice_channels import DelayedPerson
 from apprentice.systems.learning.human_teacher import (
     DEFAULT_PACE,
+    UNTIL_ADVISED,
     HumanAdvice,
     SimulatedClock,
 )
@@ -182,7 +184,10 @@ def measure(folder: Path, person) -> dict:
     }
 
 
-def session_config(episodes: int, seed: int, pace: float):
+def session_config(episodes: int, seed: int, pace: float | str):
+    """The session's config: the symbolic robot, the scripted channel, ``pace`` seconds or
+    ``UNTIL_ADVISED`` (the robot waits for advice on every decision)."""
+    until = pace == UNTIL_ADVISED
     config = load_config(
         None,
         [
@@ -192,7 +197,8 @@ def session_config(episodes: int, seed: int, pace: float):
             f"episodes={episodes}",
             f"seed={seed}",
             "teacher.kind=human",
-            f"teacher.human.pace={pace}",
+            f"teacher.human.pace={0.0 if until else pace}",
+            f"teacher.human.until_advised={str(until).lower()}",
             "teacher.human.channels=[scripted]",
         ],
     )
@@ -200,7 +206,7 @@ def session_config(episodes: int, seed: int, pace: float):
     return config
 
 
-def run_one(name: str, seed: int, episodes: int, pace: float, tmp: Path) -> dict:
+def run_one(name: str, seed: int, episodes: int, pace: float | str, tmp: Path) -> dict:
     person = PERSONS[name][1](seed + 1000)
     folder = tmp / f"{name}_{seed}"
     session = TeachingSession(
@@ -227,19 +233,23 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3, help="seeds per person (default 3)")
     parser.add_argument("--episodes", type=int, default=20, help="episodes a session (20)")
     parser.add_argument(
-        "--pace", type=float, default=DEFAULT_PACE, help=f"seconds (default {DEFAULT_PACE:g})"
+        "--pace",
+        default=str(DEFAULT_PACE),
+        help=f"seconds, or {UNTIL_ADVISED} (default {DEFAULT_PACE:g}, the session's)",
     )
     parser.add_argument("--persons", default=",".join(PERSONS), help="comma-separated names")
     args = parser.parse_args()
     if args.runs < 1 or args.episodes < 1:
         raise SystemExit("--runs and --episodes must be at least 1")
+    pace = args.pace if args.pace == UNTIL_ADVISED else float(args.pace)
     names = [name.strip() for name in args.persons.split(",")]
     unknown = [name for name in names if name not in PERSONS]
     if unknown:
         raise SystemExit(f"unknown person(s) {unknown}; choose from {list(PERSONS)}")
+    print_calibration()
     print(
-        f"symbolic robot, pace {args.pace:g} s, {args.runs} run(s) x {args.episodes} "
-        f"episodes per person, simulated clock; load: {os.getloadavg()[0]:.2f}"
+        f"symbolic robot, pace {pace}, {args.runs} run(s) x {args.episodes} "
+        "episodes per person, simulated clock"
     )
     header = (
         f"{'person':<40} {'episodes to 13-action policy':<30} {'advice':>6} {'followed':>8} "
@@ -252,8 +262,7 @@ def main() -> None:
         for name in names:
             started = time.perf_counter()
             results = [
-                run_one(name, seed, args.episodes, args.pace, Path(tmp))
-                for seed in range(args.runs)
+                run_one(name, seed, args.episodes, pace, Path(tmp)) for seed in range(args.runs)
             ]
             total = {key: sum(r[key] for r in results) for key in results[0] if key != "episodes"}
             if total["unmatched"]:

@@ -10,10 +10,14 @@ The left arm is parked; only the right arm's seven joints are planned.
   gripper, OMPL's path simplification, a dense re-check of every edge of the final path, and a
   time parameterisation within the joint velocity limits.
 
-Fine motions (approach, retreat, grasp, drop, wipe) are not planned here: the skill executor
-commands the tip pose and ``DifferentialIK`` follows it in the loop.
+Fine motions (approach, retreat, grasp, drop, press, wipe) are not planned here: the skill
+executor commands the tip pose and ``DifferentialIK`` follows it in the loop. They are checked
+here before they run (``tip_path_failure``): the joints every ``PATH_STEP`` along the straight
+tip path and the clearance of every arm link from the table, the robot's other links and the
+standing objects, the links that touch by design (hand, gripper and what it holds) excepted.
 """
 
+import math
 import time
 
 import numpy as np
@@ -23,6 +27,7 @@ from ompl import util as ou
 from pydrake.geometry import Box, Cylinder
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 from pydrake.solvers import Solve
 from pydrake.trajectories import PiecewisePolynomial
@@ -36,6 +41,7 @@ from apprentice.models.drake_models import (
     add_table,
     register_models,
 )
+from apprentice.systems.baxter.vector_math import log_rotation
 from apprentice.systems.errors import ApprenticeError
 
 ARM_DOF = 7
@@ -48,6 +54,11 @@ IK_SEED = np.array([0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0])
 the tip at (0.640, -0.835, 0.140) in the base frame)."""
 EDGE_STEP = 0.01
 """Joint-space step (rad) of the dense re-check of a final path (Drake, in C++)."""
+PATH_STEP = 0.02
+"""Spacing (m) of the IK samples along a straight tip path checked for collisions."""
+TOUCHING = ("right_hand", "right_suction_gripper", "right_suction_tip")
+"""Links meant to touch things on a straight tip path (the gripper reaches the object it takes,
+presses the held sponge on the table): the path check leaves their clearance out."""
 OMPL_STEP = 0.04
 """Joint-space step (rad) at which OMPL checks motions while planning and simplifying;
 coarser than ``EDGE_STEP`` for speed, which the dense re-check makes safe."""
@@ -99,6 +110,8 @@ class ArmPlanner:
         self.upper = self.plant.GetPositionUpperLimits()[:ARM_DOF]
         self.velocity_limits = self.plant.GetVelocityUpperLimits()[:ARM_DOF]
         self._hover_cache = {}
+        self._path_cache = {}
+        self._scene_key = ((), None)
         self.last_planning_time = 0.0
         """Wall time (s) of the last ``plan``: OMPL, simplification and dense re-check."""
         ou.setLogLevel(ou.LOG_WARN)
@@ -156,6 +169,7 @@ class ArmPlanner:
     def set_held_object(self, name: str | None) -> None:
         """Attach the held object's shape to the gripper (or none)."""
         self.checker.RemoveAllAddedCollisionShapes("held")
+        self._scene_key = (self._scene_key[0], name)
         if name is not None:
             shape, X_TO = object_shape(name)
             self.checker.AddCollisionShapeToBody("held", self.tip_body, shape, X_TO)
@@ -163,11 +177,81 @@ class ArmPlanner:
     def set_obstacles(self, objects: dict) -> None:
         """Objects standing on the table, ``{name: X_WO}`` (model frame at the bottom centre)."""
         self.checker.RemoveAllAddedCollisionShapes("objects")
+        self._scene_key = (
+            tuple((n, tuple(np.round(X.translation(), 2))) for n, X in sorted(objects.items())),
+            self._scene_key[1],
+        )
         for name, X_WO in objects.items():
             shape, _ = object_shape(name)
             # On the table the object stands upright: its centre is half its height up.
             X_WC = X_WO @ RigidTransform([0, 0, GRASP_HEIGHTS[name] / 2])
             self.checker.AddCollisionShapeToFrame("objects", self.plant.world_frame(), shape, X_WC)
+
+    # --- straight tip paths: checked before they run ----------------------------------------
+    def tip_path_failure(self, q_start: np.ndarray, poses: list) -> str:
+        """Why the tip's straight path from the arm at ``q_start`` through ``poses`` (tip
+        poses in the world) would collide, or "" when it is clear: the joints every
+        ``PATH_STEP`` (each from the one before, ``_follow``) and, at each, the clearance of
+        every arm link but ``TOUCHING`` from the world, the robot's other links and the
+        objects set by ``set_obstacles`` and ``set_held_object``. Results are kept per path."""
+        key = (
+            tuple(np.round(q_start, 2)),
+            tuple(tuple(np.round(X.GetAsMatrix34().ravel(), 3)) for X in poses),
+            self._scene_key,
+        )
+        if key not in self._path_cache:
+            self._path_cache[key] = self._check_path(q_start, poses)
+        return self._path_cache[key]
+
+    def _check_path(self, q_start: np.ndarray, poses: list) -> str:
+        q, p_from = np.asarray(q_start, dtype=float), self.tip_pose(q_start).translation()
+        touching = {self.plant.GetBodyByName(name).index() for name in TOUCHING}
+        for X in poses:
+            p_to = X.translation()
+            samples = max(1, math.ceil(np.linalg.norm(p_to - p_from) / PATH_STEP))
+            for k in range(1, samples + 1):
+                p = p_from + (p_to - p_from) * k / samples
+                q = self._follow(q, RigidTransform(X.rotation(), p))
+                if q is None:
+                    return f"the tip's straight path leaves the arm's reach at {np.round(p, 3)}"
+                clearance = self.checker.CalcRobotClearance(self.full_q(q), 0.05)
+                for robot, other, distance in zip(
+                    clearance.robot_indices(), clearance.other_indices(), clearance.distances()
+                ):
+                    if robot in touching or distance >= 0.0:
+                        continue
+                    link = self.plant.get_body(robot).name()
+                    hit = self._name_of(other)
+                    return (
+                        f"the tip's straight path would put the {link} into the {hit} at "
+                        f"{np.round(p, 3).tolist()}"
+                    )
+            p_from = p_to
+        return ""
+
+    def _follow(self, q: np.ndarray, X_WT: RigidTransform) -> np.ndarray | None:
+        """The arm's joints near ``q`` that put the tip at ``X_WT`` (0.1 mm, 1 mrad), by
+        Gauss-Newton steps on the tip's Jacobian (the path is sampled finely enough for a few
+        steps to do), within the joint limits; None if they do not get there."""
+        world = self.plant.world_frame()
+        for _ in range(8):
+            self.plant.SetPositions(self.context, self.full_q(q))
+            X_now = self.tip.CalcPoseInWorld(self.context)
+            R_error = X_WT.rotation().matrix() @ X_now.rotation().matrix().T
+            error = np.concatenate(
+                [log_rotation(R_error), X_WT.translation() - X_now.translation()]
+            )
+            if np.linalg.norm(error[:3]) < 1e-3 and np.linalg.norm(error[3:]) < 1e-4:
+                return q
+            J = self.plant.CalcJacobianSpatialVelocity(
+                self.context, JacobianWrtVariable.kV, self.tip, [0, 0, 0], world, world
+            )[:, :ARM_DOF]
+            q = np.clip(q + np.linalg.lstsq(J, error, rcond=None)[0], self.lower, self.upper)
+        return None
+
+    def _name_of(self, body_index) -> str:
+        name = self.plant.get_body(body_index).name()
+        return {"table_top": "table", "world": "world (table, floor or an object)"}.get(name, name)
 
     # --- go: OMPL in joint space ----------------------------------------------------------
     def plan(self, q_start: np.ndarray, q_goal: np.ndarray, seed: int = 1) -> np.ndarray:

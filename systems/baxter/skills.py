@@ -73,6 +73,20 @@ def wiping_strokes(xy, zone_size: float) -> list:
     return strokes
 
 
+def tip_poses(steps) -> list:
+    """The tip poses a skill's straight-path steps go through, in order: a line's target, a
+    press's deepest pose, a stroke's end at the press's depth (its height force-controlled
+    above that)."""
+    poses, depth = [], None
+    for step in steps:
+        if step.kind in ("line", "press"):
+            poses.append(step.target)
+            depth = step.target.translation()[2] if step.kind == "press" else depth
+        elif step.kind == "stroke":
+            poses.append(RigidTransform(R_TIP_DOWN, [*step.xy, depth]))
+    return poses
+
+
 @dataclasses.dataclass(frozen=True)
 class Step:
     """One step of a skill (immutable: the executor's state shares them between copies).
@@ -137,14 +151,27 @@ class SkillPlanner:
                 spot = {GO_HOME: "home", GO_LEFT: "left", GO_RIGHT: "right"}[action]
                 return self.go(spot, state, arm_q, standing, seed)
             if action in (GET_SPONGE, GET_CUP):
-                return self.get("sponge" if action == GET_SPONGE else "cup", state, standing)
+                planned = self.get("sponge" if action == GET_SPONGE else "cup", state, standing)
+                return self._checked(planned, state, arm_q, standing)
             if action in (DROP_SPONGE, DROP_CUP):
-                return self.drop("sponge" if action == DROP_SPONGE else "cup", state)
+                planned = self.drop("sponge" if action == DROP_SPONGE else "cup", state)
+                return self._checked(planned, state, arm_q, standing)
             if action == CLEAN:
-                return self.clean(state)
+                return self._checked(self.clean(state), state, arm_q, standing)
         except PlanningError as error:
             return (), str(error)
         raise ValueError(f"unknown action {action}; actions are 0..7")
+
+    def _checked(self, planned: tuple, state, arm_q, standing: dict) -> tuple:
+        """``planned`` (steps, reason), or no steps and the reason why its straight tip path
+        would collide (``ArmPlanner.tip_path_failure``, with what is held and what stands)."""
+        steps, reason = planned
+        if reason:
+            return planned
+        self.planner.set_held_object(state.held if state.held != "free" else None)
+        self.planner.set_obstacles(standing)
+        reason = self.planner.tip_path_failure(arm_q, tip_poses(steps))
+        return ((), reason) if reason else planned
 
     def go(self, target: str, state, arm_q, standing: dict, seed: int) -> tuple:
         if state.hand == target:

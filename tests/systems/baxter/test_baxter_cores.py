@@ -215,3 +215,15 @@ def test_optimal_policy_driver_walks_a_shortest_path():
         episodes.decide(_observation(state, step - 1), AFFORDED[state])  # stale: ignored
     assert episodes.episode_actions == [13] and episodes.episode_rewards == [1.0]
     assert STATES[state] == FINAL_STATE
+
+
+def test_straight_tip_paths_are_checked_for_collisions():
+    """Down from the hover pose to just above the sponge is clear; a path that drives the
+    wrist into the table is refused, naming the link and the table (the hand and gripper,
+    which touch by design, are not what it names)."""
+    planner = ArmPlanner(CONFIG)
+    q = planner.hover_q("home", CONFIG.home)
+    assert planner.tip_path_failure(q, [planner.spot_pose(CONFIG.home, 0.045)]) == ""
+    reason = planner.tip_path_failure(q, [planner.spot_pose(CONFIG.home, -0.25)])
+    assert "into the table" in reason
+    assert "right_hand" not in reason and "gripper" not in reason

@@ -96,6 +96,8 @@ def run(args) -> int:
         scene = SymbolicReplayScene(meshcat, frames)
     play(scene, frames, args.speed, sleep)
     meshcat.StopRecording()
+    if live:  # the page has just shown it: leave it at its end until played again
+        meshcat.get_mutable_recording().set_autoplay(False)
     meshcat.PublishRecording()
     decisions, advice = len(records.decisions), len(records.advice)
     print(f"replayed {decisions} decisions and {advice} advice on the {robot} robot")

@@ -40,7 +40,7 @@ def wavs(tmp_path_factory):
 
 def test_recognize_prints_one_json_line_per_file(wavs, capsys):
     names = ["good", "silence", "noise", "clipped", "nan", "slow", "truncated", "missing"]
-    assert main(["recognize", *[str(wavs / f"{n}.wav") for n in names]]) == 0
+    assert main(["recognize", *[str(wavs / f"{n}.wav") for n in names]]) == 2  # one missing
     records = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     assert [r["file"].rsplit("/", 1)[1] for r in records] == [f"{n}.wav" for n in names]
     good = records[0]
@@ -51,7 +51,7 @@ def test_recognize_prints_one_json_line_per_file(wavs, capsys):
     assert "silence" in reasons["silence"] and "noise" in reasons["noise"]
     assert "clipped" in reasons["clipped"] and "NaN" in reasons["nan"]
     assert "rate" in reasons["slow"]
-    assert "truncated" in reasons["truncated"] and "unreadable" in reasons["missing"]
+    assert "truncated" in reasons["truncated"] and reasons["missing"] == "no such file"
     assert all(r["class"] is None for r in records[1:])
 
 
@@ -80,7 +80,7 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
             [
                 "asr-eval",
                 "--out",
-                str(tmp_path),
+                str(tmp_path / "out"),
                 "--microphones",
                 "headset",
                 "--quiet",
@@ -90,7 +90,7 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
         )
         == 0
     )
-    with open(tmp_path / "table2.csv") as stream:
+    with open(tmp_path / "out" / "table2.csv") as stream:
         rows = list(csv.DictReader(stream))
     assert list(rows[0]) == [
         "microphone",
@@ -108,7 +108,7 @@ def test_asr_eval_writes_table_ii(tmp_path, capsys, monkeypatch):
     ]
     for row in rows:
         assert float(row["ser"]) < float(row["ser_raw"])
-    assert (tmp_path / "table2.png").stat().st_size > 10_000
+    assert (tmp_path / "out" / "table2.png").stat().st_size > 10_000
     assert "paper SER" in capsys.readouterr().out
 
 

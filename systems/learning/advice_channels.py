@@ -105,11 +105,15 @@ class RateLimit:
         self.dropped = 0
         self._reported = -1e9
 
-    def take(self) -> bool:
+    def available(self) -> bool:
+        """Whether ``take()`` would be True now (nothing is taken)."""
         now = self._clock()
         self._tokens = min(self._burst, self._tokens + (now - self._last) * self._rate)
         self._last = now
-        if self._tokens >= 1.0:
+        return self._tokens >= 1.0
+
+    def take(self) -> bool:
+        if self.available():
             self._tokens -= 1.0
             return True
         self.dropped += 1
@@ -240,6 +244,13 @@ class KeyboardChannel(_ThreadedChannel):
             if not chunk:
                 break
             pending += chunk
+            if not oversized and not self._limit.available():
+                # A flood: drop its whole lines at once, without looking at each.
+                last = pending.rfind(b"\n")
+                if last >= 0:
+                    self._limit.dropped += pending.count(b"\n")
+                    pending = pending[last + 1 :]
+                    self._report_dropped()
             while True:
                 end = pending.find(b"\n")
                 if end < 0:

@@ -11,7 +11,7 @@ import argparse
 import importlib
 import sys
 
-from apprentice.folder_lock import forget_unused_folders
+from apprentice.folder_lock import created_count, forget_unused_folders
 from apprentice.interrupts import catching_interrupts, caused_by_interrupt, interrupted
 from apprentice.systems.errors import ApprenticeError
 
@@ -54,6 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     name = argv[0] if argv and argv[0] in COMMAND_MODULES else None
     with catching_interrupts():
+        made = created_count()
         try:
             parser = build_parser_for(argv)
             args = parser.parse_args(argv)
@@ -62,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
                 return 2
             return int(_load(args._module).run(args) or 0)
         except ApprenticeError as error:
-            forget_unused_folders()  # a command refused at its start leaves no new folder
+            forget_unused_folders(made)  # a command refused at its start leaves no new folder
             print(f"apprentice {name}: error: {error}", file=sys.stderr)
             return 2
         except KeyboardInterrupt as interrupt:

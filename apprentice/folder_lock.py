@@ -64,25 +64,59 @@ def lock_folder(root: str | Path, command: str) -> None:
 
 
 def make_folder(root: str | Path) -> None:
-    """Create ``root`` and its missing parents, remembering the topmost one this process made
-    (for ``forget_unused_folders``). OSError as ``Path.mkdir`` raises it."""
+    """Create ``root`` and its missing parents, remembering the topmost folder this call made
+    itself (not one another process made meanwhile), for ``forget_unused_folders``. OSError as
+    ``os.mkdir`` raises it."""
     root = Path(root).absolute()
     missing = [path for path in (root, *root.parents) if not path.exists()]
-    root.mkdir(parents=True, exist_ok=True)
-    if missing:
-        _created.append(missing[-1].resolve())
+    made = None
+    for path in reversed(missing):
+        try:
+            path.mkdir()
+        except FileExistsError:
+            if not path.is_dir():
+                raise
+            continue
+        made = made or path
+    if made is not None:
+        _created.append(made.resolve())
 
 
-def forget_unused_folders() -> None:
-    """Remove every folder this process created that holds only bookkeeping (see
-    ``BOOKKEEPING``) and empty folders: no result, and nothing a user put there."""
-    while _created:
+def created_count() -> int:
+    """How many folders this process has made so far (a mark for ``forget_unused_folders``)."""
+    return len(_created)
+
+
+def forget_unused_folders(since: int = 0) -> None:
+    """Remove every folder this process made after mark ``since`` (``created_count``) that
+    holds only bookkeeping (see ``BOOKKEEPING``) and empty folders: no result, nothing a user
+    put there, and no lock another process holds."""
+    while len(_created) > since:
         root = _created.pop()
-        if root.is_dir() and _holds_only_bookkeeping(root):
-            fd = _held.pop(root, None)
-            if fd is not None:
-                os.close(fd)
-            shutil.rmtree(root, ignore_errors=True)
+        if not root.is_dir() or not _holds_only_bookkeeping(root) or _locked_elsewhere(root):
+            continue
+        fd = _held.pop(root, None)
+        if fd is not None:
+            os.close(fd)
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def _locked_elsewhere(root: Path) -> bool:
+    """Whether another process holds the lock of ``root`` or of a folder under it."""
+    for lock in root.rglob(LOCK_FILE):
+        if lock.parent.resolve() in _held:
+            continue
+        try:
+            fd = os.open(lock, os.O_RDONLY | os.O_CLOEXEC)
+        except OSError:
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        finally:
+            os.close(fd)
+    return False
 
 
 def _holds_only_bookkeeping(root: Path) -> bool:

@@ -28,7 +28,13 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from apprentice.folder_lock import LOCK_FILE, forget_unused_folders, lock_folder, make_folder
+from apprentice.folder_lock import (
+    LOCK_FILE,
+    created_count,
+    forget_unused_folders,
+    lock_folder,
+    make_folder,
+)
 from apprentice.systems.atomic_file import temporary_target, write_atomically
 from apprentice.systems.errors import UsageError
 
@@ -103,7 +109,7 @@ class RunFolder:
         if self.root.exists() and not self.root.is_dir():
             raise UsageError(f"--out {self.root} is a file, not a folder; choose another --out")
         self._check(config_text)  # before the lock, so a refused folder is not touched
-        new = not self.root.exists()
+        new, mark = not self.root.exists(), created_count()
         if lock:
             self._create()
             try:
@@ -112,7 +118,7 @@ class RunFolder:
                     self._check(config_text)  # again: another process may have written since
             except UsageError:
                 if new:
-                    forget_unused_folders()
+                    forget_unused_folders(mark)
                 raise
         if (self.root / CONFIG_FILE).exists():
             self._remove_stale_temporaries(started)

@@ -10,6 +10,7 @@ import time
 
 import pytest
 
+from apprentice import folder_lock
 from apprentice.cli import main
 from apprentice.folder_lock import LOCK_FILE, lock_folder
 
@@ -234,3 +235,25 @@ def test_a_finished_folder_reports_no_work_and_a_partial_one_the_runs_it_compute
     next((out / "parts" / "rl").glob("*.npz")).unlink()
     assert main(arguments) == 0
     assert "1 of 3 runs computed now (2 were kept from before)" in capsys.readouterr().out
+
+
+def test_a_folder_another_process_holds_is_never_removed_as_unused(tmp_path):
+    out = tmp_path / "new" / "R"
+    mark = folder_lock.created_count()
+    folder_lock.make_folder(out)
+    holder = subprocess.Popen([sys.executable, "-c", HOLD, str(out)], stdout=subprocess.PIPE)
+    try:
+        assert holder.stdout.readline().strip() == b"locked"
+        folder_lock.forget_unused_folders(mark)
+        assert (out / LOCK_FILE).is_file()
+    finally:
+        holder.kill()
+        holder.wait()
+
+
+def test_make_folder_remembers_only_what_it_made(tmp_path):
+    (tmp_path / "there").mkdir()
+    mark = folder_lock.created_count()
+    folder_lock.make_folder(tmp_path / "there" / "a" / "b")
+    folder_lock.forget_unused_folders(mark)
+    assert (tmp_path / "there").is_dir() and not (tmp_path / "there" / "a").exists()

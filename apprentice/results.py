@@ -144,15 +144,8 @@ class RunFolder:
                     f"{self.root} to start afresh"
                 )
             existing = _read_text(config_path)
-            header, _, body = existing.partition("\n")
-            recorded = header.partition("`apprentice ")[2].partition("`")[0]
-            if header.startswith("# ") and recorded and recorded != self.command:
-                raise UsageError(
-                    f"--out {self.root} holds the config of `apprentice {recorded}` (see its "
-                    f"{CONFIG_FILE}), though its {COMMAND_FILE} says {owner}; use another --out"
-                )
-            if header.startswith("# ") and recorded:
-                existing = body
+            if self._config_command() is not None:  # ours (refuse_foreign checked it)
+                existing = existing.partition("\n")[2]
             if existing != config_text:
                 raise UsageError(
                     f"--out {self.root} holds results of a different config "
@@ -185,7 +178,23 @@ class RunFolder:
                     f"(whatever its {COMMAND_FILE} says); `apprentice {self.command}` will "
                     f"not write there: use another --out"
                 )
+        recorded = self._config_command()
+        if recorded is not None and recorded != self.command:
+            raise UsageError(
+                f"--out {self.root} holds the config of `apprentice {recorded}` (see its "
+                f"{CONFIG_FILE}), whatever its {COMMAND_FILE} says; `apprentice "
+                f"{self.command}` will not write there: use another --out"
+            )
         return owner
+
+    def _config_command(self) -> str | None:
+        """The command that config.yaml's first line names (``CONFIG_HEADER``), or None."""
+        path = self.root / CONFIG_FILE
+        if not path.is_file():
+            return None
+        header = _read_text(path).partition("\n")[0]
+        recorded = header.partition("`apprentice ")[2].partition("`")[0]
+        return recorded if header.startswith("# ") and recorded else None
 
     def owner(self) -> str | None:
         """The command named in the folder's ``command.txt``, or None when there is none (or it

@@ -257,3 +257,26 @@ def test_make_folder_remembers_only_what_it_made(tmp_path):
     folder_lock.make_folder(tmp_path / "there" / "a" / "b")
     folder_lock.forget_unused_folders(mark)
     assert (tmp_path / "there").is_dir() and not (tmp_path / "there" / "a").exists()
+
+
+def test_simulate_refuses_a_graphviz_file_in_another_commands_folder(finished, capsys):
+    target = finished / "R" / "episodes.csv"
+    before = target.read_bytes()
+    simulate = ["simulate", "--robot", "symbolic", "--policy", "optimal", "--episodes", "1"]
+    assert main([*simulate, "--graphviz", str(target)]) == 2
+    assert "--graphviz" in one_line_error(capsys)
+    assert target.read_bytes() == before
+
+
+@pytest.mark.parametrize("name", ["R", "S", "M"])
+def test_train_affordances_refuses_another_commands_folder_even_without_its_command_txt(
+    finished, tmp_path, capsys, name
+):
+    copy = tmp_path / name
+    shutil.copytree(finished / name, copy)
+    (copy / "command.txt").unlink()  # left: the config's first line, the files it holds
+    before = files(copy)
+    capsys.readouterr()
+    assert main(["train-affordances", "--out", str(copy), "--folds", "2", "--quiet"]) == 2
+    assert "will not write there" in one_line_error(capsys)
+    assert files(copy) == before

@@ -200,8 +200,8 @@ class _ThreadedChannel:
         except queue.Full:
             pass
 
-    def _notice(self, reason: str) -> None:
-        self._force(HumanAdvice(channel=self.kind, said="", event="channel_error", reason=reason))
+    def _notice(self, reason: str, event: str = "channel_error") -> None:
+        self._force(HumanAdvice(channel=self.kind, said="", event=event, reason=reason))
 
     def poll(self, view: DeskView | None = None) -> list[HumanAdvice]:
         said = []
@@ -291,6 +291,8 @@ class KeyboardChannel(_ThreadedChannel):
                 self._limit.dropped += 1
             self._report_dropped()
         self._report_dropped(final=True)
+        if not self._closing.is_set():
+            self._notice("the keyboard input ended: nothing more can be typed", "channel_closed")
 
 
 def _as_bytes(data) -> bytes:

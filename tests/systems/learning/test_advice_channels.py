@@ -157,16 +157,21 @@ def test_every_button_has_its_own_shortcut():
     assert button_label("go on") == "go on [n]"
 
 
-def keyboard_from(data: bytes, understanding, count, timeout=30.0):
+def keyboard_from(data: bytes, understanding, timeout=30.0):
+    """What the keyboard channel passes on from ``data``, read to its end."""
     channel = KeyboardChannel(io.BytesIO(data), understanding)
-    said = poll_until(channel, count, timeout)
+    said, deadline = [], time.monotonic() + timeout
+    while not (said and said[-1].event == "channel_closed") and time.monotonic() < deadline:
+        said += channel.poll(None)
+        time.sleep(0.02)
     channel.close()
-    return said
+    assert said[-1].event == "channel_closed"  # the input ended, and the channel says so
+    return said[:-1]
 
 
 def test_an_undecodable_or_oversized_line_is_refused_by_itself(understanding):
     data = b"go left\n\xff\xfe go right\n" + b"x" * (10 * 2**20) + b"\nget the sponge\n"
-    said = keyboard_from(data, understanding, 4)
+    said = keyboard_from(data, understanding)
     assert [(a.refused, a.action) for a in said] == [
         (False, ACTIONS.index("go left")),
         (True, -1),
@@ -180,8 +185,7 @@ def test_an_undecodable_or_oversized_line_is_refused_by_itself(understanding):
 
 def test_a_flood_of_lines_is_bounded_without_understanding_each(understanding):
     started = time.monotonic()
-    said = keyboard_from(b"go left\n" * 1_000_000, understanding, 12, timeout=20.0)
-    time.sleep(0.5)
+    said = keyboard_from(b"go left\n" * 1_000_000, understanding, timeout=20.0)
     assert time.monotonic() - started < 20.0
     understood = [a for a in said if not a.refused]
     dropped = [a for a in said if a.refused]

@@ -1,6 +1,6 @@
 """``apprentice replay DIR``: a recorded teaching session played again in Meshcat.
 
-Reads the records of ``apprentice teach --out DIR`` (``apprentice.session_replay``) and shows
+Reads the records of ``apprentice teach --out DIR`` (``apprentice.recorded_session``) and shows
 every decision in its state, every piece of advice when it came (what was said, understood as
 what, its fate) and every action taken, on the symbolic table or, with ``--robot baxter``, on the
 Baxter station re-running the recorded actions. Live, it waits for the page to be opened, plays
@@ -61,12 +61,12 @@ def _config(records):
 def run(args) -> int:
     from pydrake.geometry import Meshcat
 
+    from apprentice.recorded_session import load_session
     from apprentice.session_replay import (
         RECORDING_FPS,
         BaxterReplayScene,
         SymbolicReplayScene,
         final_frames,
-        load_session,
         play,
         timeline,
     )

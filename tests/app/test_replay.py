@@ -15,11 +15,10 @@ import msgpack
 import pytest
 
 from apprentice.cli import main
+from apprentice.recorded_session import NotASession, load_session
 from apprentice.session_replay import (
-    NotASession,
     SymbolicReplayScene,
     final_frames,
-    load_session,
     play,
     state_after,
     timeline,

@@ -6,7 +6,8 @@ import sys
 from pathlib import Path
 
 from apprentice.cli import main
-from apprentice.session_replay import BaxterReplayScene, final_frames, load_session, play, timeline
+from apprentice.recorded_session import load_session
+from apprentice.session_replay import BaxterReplayScene, final_frames, play, timeline
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "app"))
 from test_replay import animation_of, write_session  # noqa: E402

@@ -80,10 +80,11 @@ def test_baxter_optimal_episode_with_recording(tmp_path, capsys, monkeypatch):
     assert (tmp_path / "config.yaml").read_text().count("robot: baxter") == 1
 
 
-def test_baxter_learning_episode_with_the_teacher(tmp_path):
+def test_baxter_learning_episode_with_the_teacher(tmp_path, capsys, monkeypatch):
     """A teacher that always speaks, heard perfectly, guides every action after the learner's
     own first one, so the Baxter cleans the table on a shortest path from there (13 actions,
-    or 15 after a first `go`)."""
+    or 15 after a first `go`). The learner's progress shows while the episode runs."""
+    monkeypatch.setattr(episode_progress, "EVERY", 0.5)
     assert (
         main(
             [
@@ -114,6 +115,9 @@ def test_baxter_learning_episode_with_the_teacher(tmp_path):
     (row,) = _episodes(tmp_path)
     assert row["setup"] == "irl_snowflake_1m" and row["reward"] == "1"
     assert int(row["actions"]) in (13, 15)
+    progress = [line for line in capsys.readouterr().err.splitlines() if "simulated in" in line]
+    counts = [int(re.search(r"of 1: (\d+) actions", line).group(1)) for line in progress]
+    assert len(counts) >= 3 and counts == sorted(counts) and counts[-1] > 0
 
 
 def test_symbolic_learning_and_qtable_policies(tmp_path):

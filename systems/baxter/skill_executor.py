@@ -60,6 +60,8 @@ target from below and, where the contact does not chatter, only ever nears it.""
 PRESS_TIME = 3.0
 """The longest (s) a press may look for its force before the ``clean`` gives up (going down at
 ``PRESS_SPEED`` the tip passes ``press_depth`` well within it)."""
+LINE_RAMP = 0.1
+"""How long (s) a straight tip motion takes to reach its full speed, and to stop."""
 PLAN_STREAM = 200
 """The counter_rng stream of the OMPL seeds (the learning systems use low streams)."""
 
@@ -68,6 +70,25 @@ def plan_seed(key: int, step: int) -> int:
     """OMPL's seed for the plan made at observation ``step`` of the run with ``key``."""
     u = counter_rng.uniform(np.array([key], dtype=np.uint64), np.array([step]), PLAN_STREAM)[0]
     return 1 + int(u * (2**31 - 2))
+
+
+def line_progress(elapsed: float, duration: float) -> tuple[float, float]:
+    """How far along a straight tip motion of ``duration`` s the tip is ``elapsed`` s after its
+    start (0 to 1) and how fast that share grows (1/s): a trapezoidal profile that speeds up and
+    slows down over ``LINE_RAMP`` s (half the motion, if shorter), so that the arm's joints see
+    no step in velocity at a line's or a stroke's ends (a step makes torque jumps)."""
+    if duration <= 0.0 or elapsed >= duration:
+        return 1.0, 0.0
+    if elapsed <= 0.0:
+        return 0.0, 0.0
+    ramp = min(LINE_RAMP, duration / 2)
+    peak = 1.0 / (duration - ramp)  # the share per second at full speed
+    if elapsed < ramp:
+        return 0.5 * peak * elapsed**2 / ramp, peak * elapsed / ramp
+    left = duration - elapsed
+    if left < ramp:
+        return 1.0 - 0.5 * peak * left**2 / ramp, peak * left / ramp
+    return peak * (elapsed - ramp / 2), peak
 
 
 @dataclasses.dataclass
@@ -232,13 +253,9 @@ class SkillExecutor(LeafSystem):
         """The tip's desired pose and velocity along the current line at ``time`` (at the
         force-controlled height while pressing or stroking)."""
         p0, p1 = s.line_from.translation(), s.line_to.translation()
-        if s.line_duration <= 0.0:
-            a, velocity = 1.0, np.zeros(3)
-        else:
-            a = min(max((time - s.step_start) / s.line_duration, 0.0), 1.0)
-            moving = 0.0 < (time - s.step_start) < s.line_duration
-            velocity = (p1 - p0) / s.line_duration if moving else np.zeros(3)
+        a, rate = line_progress(time - s.step_start, s.line_duration)
         p = (1 - a) * p0 + a * p1
+        velocity = rate * (p1 - p0)
         if s.force_control:
             p[2], velocity[2] = s.pressed_height, 0.0
         return RigidTransform(s.line_to.rotation(), p), np.concatenate([np.zeros(3), velocity])

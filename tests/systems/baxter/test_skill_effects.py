@@ -1,5 +1,6 @@
 """Each skill's post-condition, checked on hand-set scenes read by the estimator: an action
-succeeds only when its effect is there in the plant (``skills.effect_failure``)."""
+succeeds only when its effect is there in the plant (``skills.effect_failure``); and the
+straight tip motions' velocity profile."""
 
 import numpy as np
 import pytest
@@ -7,6 +8,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.models.drake_models import GRASP_HEIGHTS
+from apprentice.systems.baxter.skill_executor import LINE_RAMP, line_progress
 from apprentice.systems.baxter.skills import effect_failure
 from apprentice.systems.baxter.task_state_estimator import read_scene, rests_on_table
 from apprentice.systems.task.task_model import (
@@ -111,3 +113,17 @@ def test_go_succeeds_only_at_the_spot_with_the_held_object_kept(action, spot):
     short = _at(CONFIG.home, HOVER)
     stopped = _scene(short, sponge, _held_under(short, "cup"))
     assert "did not reach" in effect_failure(action, before, stopped, CONFIG)
+
+
+@pytest.mark.parametrize("duration", [1.0, 0.3, 0.05])
+def test_a_straight_tip_motion_starts_and_stops_without_a_velocity_step(duration):
+    """The line's progress goes 0 -> 1 in ``duration`` with a rate that starts and ends at 0 and
+    changes continuously (no velocity step at a line's or stroke's ends)."""
+    times = np.linspace(-0.01, duration + 0.01, 4001)
+    share, rate = np.array([line_progress(t, duration) for t in times]).T
+    assert share[0] == 0.0 and share[-1] == 1.0
+    assert np.all(np.diff(share) >= 0)
+    assert rate[0] == 0.0 and rate[-1] == 0.0
+    largest_step = np.abs(np.diff(rate)).max()
+    assert largest_step < 2 * rate.max() * (times[1] - times[0]) / min(LINE_RAMP, duration / 2)
+    np.testing.assert_allclose(np.gradient(share, times)[1:-1], rate[1:-1], atol=0.02 * rate.max())

@@ -20,6 +20,7 @@ import numpy as np
 from pydrake.geometry import Meshcat
 
 from apprentice.diagrams.baxter_driver import BaxterDriver
+from apprentice.diagrams.baxter_recording import SPOTS_PATH
 from apprentice.diagrams.baxter_station import MakeBaxterStation
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.systems.task.messages import ActionCommand
@@ -74,6 +75,9 @@ def main() -> int:
     )
     driver.advance_to(began + CLEAN_SHARE * duration)
     driver.station.ForcedPublish(driver.context)
+    # The zones' and home's labels stand facing the station's own camera behind the robot;
+    # from the front they read mirrored: hidden here (the zones' patches stay).
+    meshcat.SetProperty(f"{SPOTS_PATH}/labels", "visible", False)
     meshcat.SetCameraPose(CAMERA_POSITION, CAMERA_TARGET)
     meshcat.SetProperty("/Cameras/default/rotated/<object>", "zoom", CAMERA_ZOOM)
     meshcat.SetProperty("/Grid", "visible", False)

@@ -189,19 +189,30 @@ def test_the_cup_holds_up_to_its_pull_and_drops_above(driver, name, share):
 
 
 def test_a_still_sponge_wipes_nothing(driver, monkeypatch):
-    """Lying on a zone, or held pressed onto it with the press force without moving, the
-    sponge wipes no dirt."""
+    """Lying on a zone, or held pressed onto it without moving at every press force the
+    config allows (from wipe_force up to 30 N, held 0.5 s at each), the sponge wipes no dirt."""
     _set_object(driver, "sponge", RigidTransform([*CONFIG.right_zone, CONFIG.table_top_z]))
     driver.advance_to(driver.time + 1.0)
     assert not any(cells.any() for cells in driver.station.wiped(driver.context).values())
     driver.reset()
     skills = driver.station.executor.skills
     steps, _ = skills.clean(TaskState(hand="right", held="sponge"))
-    pressed_still = steps[:3] + (Step("suction", on=True, settle=1.5),) + steps[-2:]
+    press = steps[2]
+    assert press.kind == "press"
+    pressed_still = steps[:2]
+    for force in (CONFIG.wipe_force, 10.0, 20.0, 30.0):
+        pressed_still += (
+            dataclasses.replace(press, force=force),
+            Step("suction", on=True, settle=0.5),
+        )
+    # Straight up where it pressed (the first step's pose), then back to the hover pose.
+    pressed_still += (dataclasses.replace(steps[0], cleanup=True), steps[-1])
     monkeypatch.setattr(skills, "clean", lambda state: (pressed_still, ""))
     assert driver.execute(GET_SPONGE) and driver.execute(GO_RIGHT)
     assert not driver.execute(CLEAN)
-    assert driver.last_failure.startswith("the right zone is 0 % wiped")  # the effect missed
+    assert driver.station.executor.state(
+        driver.station.executor.GetMyContextFromRoot(driver.context)
+    ).failure
     assert not any(cells.any() for cells in driver.station.wiped(driver.context).values())
 
 

@@ -8,7 +8,7 @@ import pytest
 from pydrake.math import RigidTransform, RotationMatrix
 
 from apprentice.diagrams.config import ExperimentConfig
-from apprentice.models.drake_models import GRASP_HEIGHTS, suction_pull
+from apprentice.models.drake_models import GRASP_HEIGHTS, SPONGE_SIZE, suction_pull
 from apprentice.systems.baxter.arm_planner import ArmPlanner, PlanningError
 from apprentice.systems.baxter.dirt_wiper import DirtField
 from apprentice.systems.baxter.skill_executor import plan_seed
@@ -46,8 +46,10 @@ def test_dirt_is_wiped_only_under_a_sponge_pressed_and_sliding():
     assert field.fractions(rubbed).tolist() == [0.0, 0.0]
     on_zone = _on_table(CONFIG.right_zone)
     long = 10 * CONFIG.wipe_time
-    # A still sponge, a sponge resting on its own weight, one hovering: nothing is wiped.
-    assert not field.wiped(field.rub(rubbed, on_zone, PRESS, 0.0, long))["right"].any()
+    # A still sponge (at every allowed press force), a sponge resting on its own weight, one
+    # hovering: nothing is wiped.
+    for force in (CONFIG.wipe_force, PRESS, 15.0, 30.0):
+        assert not field.wiped(field.rub(rubbed, on_zone, force, 0.0, long))["right"].any()
     assert not field.wiped(field.rub(rubbed, on_zone, 0.49, SLIDE, long))["right"].any()
     assert not field.wiped(field.rub(rubbed, on_zone, 0.0, SLIDE, long))["right"].any()
     # Pressed and sliding, but not for long enough: still dirty; long enough: wiped.
@@ -55,15 +57,41 @@ def test_dirt_is_wiped_only_under_a_sponge_pressed_and_sliding():
     assert not field.wiped(brief)["right"].any()
     pressed = field.rub(brief, on_zone, PRESS, SLIDE, CONFIG.wipe_time / 2)
     n = CONFIG.dirt_cells
-    assert field.wiped(pressed)["right"].sum() == 4  # the 4 centre cells under the sponge
+    # The 8 cells the sponge's 7 x 10 cm bottom overlaps (two columns of 4.5 cm cells across
+    # its width, the four rows its 10 cm length reaches into).
+    assert field.wiped(pressed)["right"].sum() == 8
     assert not field.wiped(pressed)["left"].any()
-    tilted = RigidTransform(RotationMatrix.MakeXRotation(0.5), [*CONFIG.right_zone, TOP])
-    assert not field.wiped(field.rub(rubbed, tilted, PRESS, SLIDE, long))["right"].any()
     for dx in np.linspace(-0.055, 0.055, 3):
         for dy in np.linspace(-0.07, 0.07, 8):
             xy = np.asarray(CONFIG.left_zone) + (dx, dy)
             pressed = field.rub(pressed, _on_table(xy), PRESS, SLIDE, CONFIG.wipe_time)
     assert field.wiped(pressed)["left"].all() and len(pressed["left"]) == n * n
+
+
+def _on_edge(x_edge: float, y: float, tilt: float) -> RigidTransform:
+    """A sponge resting on the long edge of its bottom at x = ``x_edge`` (running along y),
+    the face rising at ``tilt`` (rad) towards +x."""
+    half_x = SPONGE_SIZE[0] / 2
+    X_edge = RigidTransform(RotationMatrix.MakeYRotation(-tilt), [x_edge, y, TOP])
+    return X_edge @ RigidTransform([half_x, 0, 0])
+
+
+def test_an_edge_contact_wipes_only_under_the_edge():
+    """A sponge tilted 11.4 degrees onto one long edge, pressed and slid along it over the
+    zone: only the column of cells under that edge is wiped; flat on the same path, the three
+    columns its 7 cm width reaches over from that edge."""
+    field = DirtField(CONFIG)
+    centers = field.centers["right"]
+    cell = CONFIG.zone_size / CONFIG.dirt_cells
+    x_edge = float(np.unique(centers[:, 0])[1])  # over a column of cell centres
+    edge, flat = field.fresh(), field.fresh()
+    for y in np.linspace(-0.1, 0.1, 21) + CONFIG.right_zone[1]:
+        edge = field.rub(edge, _on_edge(x_edge, y, np.radians(11.4)), PRESS, SLIDE, 0.05)
+        flat = field.rub(flat, _on_edge(x_edge, y, 0.0), PRESS, SLIDE, 0.05)
+    wiped = field.wiped(edge)["right"]
+    assert wiped.sum() == CONFIG.dirt_cells
+    assert np.all(np.abs(centers[wiped, 0] - x_edge) < cell / 2)
+    assert field.wiped(flat)["right"].sum() == 3 * CONFIG.dirt_cells
 
 
 @pytest.mark.parametrize("zone_size", [0.05, 0.12, 0.18, 0.22, 0.26, 0.3])

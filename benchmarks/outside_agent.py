@@ -23,9 +23,10 @@ optimum ("steps to 13"), with and without the teacher.
 **MaskablePPO** (``ppo_steps_to_optimum``): sb3-contrib's MaskablePPO on the env, learning in
 chunks of ``--ppo-chunk`` steps; after each chunk its deterministic policy runs one episode
 on an env without a teacher, and the figure is the first step count at which that episode
-takes 13 actions. Two agents per seed: one that follows the heard advice (``FollowAdvice``:
-the mask narrows to a heard, afforded instruction, the paper's irl_pro1_1m teacher and
-hearing) and one that learns alone (the env without a teacher).
+takes 13 actions. Three agents per seed (``PPO_AGENTS``): two that follow the heard advice
+(``FollowAdvice``: the mask narrows to a heard, afforded instruction), of the paper's
+irl_pro1_1m teacher and hearing and of a perfect teacher who speaks at half the steps, and one
+that learns alone (the env without a teacher).
 """
 
 from __future__ import annotations
@@ -208,19 +209,26 @@ def compare_sarsa(setups, runs: int, episodes: int, marks=(1, 2, 5, 10)) -> None
     )
 
 
-def ppo_steps_to_optimum(
-    follow_advice: bool, seed: int, chunk: int, budget: int, options: dict | None = None
-) -> int | None:
+PPO_AGENTS = {
+    "follows heard advice (irl_pro1_1m)": SETUPS["irl_pro1_1m"],
+    "follows a perfect teacher, L=0.5": {"teacher": {"L": 0.5, "C": 1.0}, "hearing": "perfect"},
+    "no teacher": None,
+}
+"""The MaskablePPO agents: the env options of the teacher each follows (None: no teacher)."""
+
+
+def ppo_steps_to_optimum(options: dict | None, seed: int, chunk: int, budget: int) -> int | None:
     """Env steps a MaskablePPO agent needs before its deterministic policy takes the 13-action
-    optimum (checked after every ``chunk`` steps; None: not within ``budget``)."""
+    optimum (checked after every ``chunk`` steps; None: not within ``budget``). With a teacher
+    (``options``), the agent follows what it hears (``FollowAdvice``)."""
     import torch
     from sb3_contrib import MaskablePPO
 
     torch.set_num_threads(1)  # a small MLP: more threads only contend on a shared machine
-    if follow_advice:
-        env = FollowAdvice(gymnasium.make(gym_env.ENV_ID, **(options or SETUPS["irl_pro1_1m"])))
-    else:
+    if options is None:
         env = gymnasium.make(gym_env.ENV_ID)
+    else:
+        env = FollowAdvice(gymnasium.make(gym_env.ENV_ID, **options))
     model = MaskablePPO("MlpPolicy", env, n_steps=128, batch_size=64, seed=seed, verbose=0)
     evaluation = gymnasium.make(gym_env.ENV_ID, max_episode_steps=4 * OPTIMUM)
     while model.num_timesteps < budget:
@@ -248,10 +256,9 @@ def compare_ppo(seeds: int, chunk: int, budget: int) -> None:
         f"\nMaskablePPO (n_steps 128, batch 64), env steps until its deterministic policy takes "
         f"the 13-action optimum, checked every {chunk} steps, budget {budget:,}:"
     )
-    for follow in (True, False):
+    for label, options in PPO_AGENTS.items():
         started = time.perf_counter()
-        steps = [ppo_steps_to_optimum(follow, seed, chunk, budget) for seed in range(seeds)]
-        label = "follows heard advice (irl_pro1_1m)" if follow else "no teacher"
+        steps = [ppo_steps_to_optimum(options, seed, chunk, budget) for seed in range(seeds)]
         shown = ", ".join("-" if s is None else f"{s:,}" for s in steps)
         print(
             f"  {label:36} seeds 0..{seeds - 1}: {shown}; {_steps_summary(steps)}; "
@@ -264,8 +271,8 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=300)
     parser.add_argument("--episodes", type=int, default=50)
     parser.add_argument("--setups", default=",".join(SETUPS))
-    parser.add_argument("--ppo-seeds", type=int, default=3)
-    parser.add_argument("--ppo-chunk", type=int, default=1024)
+    parser.add_argument("--ppo-seeds", type=int, default=5)
+    parser.add_argument("--ppo-chunk", type=int, default=256)
     parser.add_argument("--ppo-budget", type=int, default=30_720)
     parser.add_argument("--skip-sarsa", action="store_true")
     parser.add_argument("--skip-ppo", action="store_true")

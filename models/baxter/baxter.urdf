@@ -30,9 +30,9 @@
     <inertial><origin xyz="0 0 0"/><mass value="35.336455"/>
       <inertia ixx="1.849155" ixy="-0.000354" ixz="-0.154188" iyy="1.662671" iyz="0.003292" izz="0.802239"/></inertial>
     <!-- the body, its rounded back and the chest plate -->
-    <visual><origin xyz="-0.06 0 0.22"/><geometry><box size="0.26 0.30 0.56"/></geometry><material name="charcoal"/></visual>
-    <visual><origin xyz="-0.19 0 0.22"/><geometry><cylinder radius="0.15" length="0.56"/></geometry><material name="charcoal"/></visual>
-    <visual><origin xyz="0.075 0 0.25"/><geometry><box size="0.02 0.22 0.34"/></geometry><material name="darkred"/></visual>
+    <visual><origin xyz="-0.06 0 0.22"/><geometry><box size="0.26 0.36 0.56"/></geometry><material name="charcoal"/></visual>
+    <visual><origin xyz="-0.17 0 0.22"/><geometry><cylinder radius="0.18" length="0.56"/></geometry><material name="charcoal"/></visual>
+    <visual><origin xyz="0.075 0 0.25"/><geometry><box size="0.02 0.26 0.34"/></geometry><material name="darkred"/></visual>
     <visual><origin xyz="0.08 0 0.33"/><geometry><box size="0.02 0.12 0.05"/></geometry><material name="grey"/></visual>
     <!-- the shoulder yoke the arms mount on, and a pad under each arm's first joint -->
     <visual><origin xyz="0.0 0 0.10"/><geometry><box size="0.20 0.50 0.07"/></geometry><material name="dark"/></visual>
@@ -40,7 +40,7 @@
     <visual><origin xyz="0.0640 0.2590 0.1176"/><geometry><cylinder radius="0.075" length="0.025"/></geometry><material name="dark"/></visual>
     <!-- the neck up to the head, and the top of the body -->
     <visual><origin xyz="0.0 0 0.61"/><geometry><cylinder radius="0.045" length="0.22"/></geometry><material name="dark"/></visual>
-    <visual><origin xyz="-0.08 0 0.51"/><geometry><box size="0.30 0.26 0.04"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="-0.09 0 0.51"/><geometry><box size="0.34 0.34 0.04"/></geometry><material name="dark"/></visual>
     <collision><origin xyz="-0.05 0 0.41"/><geometry><box size="0.34 0.4 0.94"/></geometry></collision>
   </link>
   <joint name="torso_t0" type="fixed">

@@ -35,6 +35,7 @@ class Interaction:
         self._options = options
         self._keys = np.zeros(1, dtype=np.uint64)
         self._hear: typing.Callable[[Advice], HeardInstruction] | None = None
+        self._silence = (Advice.silent(1), HeardInstruction.silent(1))  # made once: immutable
 
     @property
     def active(self) -> bool:
@@ -60,7 +61,7 @@ class Interaction:
     def listen(self, observation: Observation) -> tuple[Advice, HeardInstruction]:
         """What the teacher advises about ``observation`` and what the agent hears of it."""
         if not self.active:
-            return Advice.silent(1), HeardInstruction.silent(1)
+            return self._silence
         advice = advise(self._teacher, self._keys, observation)
         return advice, self._hear(advice)
 

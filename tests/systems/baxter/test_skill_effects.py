@@ -5,6 +5,7 @@ straight tip motions' velocity profile."""
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.math import SpatialVelocity
 
 from apprentice.diagrams.config import ExperimentConfig
 from apprentice.models.drake_models import GRASP_HEIGHTS
@@ -127,3 +128,56 @@ def test_a_straight_tip_motion_starts_and_stops_without_a_velocity_step(duration
     largest_step = np.abs(np.diff(rate)).max()
     assert largest_step < 2 * rate.max() * (times[1] - times[0]) / min(LINE_RAMP, duration / 2)
     np.testing.assert_allclose(np.gradient(share, times)[1:-1], rate[1:-1], atol=0.02 * rate.max())
+
+
+def test_the_estimators_scene_reads_the_plants_state():
+    """The estimator's ``scene`` output on a plant state set by hand: the cup knocked over on
+    the right zone and the sponge sliding at home rest nowhere; set upright and still, both
+    rest. (Poses and speeds come from the plant's state through the estimator's kinematics.)"""
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from apprentice.models.drake_models import (
+        CUP_URL,
+        SPONGE_URL,
+        add_baxter,
+        add_table,
+        register_models,
+    )
+    from apprentice.systems.baxter.task_state_estimator import TaskStateEstimator
+
+    plant = MultibodyPlant(0.0)
+    parser = Parser(plant)
+    register_models(parser)
+    add_baxter(plant, parser)
+    add_table(plant, parser, CONFIG)
+    sponge, cup = (
+        plant.GetBodyByName(name, parser.AddModelsFromUrl(url)[0])
+        for name, url in (("sponge", SPONGE_URL), ("cup", CUP_URL))
+    )
+    plant.Finalize()
+    tip = plant.GetBodyByName("right_suction_tip")
+    estimator = TaskStateEstimator(CONFIG, plant, tip, sponge, cup, GRASP_HEIGHTS)
+    context = estimator.CreateDefaultContext()
+    plant_context = plant.CreateDefaultContext()
+    estimator.GetInputPort("wiped_fraction").FixValue(context, [0.0, 0.95])
+
+    def scene(cup_pose, sponge_speed):
+        plant.SetFreeBodyPose(plant_context, cup, cup_pose)
+        plant.SetFreeBodyPose(plant_context, sponge, _at(CONFIG.home, TOP))
+        plant.SetFreeBodySpatialVelocity(
+            plant_context, sponge, SpatialVelocity(np.zeros(3), [sponge_speed, 0.0, 0.0])
+        )
+        estimator.GetInputPort("plant_state").FixValue(
+            context, plant.GetPositionsAndVelocities(plant_context)
+        )
+        return estimator.GetOutputPort("scene").Eval(context)
+
+    knocked = scene(_at(CONFIG.right_zone, TOP + 0.04, RotationMatrix.MakeXRotation(1.57)), 0.3)
+    assert knocked.resting == {"sponge": False, "cup": False}
+    assert knocked.held == "free" and knocked.wiped == (0.0, 0.95)
+    assert knocked.state.table == "right clean"
+    upright = scene(_at(CONFIG.right_zone, TOP), 0.0)
+    assert upright.resting == {"sponge": True, "cup": True}
+    np.testing.assert_allclose(upright.xy["cup"], CONFIG.right_zone)
+    assert upright.state.cup == "right"

@@ -2,17 +2,21 @@
 
 Layout of ``--out``::
 
-    command.txt               the command that owns the folder (``reproduce``, ``sweep`` or
-                              ``simulate``); another command refuses it, touching nothing
-    config.yaml               the resolved config; a rerun must match it
+    command.txt               the command that owns the folder (``reproduce``, ``sweep``,
+                              ``simulate``, ``teach``, ``asr-eval``)
+    config.yaml               the resolved config, its first line naming that command
+                              (``CONFIG_HEADER``); a rerun must match it
+    .apprentice.lock          held by the command writing the folder (``folder_lock``)
     parts/<setup>/runs_<first>-<last>.npz
                               one file per finished task, written whole or not at all
     episodes.csv, summary.json, qtables.npz, fig11.png
                               assembled from the parts once every task is done
 
-Every file is written to a temporary name in the same folder and renamed into place, so a
-killed run never leaves a half-written file, and a rerun with the same ``--out`` skips the
-tasks whose part files exist.
+Another command refuses the folder in one line, touching nothing: the owner is what the folder
+holds (``command.txt``, config.yaml's first line, and files only one command writes:
+``MARKS``), not one editable line. Every file is written to a temporary name in the same folder
+and renamed into place, so a killed run never leaves a half-written file, and a rerun with the
+same ``--out`` skips the tasks whose part files exist.
 """
 
 from __future__ import annotations

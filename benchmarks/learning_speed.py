@@ -32,13 +32,13 @@ from apprentice.reference_loop import RunReferenceLoop
 from apprentice.worker import RESULT_FIELDS
 
 
-def best_rate(runner, repeats: int):
-    """The best decisions/s of ``repeats`` calls, and the last call's result."""
+def best_rate(runner, repeats: int, clock=time.perf_counter):
+    """The best decisions/s of ``repeats`` calls by ``clock``, and the last call's result."""
     best, result = 0.0, None
     for _ in range(repeats):
-        started = time.perf_counter()
+        started = clock()
         result = runner()
-        elapsed = time.perf_counter() - started
+        elapsed = clock() - started
         best = max(best, result.episode_actions.sum() / elapsed)
     return best, result
 
@@ -64,12 +64,20 @@ def main() -> None:
     )
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-reproduce", action="store_true")
+    parser.add_argument(
+        "--cpu-time",
+        action="store_true",
+        help="rates per second of this process's CPU time, not wall time (steadier on a "
+        "loaded machine: time other programs take is not counted)",
+    )
     args = parser.parse_args()
     print_calibration()
+    clock = time.process_time if args.cpu_time else time.perf_counter
     config = load_config()
     print(
         f"hearing: {config.hearing.mode} ({config.hearing.speech}); "
-        f"{config.episodes} episodes; best of {args.repeats}"
+        f"{config.episodes} episodes; best of {args.repeats}; "
+        f"{'CPU' if args.cpu_time else 'wall'} time"
     )
     print(
         f"{'rule':<15} {'set-up':<14} {'runs':>5} {'kernel dec/s':>13} {'Diagram dec/s':>14} "
@@ -93,7 +101,7 @@ def main() -> None:
         }
         rates, results = {}, {}
         for name, runner in runners.items():
-            rates[name], results[name] = best_rate(runner, args.repeats)
+            rates[name], results[name] = best_rate(runner, args.repeats, clock)
         kernel, diagram, plain = rates["kernel"], rates["Diagram"], rates["plain"]
         by_diagram, by_kernel, by_plain = (results[name] for name in ("Diagram", "kernel", "plain"))
         check_equal("the kernel", by_diagram, by_kernel)

@@ -97,7 +97,7 @@ class Sarsa(LearningRule):
     """SARSA (the paper's Algorithm 1): V(s') = Q(s', a'), the next action actually taken."""
 
     def next_value(self, q_next, afforded, next_action, params):
-        return np.take_along_axis(q_next, np.maximum(next_action, 0)[:, None], axis=1)[:, 0]
+        return q_next[np.arange(len(q_next)), np.maximum(next_action, 0)]
 
 
 class QLearning(LearningRule):

@@ -167,7 +167,6 @@ class CleanTableEnv(gymnasium.Env):
         self._robot = make_robot(robot, self.options.config)
         self._interaction = Interaction(self.options)
         self._observation = None
-        self._heard = -1
         self._needs_reset = True
 
     @property
@@ -185,11 +184,11 @@ class CleanTableEnv(gymnasium.Env):
     def _observe(self, **extra: Any):
         """The observation and info of the robot's newest observation, with the advice."""
         advice, heard = self._interaction.listen(self._observation)
-        self._heard = int(heard.action[0])
+        heard_action = int(heard.action[0])
         info = {
             "action_mask": self.action_masks().astype(np.int8),
             "step": int(self._observation.step[0]),
-            "heard": self._heard,
+            "heard": heard_action,
             "heard_confidence": float(heard.confidence[0]),
             "heard_correct": bool(heard.correct[0]),
             "advice": int(advice.action[0]),
@@ -197,7 +196,7 @@ class CleanTableEnv(gymnasium.Env):
             **extra,
         }
         if self._observe_advice:
-            return {"state": self._state, "heard": self._heard + 1}, info
+            return {"state": self._state, "heard": heard_action + 1}, info
         return self._state, info
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):

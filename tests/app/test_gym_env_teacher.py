@@ -297,3 +297,14 @@ def test_a_uniform_random_walk_outlasts_the_registered_limit_with_probability_0_
         alive = alive @ moves
     assert f"{100 * alive.sum():.2f} %" == "0.18 %"
     assert "0.18 %" in gym_env.__doc__
+
+
+def test_a_channel_named_by_its_microphone_hears_with_table_ii_accuracy():
+    from apprentice.diagrams.cleaning_diagram import channel_accuracy
+    from apprentice.models.paper_numbers import sentence_accuracy
+
+    hearing = {"mode": "channel", "microphone": "headset", "placement": "1m"}
+    options = gymnasium.make(gym_env.ENV_ID, teacher="advise", hearing=hearing).unwrapped.options
+    assert options.config.hearing.mode == "channel"
+    accuracy = channel_accuracy(options.config, options.setup)
+    assert accuracy == sentence_accuracy("headset", "1m") < 1.0

@@ -170,7 +170,5 @@ def run(args: argparse.Namespace) -> int:
         flush=True,
     )
     if result.ended == "interrupted":
-        raise KeyboardInterrupt(
-            f"everything up to the last finished action is kept in {result.out}/"
-        )
+        raise KeyboardInterrupt(f"the records up to their last row are kept in {result.out}/")
     return 0

@@ -423,6 +423,8 @@ class TeachingDesk:
             self._announce(f"paused ({advice.channel}): resume to go on")
         elif control == RESUME and self.paused:
             self.paused = False
+            if self._deadline is not None:  # the countdown starts afresh
+                self._deadline = self.clock.now() + float(self.pace)
             self._event("resume", advice.channel)
             self._announce(f"resumed ({advice.channel})")
         elif control == START_SESSION and not self.started:
@@ -568,10 +570,7 @@ class TeachingDesk:
         while not self.stopped:
             self._collect()
             if self.paused:
-                self._display()
                 self.clock.sleep(POLL_SECONDS)
-                if self._deadline is not None:
-                    self._deadline = self.clock.now() + float(self.pace)  # afresh on resume
                 continue
             if not self._waiting or self._go_on:
                 break

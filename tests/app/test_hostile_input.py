@@ -398,10 +398,21 @@ START_THEN_MAIN = (
 below count from there: before it, SIGINT meets Python's own start-up)."""
 
 
-@pytest.mark.parametrize("delay", [0.3, 0.7, 1.2])
-def test_ctrl_c_in_the_first_second_is_one_line_and_130(tmp_path, delay):
-    command = [sys.executable, "-c", START_THEN_MAIN, "reproduce", "--runs", "20"]
-    command += ["--episodes", "50", "--out", str(tmp_path / "X"), "--workers", "2", "--quiet"]
+CTRL_C_COMMANDS = {
+    "reproduce": ["--runs", "20", "--episodes", "50", "--workers", "2", "--quiet", "--out"],
+    "sweep": ["--runs", "4", "--episodes", "30", "--grid", "L=0,1", "--quiet", "--out"],
+    "simulate": ["--robot", "symbolic", "--policy", "learn", "--episodes", "200", "--out"],
+}
+
+
+@pytest.mark.parametrize(
+    "name, delay",
+    [("reproduce", 0.3), ("reproduce", 0.7), ("reproduce", 1.2), ("sweep", 0.7)]
+    + [("simulate", 1.2)],
+)
+def test_ctrl_c_in_the_first_second_is_one_line_and_130(tmp_path, name, delay):
+    command = [sys.executable, "-c", START_THEN_MAIN, name, *CTRL_C_COMMANDS[name]]
+    command.append(str(tmp_path / "X"))
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert process.stdout.readline().strip() == "started"
     time.sleep(delay)
@@ -409,7 +420,7 @@ def test_ctrl_c_in_the_first_second_is_one_line_and_130(tmp_path, delay):
     _, error = process.communicate(timeout=120)
     assert process.returncode == 130, error
     assert error.strip().splitlines() == [error.strip()], error
-    assert error.startswith("apprentice reproduce: interrupted"), error
+    assert error.startswith(f"apprentice {name}: interrupted"), error
 
 
 def test_ctrl_c_inside_a_deferred_import_is_raised_when_it_ends(tmp_path, monkeypatch):

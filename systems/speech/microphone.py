@@ -15,6 +15,7 @@ from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.speech.microphone_model import shared_model
 from apprentice.systems.speech.spoken_advice import Utterance, capture
+from apprentice.systems.task import counter_rng
 
 
 class Microphone(LeafSystem):
@@ -22,7 +23,7 @@ class Microphone(LeafSystem):
 
     def __init__(self, microphone: str, placement: str, keys: np.ndarray, live: bool):
         super().__init__()
-        self._keys = np.asarray(keys, dtype=np.uint64)
+        self._keys = counter_rng.check_keys(keys, "Microphone")
         self._model = shared_model(microphone, placement) if live else None
         runs = len(self._keys)
         self._utterance = self.DeclareAbstractInputPort(

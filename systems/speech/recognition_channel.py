@@ -11,6 +11,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from apprentice.systems.speech.noisy_channel import hear_through_channel
+from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import Advice, HeardInstruction
 
 
@@ -20,7 +21,7 @@ class RecognitionChannel(LeafSystem):
     def __init__(self, sentence_accuracy: float, keys: np.ndarray):
         super().__init__()
         self._accuracy = float(sentence_accuracy)
-        self._keys = np.asarray(keys, dtype=np.uint64)
+        self._keys = counter_rng.check_keys(keys, "RecognitionChannel")
         runs = len(self._keys)
         self._advice = self.DeclareAbstractInputPort(
             "advice", AbstractValue.Make(Advice.silent(runs))

@@ -15,6 +15,7 @@ from pydrake.systems.framework import LeafSystem
 from apprentice.systems.speech.instructions import Instructions
 from apprentice.systems.speech.spoken_advice import Utterance, speak
 from apprentice.systems.speech.voices import shared_synthesizer
+from apprentice.systems.task import counter_rng
 from apprentice.systems.task.messages import Advice
 
 
@@ -33,7 +34,7 @@ class TeacherVoice(LeafSystem):
         self._instructions = instructions
         self._voices = tuple(voices)
         self._draws = int(noise_draws)
-        self._keys = np.asarray(keys, dtype=np.uint64)
+        self._keys = counter_rng.check_keys(keys, "TeacherVoice")
         self._synthesizer = shared_synthesizer(instructions) if live else None
         runs = len(self._keys)
         self._advice = self.DeclareAbstractInputPort(

@@ -135,6 +135,15 @@ def test_keys_are_validated(bad):
         Learner(PARAMS, bad)
     with pytest.raises(ParameterError, match="Teacher: keys"):
         Teacher(AdviseParameters(), bad)
+    with pytest.raises(ParameterError, match="RecognitionChannel: keys"):
+        RecognitionChannel(0.9, bad)
+
+
+def test_the_learner_refuses_what_is_not_its_parameters_or_a_rule():
+    with pytest.raises(ParameterError, match="params must be a SarsaParameters"):
+        Learner({"alpha": 0.3}, keys(1))
+    with pytest.raises(ParameterError, match="rule must be a LearningRule"):
+        Learner(PARAMS, keys(1), rule="q_learning")
 
 
 @pytest.mark.parametrize(

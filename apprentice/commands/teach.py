@@ -23,7 +23,7 @@ from apprentice.systems.learning.human_teacher import (
 )
 
 NAME = "teach"
-HELP = "Teach the robot live: click in Meshcat, type, or speak; it learns from your advice."
+HELP = "Teach the robot live: click in the teaching page, type, or speak; it learns from you."
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -38,7 +38,7 @@ COMMAND_MODULES = {
     "recognize": ("recognize", "Recognise WAV files: one JSON line per file."),
     "teach": (
         "teach",
-        "Teach the robot live: click in Meshcat, type, or speak; it learns from your advice.",
+        "Teach the robot live: click in the teaching page, type, or speak; it learns from you.",
     ),
     "replay": ("replay", "Replay a recorded teaching session in Meshcat (or as one HTML page)."),
 }

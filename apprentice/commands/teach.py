@@ -22,9 +22,6 @@ from apprentice.systems.learning.human_teacher import (
     check_pace,
 )
 
-NAME = "teach"
-HELP = "Teach the robot live: click in the teaching page, type, or speak; it learns from you."
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(

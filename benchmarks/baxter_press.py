@@ -104,10 +104,13 @@ def report(samples: dict, config) -> None:
         + f"; strokes / go at most {ratio.max():.2f} (goal <= 5)"
     )
     worst = jump[consecutive].max(axis=0)
+    where = np.flatnonzero(consecutive)[np.argmax(jump[consecutive].max(axis=1))]
     print(
         "largest one-step torque change (N m), s0 s1 e0 e1 w0 w1 w2: "
         + " ".join(f"{j:.2f}" for j in worst)
-        + f"; in the strokes at most {jump[pairs_stroke].max():.2f} (goal: none > 10 N m)"
+        + f"; in the strokes at most {jump[pairs_stroke].max():.2f} (goal: none > 10 N m); "
+        f"the largest at t = {time[where + 1]:.3f} s, action {samples['action'][where + 1]}, "
+        f"step '{kind[where + 1]}'"
     )
 
 

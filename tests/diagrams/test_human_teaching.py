@@ -148,3 +148,39 @@ def test_a_person_advising_the_optimal_action_teaches_the_baxter_too():
     assert state.episode_rewards[0].tolist() == [1.0] * 13
     assert greedy_actions(state.q[0]) == 13
     assert all(record.followed for record in teacher.desk.records)
+
+
+def test_the_panel_shows_the_state_the_drawing_shows_at_every_decision():
+    """The page's panel changes in the same step as the drawing: whenever the desk shows a
+    decision, the table is already drawn in that decision's state."""
+    from pydrake.geometry import Meshcat
+
+    class Panel:
+        name = "panel"
+        scene = None
+
+        def __init__(self):
+            self.seen = []
+
+        def poll(self, view):
+            return []
+
+        def show(self, status):
+            if status["decision"] and not status["phase"].startswith("episode"):
+                self.seen.append((status["state"], self.scene.drawn.describe()))
+
+        def close(self):
+            pass
+
+    panel = Panel()
+    cleaning = MakeCleaningDiagram(
+        human_config(1),
+        "teach",
+        [0],
+        meshcat=Meshcat(),
+        human={"channels": [ScriptedPerson(), panel]},
+    )
+    panel.scene = cleaning.diagram.GetSubsystemByName("table_drawing").scene
+    SimulateUntilDone(cleaning)
+    assert len(panel.seen) > 13
+    assert all(state == drawn for state, drawn in panel.seen)

@@ -121,7 +121,7 @@ class _CsvLog:
     """A CSV file written row by row, each row flushed to the file as it is written."""
 
     def __init__(self, path: Path, fields: typing.Sequence[str]):
-        self._handle = open(path, "w", newline="", encoding="utf-8")
+        self._handle = open(path, "w", newline="", encoding="utf-8", errors="backslashreplace")
         self._writer = csv.writer(self._handle, lineterminator="\n")
         self._writer.writerow(fields)
         self._handle.flush()

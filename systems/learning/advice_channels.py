@@ -141,8 +141,15 @@ def _advice_from(channel: str, said: str, understanding, audio: bytes = b"") -> 
     )
 
 
+def printable(name: str) -> str:
+    """``name`` (a file name may hold undecodable bytes) as text any terminal or CSV takes."""
+    return name.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
+
+
 def _refusal(channel: str, said: str, reason: str) -> HumanAdvice:
-    return HumanAdvice(channel=channel, said=said, reason=reason, refused=True)
+    return HumanAdvice(
+        channel=channel, said=printable(said), reason=printable(reason), refused=True
+    )
 
 
 class _ThreadedChannel:
@@ -201,7 +208,7 @@ class _ThreadedChannel:
             pass
 
     def _notice(self, reason: str, event: str = "channel_error") -> None:
-        self._force(HumanAdvice(channel=self.kind, said="", event=event, reason=reason))
+        self._force(HumanAdvice(channel=self.kind, said="", event=event, reason=printable(reason)))
 
     def poll(self, view: DeskView | None = None) -> list[HumanAdvice]:
         said = []
@@ -336,16 +343,16 @@ class WavFolderChannel(_ThreadedChannel):
             for name in self._names():
                 if name in self._seen:
                     continue
-                path = self._folder / name
+                path, shown = self._folder / name, printable(name)
                 try:
                     info = os.stat(path)  # follows a link; a dangling one raises
                 except OSError as error:
                     self._seen.add(name)
-                    self._notice(f"skipped {name}: {error.strerror or error}")
+                    self._notice(f"skipped {shown}: {error.strerror or error}")
                     continue
                 if not stat.S_ISREG(info.st_mode):
                     self._seen.add(name)
-                    self._notice(f"skipped {name}: not a regular file (a FIFO, device or folder)")
+                    self._notice(f"skipped {shown}: not a regular file (a FIFO, device or folder)")
                     continue
                 if sizes.get(name) != info.st_size:
                     sizes[name] = info.st_size  # still being written, or just appeared
@@ -355,45 +362,47 @@ class WavFolderChannel(_ThreadedChannel):
                 try:
                     self._hear(path, info.st_size)
                 except Exception as error:  # one bad file never deafens the channel
-                    self._put(_refusal(self.kind, name, f"could not be heard: {error}"))
+                    self._put(_refusal(self.kind, shown, f"could not be heard: {error}"))
             time.sleep(self._poll_seconds)
 
     def _hear(self, path: Path, size: int) -> None:
         import soundfile
 
-        try:
-            header = soundfile.info(str(path))
-        except (RuntimeError, soundfile.LibsndfileError) as error:
-            self._put(_refusal(self.kind, path.name, f"not a readable WAV file: {error}"))
-            return
-        if header.duration > MAX_UTTERANCE_SECONDS:
-            self._put(
-                _refusal(
-                    self.kind,
-                    path.name,
-                    f"{header.duration:.0f} s long by its header; an utterance is at most "
-                    f"{MAX_UTTERANCE_SECONDS:g} s (not read)",
-                )
-            )
-            return
-        if size > MAX_WAV_BYTES:
-            self._put(
-                _refusal(
-                    self.kind,
-                    path.name,
-                    f"{size} bytes; a WAV file is at most {MAX_WAV_BYTES} bytes (not read)",
-                )
-            )
-            return
+        name = printable(path.name)
         with open(path, "rb") as handle:
+            try:
+                header = soundfile.info(handle)
+            except (RuntimeError, soundfile.LibsndfileError) as error:
+                self._put(_refusal(self.kind, name, f"not a readable WAV file: {error}"))
+                return
+            if header.duration > MAX_UTTERANCE_SECONDS:
+                self._put(
+                    _refusal(
+                        self.kind,
+                        name,
+                        f"{header.duration:.0f} s long by its header; an utterance is at most "
+                        f"{MAX_UTTERANCE_SECONDS:g} s (not read)",
+                    )
+                )
+                return
+            if size > MAX_WAV_BYTES:
+                self._put(
+                    _refusal(
+                        self.kind,
+                        name,
+                        f"{size} bytes; a WAV file is at most {MAX_WAV_BYTES} bytes (not read)",
+                    )
+                )
+                return
+            handle.seek(0)
             data = handle.read(MAX_WAV_BYTES + 1)
         if len(data) > MAX_WAV_BYTES:
-            self._put(_refusal(self.kind, path.name, "grew past the size limit while read"))
+            self._put(_refusal(self.kind, name, "grew past the size limit while read"))
             return
         samples, rate = soundfile.read(io.BytesIO(data), dtype="float32", always_2d=True)
         understood = self._understanding.understand_audio(samples.mean(axis=1), rate)
         heard = getattr(understood, "text", "")
-        self._put(_advice_from(self.kind, f"{path.name}: {heard}", understood, audio=data))
+        self._put(_advice_from(self.kind, f"{name}: {heard}", understood, audio=data))
 
 
 def split_utterances(

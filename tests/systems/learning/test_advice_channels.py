@@ -222,12 +222,17 @@ def test_a_dangling_link_or_a_fifo_is_skipped_and_listening_goes_on(tmp_path):
     channel = WavFolderChannel(tmp_path, understanding=None, poll_seconds=0.02)
     (tmp_path / "gone.wav").symlink_to(tmp_path / "nowhere.wav")
     os.mkfifo(tmp_path / "pipe.wav")
+    with open(os.path.join(os.fsencode(tmp_path), b"\xff.wav"), "wb") as handle:
+        handle.write(b"a name that is not UTF-8")
     time.sleep(0.2)
     (tmp_path / "late.wav").write_bytes(b"not a wav file")
-    said = poll_until(channel, 3, timeout=10.0)
+    said = poll_until(channel, 4, timeout=10.0)
     channel.close()
     notices = sorted(a.reason for a in said if a.event == "channel_error")
     assert notices[0].startswith("skipped gone.wav")
     assert notices[1] == "skipped pipe.wav: not a regular file (a FIFO, device or folder)"
-    (heard,) = [a for a in said if not a.event]
-    assert heard.said == "late.wav" and "not a readable WAV file" in heard.reason
+    heard = sorted((a for a in said if not a.event), key=lambda a: a.said)
+    assert [a.said for a in heard] == ["late.wav", "\ufffd.wav"]
+    assert all(a.refused and "not a readable WAV file" in a.reason for a in heard)
+    for advice in said:  # printable, whatever the file names hold
+        (advice.said + advice.reason).encode("utf-8")

@@ -161,7 +161,7 @@ class DirtWiper(LeafSystem):
         self.DeclareVectorOutputPort(
             "wiped_fraction", 2, self._calc_fraction, prerequisites_of_calc={self.xa_ticket()}
         )
-        self._press_force = self.DeclareVectorOutputPort(
+        self.DeclareVectorOutputPort(
             "press_force",
             1,
             self._calc_press_force,

@@ -320,3 +320,42 @@ def test_each_row_is_in_the_file_as_soon_as_its_event_happened(tmp_path):
     assert row["nbest"] == "get the sponge|get a sponge" and row["fate"] == "followed"
     assert (tmp_path / "heard" / "advice_0001_1.wav").read_bytes() == b"RIFF...."
     records.close()
+
+
+@pytest.mark.speech
+def test_spoken_advice_keeps_its_wav_and_its_nbest_list(tmp_path):
+    import soundfile
+
+    from apprentice.systems.speech.instructions import load_instructions
+    from apprentice.systems.speech.voices import shared_synthesizer
+
+    listen, staging = tmp_path / "listen", tmp_path / "staging"
+    listen.mkdir()
+    staging.mkdir()
+    instructions = load_instructions()
+    synthesizer = shared_synthesizer(instructions)
+    teach = start_teach(
+        tmp_path, "--channels", "keyboard", "--listen", str(listen), "--pace", "until_advised"
+    )
+    spoken = 0
+    for line in teach.stdout:
+        shown = waiting(line)
+        if shown is None:
+            continue
+        if spoken:
+            teach.stdin.write("stop\n")
+            teach.stdin.flush()
+            break
+        advised = optimal(shown[1])
+        action = ACTIONS.index(advised)
+        sentence = instructions.sentences[list(instructions.classes).index(action)]
+        soundfile.write(staging / "1.wav", synthesizer.render(sentence, "piper:joe"), 16000)
+        os.replace(staging / "1.wav", listen / "1.wav")
+        spoken += 1
+    assert teach.wait(timeout=60) == 0, (tmp_path / "stderr.txt").read_text()
+    out = tmp_path / "out"
+    (row,) = read_csv(out / "advice.csv")
+    assert (row["channel"], row["fate"], row["understood"]) == ("voice", "followed", advised)
+    assert row["for_decision"] == row["applied_to"]
+    assert row["said"].startswith("1.wav: ") and row["said"][7:] in row["nbest"].split("|")
+    assert (out / "heard" / "advice_0001_1.wav").read_bytes() == (listen / "1.wav").read_bytes()

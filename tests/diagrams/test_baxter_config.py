@@ -3,6 +3,7 @@ and a spot the arm cannot reach is refused when the station is built."""
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from apprentice.diagrams.baxter_station import MakeBaxterStation
@@ -29,6 +30,9 @@ def test_shipped_scenario_matches_the_defaults():
         ("baxter.right_zone=[0.6, -0.32]", "baxter.right_zone"),  # overlaps the left zone
         ("baxter.home=[0.6, -0.32]", "baxter.home"),  # the sponge would stand on the left zone
         ("baxter.clean_fraction=0.2", "baxter.clean_fraction"),
+        ("baxter.suction_period=0.001", "baxter.suction_period"),  # below the plant's step
+        ("baxter.dirt_period=0.5", "baxter.dirt_period"),
+        ("baxter.suction_vacuum=200000", "baxter.suction_vacuum"),  # more than the atmosphere
         ("baxter.no_such_field=1", "no_such_field"),
     ],
 )
@@ -43,3 +47,13 @@ def test_unreachable_spot_is_refused_at_build():
     config.left_zone = [0.72, 0.2]
     with pytest.raises(ConfigError, match=r"baxter\.left_zone"):
         MakeBaxterStation(config)
+
+
+def test_the_suction_cups_pull_is_its_vacuum_times_its_lip_area_from_the_config():
+    """``--set`` reaches the cup: half the vacuum on half the lip radius pulls an eighth."""
+    config = load_config(
+        overrides=["baxter.suction_vacuum=15000", "baxter.suction_lip_radius=0.01"]
+    ).baxter
+    station = MakeBaxterStation(config)
+    assert station.suction.pull == pytest.approx(np.pi * 0.01**2 * 15000)
+    assert station.suction.moment_limit == pytest.approx(station.suction.pull * 0.01)

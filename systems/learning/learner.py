@@ -150,8 +150,10 @@ class Learner(LeafSystem):
         for port, message in inputs:
             where = f"{self.get_name()!r} (Learner) input {port.get_name()!r}"
             if not port.HasValue(context):
-                extra = " (or build the Learner with listens=False)" * (message is HeardInstruction)
-                raise WiringError(unconnected_message(where, message) + extra)
+                text = unconnected_message(where, message)
+                if message is HeardInstruction:
+                    text += " (or build the Learner with listens=False, to hear nothing)"
+                raise WiringError(text)
             check_message(port.Eval(context), message, self._runs, where)
         self._inputs_checked = True
 

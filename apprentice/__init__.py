@@ -30,6 +30,7 @@ __version__ = "0.1.0"
 
 _MODULES = {
     "apprentice.diagrams.cleaning_diagram": (
+        "EXPORTED_OUTPUTS",
         "AddRobot",
         "CleaningDiagram",
         "MakeCleaningDiagram",
@@ -74,10 +75,14 @@ _MODULES = {
     ),
     "apprentice.systems.task.counter_rng": ("run_keys",),
     "apprentice.systems.task.symbolic_table": ("SymbolicTable",),
-    "apprentice.systems.task.message_vectors": ("ObservationToVector",),
+    "apprentice.systems.task.message_vectors": (
+        "OBSERVATION_FIELDS",
+        "ObservationToVector",
+        "observation_vector",
+    ),
     "apprentice.systems.learning.advise": ("AdviseParameters", "advise"),
     "apprentice.systems.learning.teacher": ("Teacher",),
-    "apprentice.systems.learning.learner": ("Learner",),
+    "apprentice.systems.learning.learner": ("EPISODE_RESULTS", "Learner"),
     "apprentice.systems.learning.sarsa": ("SarsaParameters", "SarsaState"),
     "apprentice.systems.learning.learning_rules": (
         "LEARNING_RULES",
@@ -122,6 +127,7 @@ if typing.TYPE_CHECKING:  # the same names, for type checkers and IDEs (never ru
     from apprentice.diagrams.baxter_driver import BaxterDriver
     from apprentice.diagrams.baxter_station import MakeBaxterStation
     from apprentice.diagrams.cleaning_diagram import (
+        EXPORTED_OUTPUTS,
         AddRobot,
         CleaningDiagram,
         MakeCleaningDiagram,
@@ -146,7 +152,7 @@ if typing.TYPE_CHECKING:  # the same names, for type checkers and IDEs (never ru
     from apprentice.systems.errors import ApprenticeError, ParameterError, WiringError
     from apprentice.systems.learning.advise import AdviseParameters, advise
     from apprentice.systems.learning.human_teacher import HumanTeacher
-    from apprentice.systems.learning.learner import Learner
+    from apprentice.systems.learning.learner import EPISODE_RESULTS, Learner
     from apprentice.systems.learning.learning_rules import (
         LEARNING_RULES,
         ExpectedSarsa,
@@ -165,7 +171,11 @@ if typing.TYPE_CHECKING:  # the same names, for type checkers and IDEs (never ru
     from apprentice.systems.speech.speech_recognizer import SpeechRecognizer
     from apprentice.systems.speech.teacher_voice import TeacherVoice
     from apprentice.systems.task.counter_rng import run_keys
-    from apprentice.systems.task.message_vectors import ObservationToVector
+    from apprentice.systems.task.message_vectors import (
+        OBSERVATION_FIELDS,
+        ObservationToVector,
+        observation_vector,
+    )
     from apprentice.systems.task.messages import (
         NO_ACTION,
         RESET,

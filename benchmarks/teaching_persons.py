@@ -17,7 +17,7 @@ another state; the others were not afforded there and changed nothing).
 The persons: fast (0.5-1 s after a state is shown), human (1.5-4.5 s), slow (4-8 s), and a
 human who slips (one advice in ten is a wrong action, corrected 0.3-1 s later with the right
 one). The session runs on a ``SimulatedClock``: every wait and reaction time is as a live
-session would have it, at full speed (a few seconds a run).
+session would have it, at full speed (5-40 s a run of 20 episodes on a loaded 2-core machine).
 """
 
 from __future__ import annotations

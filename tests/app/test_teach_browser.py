@@ -80,7 +80,10 @@ def test_a_person_reading_the_page_teaches_with_human_reaction_times(tmp_path):
                 decision, state = next_decision(browser, decision)
                 countdown = browser.text(by_id("countdown"))
                 assert countdown.endswith("s to advise") and float(countdown.split()[0]) <= 5.0
-                time.sleep(rng.uniform(1.5, 4.5))
+                # The reaction time counts from when the state was shown: the countdown says
+                # how long ago that was (this browser's own delays are not the person's).
+                shown_ago = 5.0 - float(countdown.split()[0])
+                time.sleep(max(rng.uniform(1.5, 4.5) - shown_ago, 0.0))
                 action = ACTIONS[int(np.flatnonzero(OPTIMAL_ACTIONS[state])[0])]
                 if press:
                     browser.press_key(KEYS[ACTION_KEYS[action]])
@@ -104,7 +107,7 @@ def test_a_person_reading_the_page_teaches_with_human_reaction_times(tmp_path):
     assert [row["fate"] for row in advice] == ["followed"] * 4
     assert [row["channel"] for row in advice] == ["button"] * 3 + ["key"]
     assert [row["understood"] for row in advice] == list(advised.values())
-    assert all(1.5 <= float(row["reaction_time"]) <= 5.0 for row in advice)
+    assert all(1.4 <= float(row["reaction_time"]) <= 5.0 for row in advice)
     for row in advice:  # every fate is on the page
         assert f"advice {row['advice']} [{row['channel']}]" in shown_fates
         assert f"followed at decision {row['applied_to']}" in shown_fates

@@ -272,6 +272,7 @@ class TeachingSession:
                     "robot": config.robot,
                     "channels": list(human.channels),
                     "pace": pace,
+                    "correction": float(human.correction),
                     "episodes": int(config.episodes),
                     "seed": int(config.seed),
                     "max_actions_per_episode": int(config.max_actions_per_episode),

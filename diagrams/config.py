@@ -61,6 +61,8 @@ class HumanTeacherConfig:
     ``pace``: seconds the robot waits for advice on each decision, 0 (no waiting) to 600
     (default 5: human reaction times, see ``human_teacher.DEFAULT_PACE``); ``until_advised``:
     wait until advice comes or the person says "go on" (``pace`` is then unused).
+    ``correction``: seconds the robot still listens after a click or key press, for a
+    correction that replaces it (0 to 5; default 0.5, ``human_teacher.CORRECTION_SECONDS``).
     ``channels``: where the person speaks: ``buttons`` (Meshcat), ``keyboard`` (lines typed in
     the terminal), ``voice`` (WAV files appearing in the folder ``listen``), ``microphone`` (a
     live device through sounddevice; ``microphone_device`` names it, empty: the default),
@@ -69,6 +71,7 @@ class HumanTeacherConfig:
 
     pace: float = 5.0
     until_advised: bool = False
+    correction: float = 0.5
     channels: list[str] = dataclasses.field(default_factory=lambda: ["buttons", "keyboard"])
     listen: str = ""
     microphone_device: str = ""
@@ -352,6 +355,12 @@ def _check_human_teacher(config: ExperimentConfig) -> None:
         "teacher.human.pace",
         human.pace,
         "from 0 to 600 seconds",
+    )
+    _check(
+        isinstance(human.correction, (int, float)) and 0 <= human.correction <= 5,
+        "teacher.human.correction",
+        human.correction,
+        "from 0 to 5 seconds",
     )
     _check(
         len(human.channels) >= 1

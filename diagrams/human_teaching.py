@@ -137,6 +137,7 @@ def AddHumanTeacher(
         clock=clock,
         records=records,
         waits_for_start=any(getattr(c, "name", "") == "buttons" for c in channels),
+        correction=human.correction,
     )
     teacher = HumanTeacher(desk, period, config.max_actions_per_episode, explored)
     return builder.AddNamedSystem("human_teacher", teacher)

@@ -129,6 +129,8 @@ def test_a_human_teacher_config_is_checked():
         human_config(1, pace=-1)
     with pytest.raises(ConfigError, match="teacher.human.pace"):
         human_config(1, pace=1e308)
+    with pytest.raises(ConfigError, match="teacher.human.correction"):
+        human_config(1, correction=60)
     with pytest.raises(ConfigError, match="teacher.human.channels"):
         human_config(1, channels="[telepathy]")
     with pytest.raises(ConfigError, match="teacher.human.listen"):
@@ -184,3 +186,10 @@ def test_the_panel_shows_the_state_the_drawing_shows_at_every_decision():
     SimulateUntilDone(cleaning)
     assert len(panel.seen) > 13
     assert all(state == drawn for state, drawn in panel.seen)
+
+
+def test_the_correction_window_is_the_configs():
+    cleaning = MakeCleaningDiagram(
+        human_config(1, correction=1.0), "teach", [0], human={"channels": [ScriptedPerson()]}
+    )
+    assert cleaning.diagram.GetSubsystemByName("human_teacher").desk.correction == 1.0

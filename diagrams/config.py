@@ -63,7 +63,7 @@ class HumanTeacherConfig:
     wait until advice comes or the person says "go on" (``pace`` is then unused).
     ``correction``: seconds the robot still listens after a click or key press, for a
     correction that replaces it (0 to 5; default 0.5, ``human_teacher.CORRECTION_SECONDS``).
-    ``channels``: where the person speaks: ``buttons`` (Meshcat), ``keyboard`` (lines typed in
+    ``channels``: where the person speaks: ``buttons`` (the teaching page), ``keyboard`` (typed in
     the terminal), ``voice`` (WAV files appearing in the folder ``listen``), ``microphone`` (a
     live device through sounddevice; ``microphone_device`` names it, empty: the default),
     ``scripted`` (a person who advises a shortest-path action at every decision).

@@ -46,6 +46,9 @@ from apprentice.systems.task.task_model import (
 )
 
 SPOTS = {"home": "home", "left": "left_zone", "right": "right_zone"}
+GO_SPOTS = {GO_HOME: "home", GO_LEFT: "left", GO_RIGHT: "right"}
+GET_OBJECTS = {GET_SPONGE: "sponge", GET_CUP: "cup"}
+DROP_OBJECTS = {DROP_SPONGE: "sponge", DROP_CUP: "cup"}
 OBJECT_PLACES = {"sponge": ("home",), "cup": ("left", "right")}
 APPROACH_GAP = 0.002
 RELEASE_GAP = 0.003
@@ -147,14 +150,13 @@ class SkillPlanner:
         if state.is_final:
             return (), "the task is already done"
         try:
-            if action in (GO_HOME, GO_LEFT, GO_RIGHT):
-                spot = {GO_HOME: "home", GO_LEFT: "left", GO_RIGHT: "right"}[action]
-                return self.go(spot, state, arm_q, standing, seed)
-            if action in (GET_SPONGE, GET_CUP):
-                planned = self.get("sponge" if action == GET_SPONGE else "cup", state, standing)
+            if action in GO_SPOTS:
+                return self.go(GO_SPOTS[action], state, arm_q, standing, seed)
+            if action in GET_OBJECTS:
+                planned = self.get(GET_OBJECTS[action], state, standing)
                 return self._checked(planned, state, arm_q, standing)
-            if action in (DROP_SPONGE, DROP_CUP):
-                planned = self.drop("sponge" if action == DROP_SPONGE else "cup", state)
+            if action in DROP_OBJECTS:
+                planned = self.drop(DROP_OBJECTS[action], state)
                 return self._checked(planned, state, arm_q, standing)
             if action == CLEAN:
                 return self._checked(self.clean(state), state, arm_q, standing)
@@ -242,11 +244,6 @@ class SkillPlanner:
             self._back_up(state.hand),
         ]
         return tuple(steps), ""
-
-
-GO_SPOTS = {GO_HOME: "home", GO_LEFT: "left", GO_RIGHT: "right"}
-GET_OBJECTS = {GET_SPONGE: "sponge", GET_CUP: "cup"}
-DROP_OBJECTS = {DROP_SPONGE: "sponge", DROP_CUP: "cup"}
 
 
 def effect_failure(action: int, before, scene, config) -> str:

@@ -28,6 +28,11 @@ from apprentice.systems.baxter.arm_planner import ARM_DOF, IK_SEED, LEFT_ARM_PAR
 from apprentice.systems.baxter.tip_command import TipCommand
 from apprentice.systems.baxter.vector_math import log_rotation
 
+CORRECTION_TIME = 0.1
+"""Over how long (s) the commanded joints close an error between the commanded and the desired
+tip pose (the desired velocity is fed forward): closing it within one period turned a line's
+first small orientation error into a joint-velocity step and a 30-40 N m shoulder torque jump."""
+
 
 def _pose_error(X_desired: RigidTransform, X_now: RigidTransform) -> np.ndarray:
     """[rotation vector; translation] taking ``X_now`` to ``X_desired``, in the world frame."""
@@ -107,7 +112,7 @@ class DifferentialIK(LeafSystem):
         X_now = self._plant.CalcRelativeTransform(
             self._scratch, self._plant.world_frame(), self._tip
         )
-        V = command.V_WT + _pose_error(command.X_WT, X_now) / self._period
+        V = command.V_WT + _pose_error(command.X_WT, X_now) / max(self._period, CORRECTION_TIME)
         J = self._plant.CalcJacobianSpatialVelocity(
             self._scratch,
             JacobianWrtVariable.kV,

@@ -467,6 +467,10 @@
     </inertial>
     <visual><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry><material name="grey"/></visual>
     <visual><origin xyz="0 0 0"/><geometry><cylinder radius="0.048" length="0.11"/></geometry><material name="grey"/></visual>
+    <!-- the parked arm's two-finger electric gripper, drawn only (the model carries no joint for it) -->
+    <visual><origin xyz="0 0 0.035"/><geometry><box size="0.05 0.13 0.03"/></geometry><material name="dark"/></visual>
+    <visual><origin xyz="0 0.045 0.085"/><geometry><box size="0.02 0.012 0.075"/></geometry><material name="grey"/></visual>
+    <visual><origin xyz="0 -0.045 0.085"/><geometry><box size="0.02 0.012 0.075"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.01" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.020000"/></geometry></collision>
     <collision><origin xyz="0 0 0"/><geometry><sphere radius="0.04"/></geometry></collision>
   </link>

@@ -8,9 +8,11 @@ this one solves only while ``arm_mode`` selects the pose command. In joint mode 
 the measured arm (the integrator's ``use_robot_state``), so the command does not jump when
 the pose mode begins.
 
-Every period it aims the commanded joints at the desired pose one period ahead (the pose
-plus the desired tip velocity times the period) and outputs ``desired_state``: the commanded
-joints moving at the solved joint velocities in between (the right arm; the left arm parked).
+Every period it aims the commanded joints at the desired pose (the desired tip velocity fed
+forward, the pose error closed over ``CORRECTION_TIME``) and outputs ``desired_state``: the
+commanded joints moving in between at a joint velocity that ramps over the period from the
+previous solution to the new one (the right arm; the left arm parked), so that the PD
+controller's desired velocity never steps.
 """
 
 import numpy as np
@@ -76,9 +78,10 @@ class DifferentialIK(LeafSystem):
         )
         self._command = self.DeclareAbstractInputPort("tip_command", Value(TipCommand()))
         self._mode = self.DeclareAbstractInputPort("arm_mode", Value(InputPortIndex(0)))
-        # [q at the last update (7), joint velocity since (7), time of the last update]
+        # [q at the last update (7), the velocity solved then (7), the one solved before (7),
+        # time of the last update]
         self._state = self.DeclareDiscreteState(
-            np.concatenate([start_arm, np.zeros(ARM_DOF), [0.0]])
+            np.concatenate([start_arm, np.zeros(2 * ARM_DOF), [0.0]])
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareVectorOutputPort(
@@ -91,21 +94,37 @@ class DifferentialIK(LeafSystem):
     def set_arm(self, context, q_arm: np.ndarray) -> None:
         """Command the arm to hold ``q_arm`` from now on (a new episode)."""
         context.get_mutable_discrete_state(self._state).SetFromVector(
-            np.concatenate([q_arm, np.zeros(ARM_DOF), [context.get_time()]])
+            np.concatenate([q_arm, np.zeros(2 * ARM_DOF), [context.get_time()]])
         )
+
+    def _commanded(self, context) -> tuple:
+        """The commanded right-arm joints and joint velocities now: the velocity goes from the
+        one solved before to the one solved last over a period (a ramp, so the PD's desired
+        velocity never steps), the joints its integral from the last update."""
+        x = context.get_discrete_state(self._state).value()
+        q, v, v_before = x[:ARM_DOF], x[ARM_DOF : 2 * ARM_DOF], x[2 * ARM_DOF : 3 * ARM_DOF]
+        elapsed = context.get_time() - x[-1]
+        ramp = min(elapsed, self._period)
+        change = v - v_before
+        velocity = v_before + change * (ramp / self._period)
+        joints = (
+            q + v_before * elapsed + change * (ramp * ramp / (2 * self._period) + elapsed - ramp)
+        )
+        return joints, velocity
 
     def commanded(self, context) -> np.ndarray:
         """The commanded right-arm joints now."""
-        x = context.get_discrete_state(self._state).value()
-        return x[:ARM_DOF] + x[ARM_DOF : 2 * ARM_DOF] * (context.get_time() - x[-1])
+        return self._commanded(context)[0]
 
     def _update(self, context, discrete_state) -> None:
         time = context.get_time()
         if int(self._mode.Eval(context)) != self._pose_port:
             q = self._robot_state.Eval(context)[:ARM_DOF]
-            discrete_state.set_value(self._state, np.concatenate([q, np.zeros(ARM_DOF), [time]]))
+            discrete_state.set_value(
+                self._state, np.concatenate([q, np.zeros(2 * ARM_DOF), [time]])
+            )
             return
-        q = self.commanded(context)
+        q, v_now = self._commanded(context)
         command = self._command.Eval(context)
         full_q = np.concatenate([q, LEFT_ARM_PARK])
         self._plant.SetPositions(self._scratch, full_q)
@@ -125,17 +144,8 @@ class DifferentialIK(LeafSystem):
         v = np.zeros(ARM_DOF)  # no solution (e.g. at a joint limit): hold where it is
         if result.status != DifferentialInverseKinematicsStatus.kNoSolutionFound:
             v = np.asarray(result.joint_velocities).reshape(-1)
-        discrete_state.set_value(self._state, np.concatenate([q, v, [time]]))
+        discrete_state.set_value(self._state, np.concatenate([q, v, v_now, [time]]))
 
     def _calc_desired(self, context, output: BasicVector) -> None:
-        x = context.get_discrete_state(self._state).value()
-        output.SetFromVector(
-            np.concatenate(
-                [
-                    self.commanded(context),
-                    LEFT_ARM_PARK,
-                    x[ARM_DOF : 2 * ARM_DOF],
-                    np.zeros(ARM_DOF),
-                ]
-            )
-        )
+        joints, velocity = self._commanded(context)
+        output.SetFromVector(np.concatenate([joints, LEFT_ARM_PARK, velocity, np.zeros(ARM_DOF)]))

@@ -309,6 +309,7 @@ class TeachingDesk:
         self._late: list[AdviceRecord] = []
         self._applied: AdviceRecord | None = None
         self._go_on = False
+        self._closed_channels = 0
         self._open = False
         self._waiting = False
         self._deadline: float | None = None
@@ -403,6 +404,20 @@ class TeachingDesk:
         self._announce(f"{advice.channel}: {advice.reason or advice.event}")
         if advice.event == "page_connected" and not self.started:
             self._start(f"page connected ({advice.channel})")
+        if advice.event == "channel_closed":
+            self._closed_channels += 1
+            self._stop_if_no_one_can_go_on()
+
+    def _stop_if_no_one_can_go_on(self) -> None:
+        """Every channel has closed (piped keyboard input ended) while the robot can only go
+        on by someone's word (waiting for the start, or a pace of "until advised"): nobody can
+        ever move it again, so the session ends, its records kept."""
+        waits_for_word = not self.started or self.pace == UNTIL_ADVISED
+        if self._closed_channels >= len(self.channels) and waits_for_word and not self.stopped:
+            self.stopped = True
+            why = "every channel has closed and the robot waits for a word"
+            self._event("stop", why)
+            self._announce(f"stop: {why}; the session ends")
 
     def _start(self, why: str) -> None:
         self.started = True

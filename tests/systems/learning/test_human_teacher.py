@@ -207,6 +207,23 @@ def test_until_advised_waits_for_advice_or_go_on():
     assert desk.decide().action == GET_SPONGE
 
 
+def test_until_advised_ends_the_session_when_every_channel_has_closed():
+    desk, channel, clock = make_desk(pace="until advised")
+    desk.show(START, episode=1, step=2, takes_advice=True)
+    channel.say(105.0, said="", event="channel_closed", reason="the keyboard input ended")
+    assert desk.decide() is None
+    assert desk.stopped and clock.now() == pytest.approx(105.0, abs=0.15)
+    assert [event for _, event, _ in desk.log.events][-2:] == ["channel_closed", "stop"]
+
+
+def test_a_timed_pace_goes_on_unadvised_when_every_channel_has_closed():
+    desk, channel, clock = make_desk(pace=2.0)
+    desk.show(START, episode=1, step=2, takes_advice=True)
+    channel.say(100.5, said="", event="channel_closed", reason="the keyboard input ended")
+    assert desk.decide() is None
+    assert not desk.stopped and clock.now() == pytest.approx(102.0, abs=0.06)
+
+
 def test_the_session_waits_for_the_page_to_connect():
     desk, channel, clock = make_desk(waits_for_start=True)
     channel.say(130.0, channel="button", said="", event="page_connected", reason="a page")

@@ -152,27 +152,28 @@ def bare_plant_speed(config, start_arm, log, segments, held_log=None, state_log=
         cpu += time.process_time() - cpu_start
         simulated += ended - began
         if replay_log is not None:
-            offset = max(offset, object_offset(physics, state_log, replay_log.FindLog(context)))
+            replayed = replay_log.FindLog(context)
+            offset = max(offset, object_offset(physics, state_log, replayed, began, ended))
     return wall, simulated, cpu, offset if held_log is not None else None
 
 
-def object_offset(physics, station_log, replay_log) -> float:
+def object_offset(physics, station_log, replay_log, began: float, ended: float) -> float:
     """The largest distance (m) between an object's position in ``replay_log`` and in
-    ``station_log`` (plant-state logs of the same plant) at the samples they share."""
-    plant = physics.plant
+    ``station_log`` (plant-state logs of the same plant) at the samples they share strictly
+    between ``began`` and ``ended`` (at a RESET's instant the station's log may show the scene
+    before or after the teleport)."""
     station_times = np.round(station_log.sample_times(), 9)
     column = {t: i for i, t in enumerate(station_times)}
     largest = 0.0
     for j, t in enumerate(np.round(replay_log.sample_times(), 9)):
         i = column.get(t)
-        if i is None:
+        if i is None or not began + 1e-9 < t < ended - 1e-9:
             continue
         for body in physics.bodies.values():
             start = body.floating_positions_start() + 4
             a = station_log.data()[start : start + 3, i]
             b = replay_log.data()[start : start + 3, j]
             largest = max(largest, float(np.linalg.norm(a - b)))
-    del plant
     return largest
 
 

@@ -40,8 +40,10 @@ def test_a_live_replay_waits_for_its_page_and_plays_the_session(tmp_path):
             played = next(line for line in lines if line.startswith("replayed"))
             elapsed = time.monotonic() - started
             assert "replayed 26 decisions and 10 advice" in played
-            # The session's 84 s at 20 times its pace: about 4 s, not at once.
-            assert elapsed > 3.0
+            # The session's 84 s at 20 times its pace: about 4 s, not at once. The page may
+            # connect (and the playing start) up to a second or two before `open` returns on a
+            # loaded machine, so the bound leaves room for that.
+            assert elapsed > 1.5
             assert "Ctrl-C ends" in next(lines)
             assert replay.poll() is None  # it keeps the page served
     finally:

@@ -5,30 +5,10 @@
 # a device of that class (USB condenser, boundary, headset electret, low-cost electret), chosen
 # once from the device class and never adjusted to reproduce the paper's error rates.
 #
-# Signal chain (apprentice.systems.microphone_model): the voice is scaled to a speech level at
-# 1 m from the mouth, played from the talker's position in a shoebox room simulated with
-# pyroomacoustics (image sources, reverberation time rt60_s), together with a background noise
-# source; the microphone, aimed at the talker, sees both through its polar pattern (and, lying on
-# the table, with the pressure-zone gain of its mounting, below); then its
-# self-noise (A-weighted equivalent SPL, as spec sheets give it) is added, its frequency response
-# (Butterworth high-pass and low-pass) applied; the input gain is set once, as a user would, so
-# that speech at the microphone's normal placement records at recording_level_dbfs (RMS), and
-# kept at 1 m; the converter adds its own noise floor and quantises to 16 bits with clipping.
-#
-# Mounting: free_field (a capsule in the open air of the room) or boundary (a pressure-zone
-# microphone lying on the table, capsule a few mm above the table top). At a rigid boundary a wave
-# and its reflection from the surface arrive in phase (wavelengths much longer than the capsule's
-# height, i.e. the whole speech band), so the direct sound's pressure doubles: +6 dB against the
-# same capsule in free field. Reverberant sound arrives from every direction: the half above the
-# table is doubled in pressure, the half below is shadowed by the table, so the diffuse field's
-# mean-square pressure doubles: +3 dB (the energy density at a rigid wall, Waterhouse 1955). Net:
-# +3 dB direct-to-reverberant ratio over a free-field omni at the same place, and +6 dB of speech
-# over the capsule's electrical self-noise (the gain is then set 6 dB lower, so speech records at
-# recording_level_dbfs). The room noise gets the same +6 dB direct / +3 dB reverberant. The table
-# itself is not simulated: the capsule stays at the placement's position and both sources count as
-# above the table plane. Physics constants only (2 and sqrt 2 in pressure), nothing fitted.
-# Neglected: the doubling fades at low frequencies, where the table is small against the wavelength
-# (for a table about a metre across, in the lowest part of the speech band).
+# The signal chain (apprentice.systems.speech.microphone_model) and the mountings, free_field or
+# boundary (a pressure-zone microphone lying on the table: its direct sound x 2 and its
+# reverberant sound x sqrt 2 in pressure, physics constants only, nothing fitted), are explained
+# in docs/speech.md ("Microphones").
 #
 # Patterns: omni, subcardioid, cardioid, supercardioid, hypercardioid (first-order family).
 # Placements: `normal` is the device's usual working distance from the mouth; `1m` is 1 m.

@@ -1,31 +1,13 @@
 """The paper's affordance network: a deep multilayer perceptron (DMLP) trained by
-Levenberg-Marquardt (SPEC 3, Fig. 8 of the paper).
+Levenberg-Marquardt (Fig. 8 of the paper).
 
-Architecture: 2 inputs (state code, action code) -> 46 logistic-sigmoid units -> 8 logistic-
-sigmoid units -> 1 linear output, the next state's code (-1 = not afforded).
-
-Input scaling (ours; the paper does not say): the codes are mapped linearly onto [-1, 1],
-``x_state = 2 s / 45 - 1`` and ``x_action = 2 a / 7 - 1``, the input range the Nguyen-Widrow
-rule assumes. Likewise the target code range -1..45 is mapped onto [-1, 1] (``(code - 22) / 23``,
-as MATLAB's default ``mapminmax`` would do) and the output mapped back. In our trials (1000
-epochs per draw) no Nguyen-Widrow draw of 4 fitted all pairs with unscaled targets; with scaled
-ones 8 of 10 do (``benchmarks/affordance_accuracy.py``).
-
-Decode rule: the output y (in code units) becomes the nearest code, ``floor(y + 0.5)`` clipped to
--1..45; so anything below -0.5 reads as not afforded, and an output within 0.5 of the true code
-always decodes right.
-
-Initialisation: the Nguyen-Widrow rule (Nguyen and Widrow, IJCNN 1990) for each hidden layer,
-written here from the published rule (see ``nguyen_widrow``); the linear output layer starts
-uniform in [-0.5, 0.5].
-
-Training: our own Levenberg-Marquardt in float64 (``levenberg_marquardt``): the Jacobian of the
-368 residuals with respect to all 523 parameters (computed analytically by ``dmlp_jacobian``),
-a damped Gauss-Newton step, and the classic adaptive damping (divide mu by 10 after a step that
-lowers the error, multiply by 10 and retry after one that does not). A fit is accepted when every
-training residual is within ``FIT_MARGIN`` of its target; otherwise training restarts from a new
-Nguyen-Widrow draw, the restart seeds derived from the one seed, so training is deterministic
-given it.
+2 inputs (state code, action code, scaled onto [-1, 1]) -> 46 logistic-sigmoid units -> 8
+logistic-sigmoid units -> 1 linear output, the next state's code (-1 = not afforded; the target
+range scaled as MATLAB's ``mapminmax`` does), decoded to the nearest code. Nguyen-Widrow
+initialisation (``nguyen_widrow``), our own float64 Levenberg-Marquardt
+(``levenberg_marquardt``, with the analytic Jacobian ``dmlp_jacobian``), restarted from seeded
+draws until every training residual is within ``FIT_MARGIN``. Why the scaling, the decode rule
+and the training step by step: docs/affordances.md ("The paper's DMLP").
 """
 
 from __future__ import annotations

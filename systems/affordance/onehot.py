@@ -1,28 +1,12 @@
 """Our second affordance predictor: one-hot inputs, one hidden layer, a factored classifier head.
 
-Where the paper's DMLP regresses the next state's code from two numbers, this network sees the
-state as what it is made of, and says what the action does to it:
-
-- input (21): one-hot hand position (3), held object (3), cup position (3), table condition (3),
-  a FINAL flag (1), and the one-hot action (8). The state variables come from the state's
-  definition (``task_model.STATES``), which is what the robot observes; the transitions are
-  only ever seen as training targets.
-- one hidden layer of ``HIDDEN_UNITS`` tanh units;
-- a head of 14 logits: one for "afforded", and a softmax each for the next hand position (3),
-  held object (3), cup position (3) and table condition (4: the three of a state, or both clean,
-  i.e. FINAL).
-
-Decision rule: the head gives a log-probability to each of the 47 outcomes (not afforded, or
-one of the 46 states: log P(afforded) plus the log-probabilities of that state's variables;
-FINAL needs only "both clean"); the prediction is the most probable outcome (ties to the lower
-code). It is a 47-way classifier whose classes share their parts, so what it learns about one
-state ("go left puts the hand on the left", "clean needs the sponge") carries over to others,
-which is what pairs held out of training test.
-
-Trained by Adam on the full batch, in float64, from a seeded uniform initialisation: binary
-cross-entropy on "afforded" for every pair plus cross-entropy on the next state's variables for
-the afforded pairs, until every training pair's true outcome is more probable than
-``FIT_PROBABILITY`` or ``max_epochs`` pass.
+Input: the state's variables one-hot (hand, held object, cup, table, a FINAL flag) and the
+action one-hot, 21 in all; ``HIDDEN_UNITS`` tanh units; a head of 14 logits ("afforded", and a
+softmax per next-state variable). The prediction is the most probable of the 47 outcomes (not
+afforded, or one of the 46 states), so what it learns about one state carries over to others.
+Trained by full-batch Adam in float64 until every training pair's true outcome is more probable
+than ``FIT_PROBABILITY``. The inputs, the decision rule and the loss: docs/affordances.md
+("The one-hot network").
 """
 
 from __future__ import annotations
@@ -177,7 +161,7 @@ def train_onehot(
     learning_rate: float = 0.01,
     progress: Callable[[str], None] | None = None,
 ) -> OneHotPredictor:
-    """Train on the given pairs by full-batch Adam (see the module docstring); deterministic
+    """Train on the given pairs by full-batch Adam (docs/affordances.md); deterministic
     given ``seed``."""
     network = OneHotNetwork()
     network.initialise(np.random.default_rng([seed]))

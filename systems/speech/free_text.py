@@ -1,28 +1,11 @@
 """Free understanding of one text: words -> roles -> slots -> one of the 8 action classes.
 
-The steps, in order (the words and their roles are in ``lexicon``):
-
-1. Normalise: lower case, contractions expanded, punctuation that separates clauses kept as
-   a comma, multi-word expressions rewritten to one word (``let go of`` -> ``release``,
-   ``could you`` -> ``please``, ``where you started`` -> ``home``).
-2. Look every word up; a word the lexicon lacks is tried without -s/-ed/-ing, then offered to
-   a corrector (edit distance for typed text, phoneme distance for recognised speech), which
-   may turn it into a known content word at a cost in confidence. Fillers (uh, um) and a word
-   said twice in a row are dropped.
-3. Cut the text into clauses at commas, ``and``/``then`` and correction words (no, sorry,
-   i mean, actually, wait): a correction starts over, so only the clauses after the last
-   correction count ("go left, no, right" is ``go right``).
-4. Each clause: refused if negated ("don't go left"), a question ("where is the sponge"), a
-   statement ("the cup is empty", "i am going home") or a session word ("stop"). Otherwise
-   its verb kind and slots decide: get/drop + sponge/cup, clean (+ the table or nothing), go +
-   home/left/right; ``get``/``return`` without an object move ("get back home"); no verb
-   with a place moves ("over there on the left"), an object with ``down`` drops ("sponge down
-   please"); a pronoun takes the nearest object named in the text ("the cup, grab it"). An
-   unknown noun in the object or place slot is a refusal ("go to the kitchen").
-5. The first clause (after the last correction) that names an action decides; naming a
-   second, different action costs confidence. Confidence starts at 0.95 for an explicit verb
-   and slot, 0.85 where the verb or object is implied, and loses 0.15 per unknown word and
-   0.1 per corrected word; under ``min_confidence`` the text is refused as unsure.
+Normalise the text, look every word up in ``lexicon`` (an unknown word corrected by edit or
+phoneme distance, at a cost in confidence), cut it into clauses (a correction starts over),
+refuse negations, questions, statements and session words, fill each clause's verb and slots,
+and let the first clause that names an action decide, with a confidence that falls for implied,
+unknown and corrected words and under ``min_confidence`` refuses. The five steps and their
+confidences: docs/speech.md ("Free understanding of one text").
 """
 
 from __future__ import annotations

@@ -1,31 +1,13 @@
 """What a microphone at a placement hears of a spoken sentence: room, noise, polar pattern, device.
 
-The profiles in ``models/microphones.yaml`` are physically motivated emulations of the paper's
-five microphones, not measurements (that file says how each value was chosen). For a profile
-and a placement this module simulates, once, the room impulse responses from the talker and
-from a background noise source to the microphone aimed at the talker (pyroomacoustics image
-sources, the microphone's first-order polar pattern); ``MicrophoneModel.capture`` then turns a
-clean 16 kHz waveform into the 16-bit signal the device would deliver, with noise drawn from a
-generator the caller seeds (so each noise draw is reproducible).
-
-A boundary microphone (``mounting: boundary``, the UB1) lies on the table with its capsule a few
-millimetres from the table top. The table is not part of the simulated room (the capsule stays
-at the placement's position, like the others', and both sources are taken to be above the table
-plane); its physics is applied to the impulse responses as the pressure-zone gain. At a rigid
-boundary every wave and its reflection from the boundary arrive in phase (for wavelengths much
-longer than the capsule's height above the surface, i.e. over the whole speech band), so the
-pressure of the direct sound doubles: +6 dB against the same capsule in free field. The
-reverberant sound comes from all directions: waves from the half-space above the table are
-doubled in pressure (4 x their power), those from below are shadowed by the table, so the
-diffuse field's mean-square pressure doubles (+3 dB, the energy density at a rigid wall;
-Waterhouse 1955). The boundary microphone thus gains 3 dB of direct-to-reverberant ratio over a
-free-field omni at the same place, and 6 dB of speech over its own electrical self-noise; the
-room noise gains the same +6 dB (direct) and +3 dB (reverberant) as the speech. The user's input
-gain is set on the doubled speech level (``_input_gain``), so speech still records at the room's
-recording level. Neglected: the doubling fades at low frequencies, where the table is small
-against the wavelength (for a table about a metre across, in the lowest part of the speech band,
-near the recogniser's lowest filter at 133 Hz); and the comb filtering a free-field microphone
-near a table would suffer (the free-field microphones are simulated without the table).
+For a profile of ``models/microphones.yaml`` (physically motivated emulations of the paper's five
+microphones, not measurements) and a placement, ``MicrophoneModel`` simulates once the room
+impulse responses from the talker and from a background noise source to the microphone aimed at
+the talker (pyroomacoustics image sources, the microphone's first-order polar pattern);
+``capture`` then turns a clean 16 kHz waveform into the 16-bit signal the device would deliver,
+with noise drawn from a generator the caller seeds. A boundary microphone (the UB1, lying on the
+table) gets the pressure-zone gain in its impulse responses: the direct part times 2, the rest
+times sqrt(2). The signal chain and the physics of that gain: docs/speech.md ("Microphones").
 """
 
 from __future__ import annotations
@@ -264,7 +246,7 @@ class MicrophoneModel:
     def _impulse_responses(self) -> tuple[np.ndarray, np.ndarray]:
         """The impulse responses from the talker and from the noise source to the microphone
         (pascal at the capsule per pascal at 1 m from the source), with the pressure-zone gain
-        of a boundary microphone (see the module docstring)."""
+        of a boundary microphone (docs/speech.md)."""
         speech, noise = self._simulate(self.room.max_image_order)
         if self.profile.mounting == "boundary":
             # Order 0 is the direct path alone, through the same fractional-delay filter, so

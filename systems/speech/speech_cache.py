@@ -1,26 +1,12 @@
 """Recognitions of pre-rendered utterances, on disk, so 100 x 100 experiments need no decoding.
 
-A pool is every sentence x voice x noise draw for one microphone and placement. Each pool
-entry has a *render key*: a hash of everything that determines its audio (the sentence, the
-voice's engine, version and parameters, the microphone profile file's content, the placement,
-the draw, the signal chain's version). Rendering it gives audio whose *content hash* keys the
-recogniser's output together with the recogniser's settings. The cache file keeps both maps
-(render key -> audio hash, and recogniser settings + audio hash -> hypotheses), so:
-
-- a change to any setting that shapes the audio changes the render key; one that changes the
-  recognition changes the recogniser key: a stale recognition is never replayed;
-- replaying needs no synthesis at all (flite need not even be installed), only the keys;
-- ``verify`` re-renders entries of the voices that render bit-exact (all but espeak-ng) and
-  checks their audio hashes, and a rebuild decodes only what is missing.
-
-The raw n-best lists are stored, not the matched sentence, so the post-processing and the
-rejection threshold can change without decoding anything again. The file is gzip'd JSON.
-
-Where caches live: the package ships one (``SHIPPED_CACHE``, read-only to users). What a user
-decodes goes to their own cache file (``user_cache_path``: ``$XDG_CACHE_HOME/apprentice``, by
-default ``~/.cache/apprentice``), which ``open_cache`` lays over the shipped entries; any other
-file can be named instead. Only the maintainers' rebuild writes the shipped file, with
-``build-speech-cache --package-cache``.
+A pool is every sentence x voice x noise draw for one microphone and placement. The cache file
+maps each entry's render key (a hash of everything that shapes its audio) to its audio's content
+hash, and that hash with the recogniser's settings to the raw n-best list: a stale recognition is
+never replayed, replaying needs no synthesis, and the post-processing can change without
+decoding again. The package ships one cache (``SHIPPED_CACHE``, read-only to users); a user's
+decodes go to their own (``user_cache_path``), which ``open_cache`` lays over it. The keys,
+``verify`` and where caches live: docs/speech.md ("The speech cache").
 """
 
 from __future__ import annotations

@@ -11,29 +11,10 @@ API (``apprentice teach`` and ``apprentice recognize --text`` build on it):
   first utterance). ``understand_text(text)``, ``understand_audio(samples, sample_rate)`` and
   ``understand_hypotheses(hypotheses)`` (a recogniser's n-best list, best first).
 
-Text: one of the instruction sentences (after ``instructions.normalise``) is understood with
-confidence 1; anything else goes to free understanding (``free_text``: a hand-written
-lexicon of the task's verbs, objects and places, slot filling into the 8 classes, refusal of
-questions, statements, negations and words outside the task), with misspellings corrected by
-edit distance.
-
-Audio: the paper's post-processing stays the first stage. The rule, over the decoder's
-10-best list (each step only where the ones before it gave nothing):
-
-1. the phonetic matcher's nearest of the 33 sentences wins when its confidence is at least
-   ``PHONETIC_ACCEPT`` (a hypothesis pronounced almost like one of them);
-2. every hypothesis is read by free understanding (a misheard word taken for the task word it
-   sounds like, ``misheard``); the class with the highest summed confidence, each hypothesis
-   weighted by 1 / (1 + rank), wins if that sum is at least ``MIN_VOTE``;
-3. the hypotheses stripped of politeness are matched phonetically to the lexicon's common
-   phrasings (``phrasings``: "grab the mug", "put the cup down", ...); the nearest wins at a
-   confidence of at least ``PHRASING_ACCEPT`` ("grab the mob" -> get cup);
-4. the nearest of the 33 sentences still wins at a confidence of at least ``PHONETIC_FLOOR``;
-5. otherwise nothing is understood, with the free reading's reason and the nearest sentence.
-
-The matcher alone always picks a sentence; steps 2-5 add free words and let what sounds like
-none of them ("what time is it") be refused. Measured by ``benchmarks/free_instructions.py`` on
-a held-out set (``benchmarks/results/free_instructions.md``).
+Text: an instruction sentence (after ``instructions.normalise``) is understood with confidence
+1, anything else by free understanding (``free_text``). Audio: the phonetic matcher first, then
+free understanding of the 10-best, the lexicon's phrasings, a lower phonetic floor, else nothing
+(the five steps and their thresholds: docs/speech.md, "Understanding beyond the 33 sentences").
 """
 
 from __future__ import annotations
@@ -55,7 +36,7 @@ PHONETIC_ACCEPT = 0.7
 MIN_VOTE = 0.3
 PHRASING_ACCEPT = 0.6
 PHONETIC_FLOOR = 0.4
-"""The audio rule's thresholds (see the module docstring), chosen on the tuning set's
+"""The audio rule's thresholds (docs/speech.md), chosen on the tuning set's
 utterances (``tests/systems/speech/free_instructions_tuning.yaml`` and the 33 sentences, five
 voices, headset at normal distance): the 33 sentences as well understood as by the phonetic
 matcher alone, then as many free instructions right and not-instructions refused as could be."""
@@ -163,7 +144,7 @@ class InstructionUnderstanding:
         return Understanding(text, reading.action, reading.confidence, reading.reason)
 
     def understand_hypotheses(self, hypotheses: Sequence[str]) -> Understanding:
-        """A recogniser's n-best list (best first), by the rule in the module docstring."""
+        """A recogniser's n-best list (best first), by the rule of docs/speech.md."""
         hypotheses = [h for h in hypotheses if h.strip()]
         if not hypotheses:
             return Understanding("", None, 0.0, "nothing heard")

@@ -1,8 +1,9 @@
 """The ``apprentice`` console script: one subcommand per module of ``apprentice.commands``.
 
-Each command module defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args)``,
-which returns the exit status. Commands are imported only when chosen, so ``--help`` is fast
-and one command's heavy imports never slow another.
+Each command module defines ``add_arguments(parser)`` and ``run(args)``, which returns the exit
+status; its name and one-line help are written once, in ``COMMAND_MODULES`` below. Commands are
+imported only when chosen, so ``--help`` is fast and one command's heavy imports never slow
+another.
 """
 
 from __future__ import annotations
@@ -35,7 +36,10 @@ COMMAND_MODULES = {
         "Render and decode the speech pools that reproduce and asr-eval replay.",
     ),
     "asr-eval": ("asr_eval", "Reproduce Table II: WER and SER per microphone and placement."),
-    "recognize": ("recognize", "Recognise WAV files: one JSON line per file."),
+    "recognize": (
+        "recognize",
+        "Recognise WAV files, or understand typed texts (--text): one JSON line each.",
+    ),
     "teach": (
         "teach",
         "Teach the robot live: click in the teaching page, type, or speak; it learns from you.",

@@ -17,9 +17,6 @@ from pathlib import Path
 
 from apprentice.systems.errors import UsageError
 
-NAME = "asr-eval"
-HELP = "Reproduce Table II: WER and SER per microphone and placement."
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
@@ -66,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from apprentice.results import RunFolder
 
     out = Path(args.out)
-    RunFolder(out, NAME).claim(dump_config(config))  # refused, untouched, if not ours
+    RunFolder(out, "asr-eval").claim(dump_config(config))  # refused, untouched, if not ours
     from tqdm import tqdm
 
     from apprentice import asr_evaluation

@@ -22,8 +22,6 @@ import argparse
 
 from apprentice.systems.errors import UsageError
 
-NAME = "build-speech-cache"
-HELP = "Render and decode the speech pools that reproduce and asr-eval replay."
 CORPORA = ("reproduce", "table2", "all", "every-pool")
 
 

@@ -23,9 +23,6 @@ import sys
 
 from apprentice.systems.errors import UsageError
 
-NAME = "recognize"
-HELP = "Recognise WAV files, or understand typed texts (--text): one JSON line each."
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from apprentice.systems.speech.speech_decoder import LANGUAGE_MODELS

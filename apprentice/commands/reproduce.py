@@ -9,8 +9,6 @@ import time
 from apprentice.graphviz import add_graphviz_argument
 from apprentice.systems.errors import UsageError
 
-NAME = "reproduce"
-HELP = "Reproduce the paper's Fig. 11 (RL against IRL) and its table."
 DEFAULT_OUT = "results/reproduce"
 
 

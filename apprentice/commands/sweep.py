@@ -16,8 +16,6 @@ from apprentice.commands.reproduce import (
 )
 from apprentice.systems.errors import UsageError
 
-NAME = "sweep"
-HELP = "Sweep a grid of parameters (L, C, microphone, epsilon...) on the local pool or Ray."
 DEFAULT_OUT = "results/sweep"
 BACKENDS = ("local", "ray")
 

@@ -17,9 +17,6 @@ import pathlib
 from apprentice.systems.errors import UsageError
 from apprentice.systems.task import task_model
 
-NAME = "train-affordances"
-HELP = "Train the affordance networks and save their weights (default: the user cache)."
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
@@ -62,7 +59,9 @@ def _validate(args: argparse.Namespace) -> None:
     if args.out:
         from apprentice.results import RunFolder
 
-        RunFolder(args.out, NAME).refuse_foreign()  # another command's folder is not touched
+        RunFolder(
+            args.out, "train-affordances"
+        ).refuse_foreign()  # another command's folder is not touched
 
 
 def weights_folder(args: argparse.Namespace) -> pathlib.Path:
@@ -97,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
         make_folder(out)
     except OSError as error:
         raise UsageError(f"cannot create {out} ({error.strerror}); give a writable --out") from None
-    lock_folder(out, NAME)  # one training at a time writes these weights
+    lock_folder(out, "train-affordances")  # one training at a time writes these weights
     states, actions, targets = all_pairs()
     bar = tqdm(
         total=len(MODEL_NAMES) * (1 + args.folds), unit="fit", disable=args.quiet, desc="training"

@@ -1,24 +1,7 @@
 """The experiment behind ``apprentice sweep``: every point x runs of a grid as tasks on a
-backend, each finished task kept on disk, then the tables and figures.
-
-Layout of ``--out``::
-
-    command.txt           ``sweep``: the command that owns the folder (and each point's)
-    config.yaml           the base config (scenario, --set, --runs/--episodes/--seed; only the
-                          swept set-up); a rerun must match it
-    grid.yaml             the swept set-up and the axes; a rerun must match it
-    points/<NNN>/config.yaml
-                          each point's resolved config (loadable as a scenario)
-    points/<NNN>/parts/<setup>/runs_<first>-<last>.npz
-                          one file per finished task, written whole or not at all
-    episodes.csv          point, the swept fields, setup, run, episode, actions, reward
-    summary.csv           per point: early / near-optimal / final measures and their spread
-    heatmap.png           early performance over L x C (when both are swept)
-    curves.png            learning curves of chosen points
-    failures.csv          the tasks that failed twice (only while there are any)
-
-A rerun with the same ``--out`` runs only the tasks without a part file: those a killed sweep
-never finished and those that failed.
+backend, each finished task kept on disk (so a rerun with the same ``--out`` runs only the tasks
+without a part file), then the tables and figures. The run folder's files, file by file:
+docs/sweeps.md ("The run folder").
 """
 
 from __future__ import annotations

@@ -30,6 +30,7 @@ if typing.TYPE_CHECKING:  # torch is imported where a network is built, saved or
 WEIGHTS_FORMAT = 1
 """Version of the weights file layout; bump it when the layout changes."""
 
+
 class AffordanceWeightsError(UsageError):
     """A weights file is missing, unreadable, or holds another model than the one asked for."""
 

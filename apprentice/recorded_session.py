@@ -17,20 +17,11 @@ import typing
 from pathlib import Path
 
 from apprentice.systems.errors import UsageError
+from apprentice.systems.learning.human_teacher import DecisionRecord
 from apprentice.systems.task.task_model import ACTIONS, NUM_STATES
 
-DECISION_COLUMNS = (
-    "decision",
-    "episode",
-    "step",
-    "state",
-    "shown_at",
-    "decided_at",
-    "action",
-    "explored",
-    "advice_applied",
-    "reward",
-)
+DECISION_COLUMNS = DecisionRecord.FIELDS
+"""The decision columns, as the session writes them."""
 ADVICE_COLUMNS = (
     "advice",
     "arrived_at",

@@ -4,7 +4,8 @@ The teaching page shows the Meshcat view beside its panel; the tests read it and
 buttons in a real browser, and the README's screenshot is taken the same way. This module starts
 Debian's ``chromedriver`` (package chromium-driver), opens one headless Chromium session with a
 fresh profile, and speaks the W3C WebDriver protocol (JSON over HTTP) to it: open a page, find
-an element by XPath, read its text, click, press a key, take a screenshot. No selenium: the protocol is a few HTTP calls.
+an element by XPath, read its text, click, press a key, take a screenshot. No selenium: the
+protocol is a few HTTP calls.
 """
 
 from __future__ import annotations

@@ -1,87 +1,19 @@
 """The cleaning task as a Gymnasium environment, ``apprentice/CleanTable-v0``, with the teacher.
 
 For users who want to try their own agents on the paper's task with Gymnasium's tooling
-(Stable-Baselines3, sb3-contrib's MaskablePPO, Gymnasium's vector envs), with or without the
-paper's contribution, the teacher's spoken advice:
+(Stable-Baselines3, sb3-contrib's MaskablePPO, vector envs), with or without the teacher's
+spoken advice. Observation: the state code, ``Discrete(46)`` (or a ``Dict`` with the heard
+advice); action: ``Discrete(8)`` in the task model's order; reward 1 on reaching FINAL. The
+advice is reported in ``info``, keyed by the run's seed and the step; the agent decides whether
+to follow it. ``TEACHER_ENV_ID`` is the same env with the paper's IRL set-up as defaults.
 
-- observation: the state code, ``Discrete(46)`` (``task_model.STATES[code]`` describes it); with
-  ``observe_advice=True`` a ``Dict`` of ``"state"`` and ``"heard"`` (``Discrete(9)``: 0 nothing
-  heard, else the heard action + 1);
-- action: ``Discrete(8)`` in the task model's order (get sponge, get cup, drop sponge, drop cup,
-  go home, go left, go right, clean);
-- reward 1 on reaching FINAL, else 0; ``terminated`` on FINAL;
-- an action that is not afforded leaves the state unchanged, gives reward 0 and sets
-  ``info["afforded"] = False``.
+The episode limit is ``max_episode_steps=1000`` in the registered spec: a uniform random walk
+over afforded actions reaches FINAL in 221 actions on average and takes more than 1000 with
+probability 0.18 %. ``info["action_mask"]`` and ``action_masks()`` give the afforded actions
+(every action at FINAL). Importing this module registers both ids.
 
-**Options** (``gymnasium.make(ENV_ID, teacher=..., hearing=..., robot=..., observe_advice=...)``;
-their defaults are the registered ``spec.kwargs``, as Gymnasium's FrozenLake keeps its map;
-the forms are in ``gym_options``): ``teacher`` None (RL alone), ``"advise"`` or a dict of L, C
-and the reading of inconsistency (``silent`` | ``wrong_advice``); ``hearing`` ``"perfect"``, a
-channel's sentence accuracy, or a microphone and placement for the cached speech path;
-``robot`` ``"symbolic"`` (the task model) or ``"baxter"`` (the simulated Baxter station, one
-action at a time, seconds each). An unknown option, a bad value or any ``reset`` option raises
-``CleanTableError`` naming it. ``TEACHER_ENV_ID`` (``apprentice/CleanTableIRL-v0``) is the same
-env registered with the paper's IRL set-up as its defaults: L = 0.2, C = 0.9, the ``silent``
-reading, heard through the Pro1 microphone at 1 m (cached speech).
-
-**The advice in ``info``**, at reset and after every step, about the observation just returned:
-``heard`` (the instruction class the agent heard, -1 for none), ``heard_confidence``; for
-analysis only, the teacher's intended ``advice`` (-1: silent), ``advice_correct`` (it was an
-optimal action) and ``heard_correct`` (what was heard is the teacher's correct advice); and
-``step``, the observation's step. The env does not act on the advice: the agent decides whether
-to follow it (Algorithm 1 follows a heard instruction when it is afforded, but not for an
-episode's first action; ``gym_teacher.FollowAdvice`` does so through the action mask).
-
-**Keyed randomness.** The teacher and the hearing are the Diagram's cores with its keyed random
-numbers (``counter_rng``): what is said and heard is a pure function of the run's key and the
-observation step. ``reset(seed=s)`` starts a fresh run keyed by ``counter_rng.run_keys(s,
-"gym", [0])`` (the symbolic robot at step 0, a new Baxter station; without a seed, the first
-reset draws the key from ``self.np_random``); a
-``reset()`` without a seed goes on with the run, as the Diagram's learner does with RESET: the
-step counts on (a reset is a command), so every episode of a run hears fresh draws. The same
-seed and the same actions give the same advice and the same hearing.
-
-**Episode limit.** The limit is in the registered spec, ``max_episode_steps=1000``
-(``DEFAULT_MAX_EPISODE_STEPS``; a uniform random walk over afforded actions reaches FINAL in 221
-actions on average, exactly, and takes more than 1000 with probability 0.18 %), so
-``gymnasium.make`` wraps the env in Gymnasium's ``TimeLimit``, tools that read
-``env.spec.max_episode_steps`` see it, and ``gymnasium.make(ENV_ID, max_episode_steps=N)`` sets
-any other limit (``-1``: none). The env itself has no hidden cap: ``CleanTableEnv()`` made
-directly never truncates. ``truncated`` (the limit) is kept apart from ``terminated`` (FINAL):
-a learner must still bootstrap from a truncated episode's last state. When FINAL falls on the
-limit's last step, ``TimeLimit`` sets both flags; ``terminated`` is the one that counts (no
-bootstrap), as everywhere in Gymnasium.
-**Action masks.** ``info["action_mask"]`` (int8, shape (8,)) at reset and after every step, and
-the method ``action_masks()`` (bool, the same values) that sb3-contrib's MaskablePPO looks up
-with ``env.get_wrapper_attr("action_masks")``, which reaches through the wrappers
-``gymnasium.make`` adds (TimeLimit, OrderEnforcing, PassiveEnvChecker): no ``ActionMasker`` of
-the user's is needed. Gymnasium 1.x wrappers do not forward other attributes, so outside
-MaskablePPO call ``env.get_wrapper_attr("action_masks")()`` or read ``info["action_mask"]``.
-In every state but FINAL the mask is 1 exactly where the action is afforded
-(``task_model.AFFORDED``).
-
-**The mask at FINAL allows every action.** Nothing is afforded at FINAL
-(``task_model.AFFORDED[FINAL]`` is all False), but an all-zero mask breaks masked policies: a
-policy that sets masked logits to ``-inf`` gets a softmax of 0/0 = NaN (sb3-contrib itself uses
--1e8, so MaskablePPO would not; hand-written policies often do), and under Gymnasium
-1.x's default ``AutoresetMode.NEXT_STEP`` a vector env returns FINAL as an observation, so the
-policy is evaluated on it and its action is passed to the next ``step``, which resets that
-sub-env and ignores the action. With no affordance to describe, the mask at FINAL says what the
-env accepts there: any action, all eight equally. The masked distribution stays a proper
-(uniform) one and carries no information. The other candidate, the reset state's mask, would
-tie FINAL to START's three actions, structure a learner could fit that has no meaning. A
-learner never needs a FINAL action (no bootstrap from a terminal state). The env raises
-``CleanTableError`` if ``step`` is called on the env itself after FINAL without ``reset``.
-
-**Registration.** Importing this module registers both ids with the entry point string
-``"apprentice.gym_env:CleanTableEnv"``, as Gymnasium's docs describe for a package. So either
-``import apprentice.gym_env`` (or ``gymnasium.register_envs(apprentice.gym_env)``, which keeps
-linters from calling the import unused) and then ``gymnasium.make("apprentice/CleanTable-v0")``,
-or, with no import, Gymnasium's module-prefix form
-``gymnasium.make("apprentice.gym_env:apprentice/CleanTable-v0")``, which imports the module
-first. (``import apprentice`` alone does not register it: the package root is shared by every
-layer, which should not have to import Gymnasium.) The task is deterministic; ``reset(seed=...)``
-seeds ``self.np_random`` as Gymnasium requires, and the teacher's and hearing's keyed draws.
+The options, the ``info`` keys, the keyed randomness, the episode limit, the masks (and why
+FINAL's mask allows every action) and registration are explained in docs/gym_env.md.
 """
 
 from __future__ import annotations

@@ -1,33 +1,19 @@
 """SkillExecutor: the Baxter's skill state machine, a LeafSystem of the one station Diagram.
 
-In the manner of the manipulation course's clutter-clearing ``Planner``: on a new ``command``
-(ActionCommand, one run) its periodic event plans the action (``SkillPlanner``: OMPL for a
-``go`` runs inside the event) and then, event by event, walks the plan's steps. Its outputs:
+On a new ``command`` (ActionCommand, one run) its periodic event plans the action
+(``SkillPlanner``: OMPL for a ``go`` runs inside the event) and then, event by event, walks the
+plan's steps, driving the arm (joint trajectory or tip path through ``DifferentialIK``) and the
+suction cup. It publishes ``observation`` with ``step`` bumped when an action ends;
+``succeeded`` only when the steps ran, the action's effect is there in the plant
+(``skills.effect_failure``) and the estimated state changed, else ``last_failure`` says why.
 
-- ``desired_state``: the arm's desired joint state while it follows a joint trajectory;
-- ``tip_command``: the desired suction-tip pose (and velocity) while it follows a tip path,
-  which ``DifferentialIK`` turns into joint commands;
-- ``arm_mode``: which of the two the arm follows (the switch's selected input);
-- ``suction_on``: the ``SuctionCup``'s switch;
-- ``activity``: the latest action, whether it runs, whether it failed (the face's status);
-- ``busy`` and ``observation``: the estimated task state, ``step`` bumped when an action ends.
-  ``succeeded`` only when the steps ran, the action's effect is there in the plant as the
-  estimator reads it (``skills.effect_failure``: held after a get, standing on the table after a
-  drop, the sponge kept through a clean and the zone clean) and the estimated state changed;
-  otherwise the observation still carries the state the plant is in, with the reason in
-  ``last_failure``.
+``RESET`` teleports the scene, which no system may do to another's state: the executor ends its
+event with a termination status and the driver calls the station's reset on the Context
+(``BaxterStation.handle_termination``). OMPL is seeded for each plan from the run's key and the
+observation's step, so a run replays identically after a Context snapshot and on any worker.
 
-No system advances a Simulator: the learner (or policy driver) sees ``observation`` change and
-decides when to send the next command. ``RESET`` teleports the scene, which no system may do
-to another's state: the executor ends its event with a termination status, the Simulator's
-``AdvanceTo`` returns, and the driver calls the station's reset on the Context and goes on
-(``BaxterStation.handle_termination``).
-
-OMPL's generator is seeded for each plan from the run's key and the observation's step, so a
-run replays identically after a Context snapshot and on any worker. The executor reads the
-plant's state port and does its kinematics on a scratch context (reading body poses from the
-plant's output port would convert every body's transform in Python); its abstract state copies
-cheaply (the plan's steps are immutable and shared between copies).
+The ports, the post-conditions, the episodes and the keyed planning are in
+docs/baxter_station.md (*How an action runs*, *Keyed planning*, *Episodes*).
 """
 
 from __future__ import annotations

@@ -3,25 +3,11 @@
 A plain-Python core (no Drake state): ``plan_action`` turns an action, the estimated task state
 and what stands on the table into the steps the ``SkillExecutor`` walks, or a reason why the
 action cannot be done. It decides nothing from the task model; only the executor's walking of
-the steps (and the physics) decides whether an action takes effect.
+the steps (and the physics) decides whether an action takes effect: ``effect_failure`` reads
+each action's post-condition back from the plant's estimated scene.
 
-- ``go X``: an OMPL joint-space path to the hover pose over X (the held object attached, the
-  objects on the table as obstacles). Fails if the hand is already there or no path is found.
-- ``get O``: the tip straight down over the current spot to just above the top of whatever
-  stands there (or O's grasp height), suction on, a check that the cup holds O, straight back
-  up. Fails with a busy suction cup, or when the cup did not seal on O.
-- ``drop O``: only O's own places (the sponge's is home, the cup's the two zones); down until
-  O is just above the table, suction off, back up.
-- ``clean``: with the sponge over a zone the cup does not stand on: down to the zone's first
-  stroke, press until the sponge pushes on the table with ``press_force``, then wiping strokes
-  at that depth that cover the zone, then back up.
-
-An action whose steps ran has succeeded only when its effect happened, read back from the
-plant by the estimator (``effect_failure``): after a ``go`` the hand is at X and still holds
-what it held; after a ``get`` the cup holds O, lifted; after a ``drop`` the cup holds nothing
-and O stands still and upright on the table at the spot; through a ``clean`` the sponge stays in
-the cup (the executor watches it at every period of the press and the strokes) and afterwards
-the zone is clean.
+What ``go``, ``get``, ``drop`` and ``clean`` do, when each fails and each post-condition are in
+docs/baxter_station.md (*How an action runs*).
 """
 
 from __future__ import annotations

@@ -2,33 +2,17 @@
 
 The hold itself is Drake's: one weld constraint per object between the cup's lip and the
 object's grasp face (``diagrams/baxter_plant.py``), off until the cup seals. A constraint's
-active status is a parameter of the plant's Context, which no system may set, and the object's
-mass is one too, which no other system can read. So the cup decides in two halves:
+active status and the object's mass are parameters of the plant's Context, which no system may
+set, so the cup decides in two halves: its periodic publish event (every ``suction_period``)
+ends ``AdvanceTo`` with a termination status when there is something to decide, and the code
+that owns the Simulator calls ``apply`` (through ``BaxterStation.handle_termination``), which
+seals, checks the hold, or lets go, and switches the welds to match.
 
-- its periodic publish event (every ``suction_period``) ends ``AdvanceTo`` with a termination
-  status whenever there is something to decide: switched on and able to seal, or holding;
-- the code that owns the Simulator then calls ``apply`` (through
-  ``BaxterStation.handle_termination``) on the Context, which seals, checks the hold, or lets
-  go, and switches the welds to match; the simulation goes on from the same instant.
-
-Bounded as a real cup is:
-
-- **seal**: switched on, the cup takes hold of an object only when its lip is within
-  ``suction_range`` above the object's grasp face (the face's normal gap), within
-  ``suction_tolerance`` of the face's centre sideways, and its axis within
-  ``SUCTION_SEAL_ANGLE`` of the face's normal. Anywhere else it does nothing: it lifts nothing
-  from afar. Sealed, the weld pulls the face flat onto the lip.
-- **capacity**: the lip pulls with at most the vacuum times its area (``suction_pull``) and
-  resists a moment of at most that times its radius. At each check the cup computes what the
-  hold must supply: the force m (a - g) and the moment about the grasp point that the object's
-  mass, centre of mass and rotational inertia (read from the plant's Context) need for the
-  acceleration the object had since the last check (its velocity's change); when either
-  exceeds what the lip can pull, the seal breaks and the weld goes off.
-  A cup whose seal broke seals on nothing more until it is switched off and on again (its
-  vacuum is lost).
-- **release**: switched off, it lets go at the next check.
-
-Output ``held``: the index in ``names`` of the object held, or -1.
+Bounded as a real cup is: it seals only on a grasp face within reach and square to it, holds
+while the force and moment the object's motion needs stay within vacuum times lip area (and
+that times its radius), and once its seal broke seals on nothing until switched off and on.
+Output ``held``: the index in ``names`` of the object held, or -1. The seal, capacity and
+release rules with their figures are in docs/baxter_station.md (*Suction by Drake's weld*).
 """
 
 from __future__ import annotations

@@ -3,27 +3,14 @@
 ``TeachingSession`` builds the learning Diagram with ``teacher.kind: human`` (the learner, the
 affordance predictor and the robot as in every experiment; a ``HumanTeacher`` in the teacher's
 and the hearing's place), runs it until every episode is done or the person stops, and keeps
-a study's records in its folder, each row written and flushed as its event happens (so a
-killed session keeps everything up to its last row, and a tool can follow a session live):
+a study's records in its folder (``session.json``, ``decisions.csv``, ``advice.csv``,
+``events.csv``, the heard WAV files, the Q-tables, and the run folder's usual files), each row
+written and flushed as its event happens, so a killed session keeps everything up to its last
+row and a tool can follow a session live. Times in the CSV files are seconds since the session
+opened its folder (``started_at``), on a monotonic clock.
 
-- ``session.json``: participant, wall-clock start (ISO 8601 with zone), software version and
-  git commit, the config's SHA-256, robot, channels, pace, episodes, seed;
-- ``decisions.csv``: one row per decision the robot took, advised or not
-  (``DecisionRecord.FIELDS``);
-- ``advice.csv``: one row per piece of advice, written when its fate is known
-  (``AdviceRecord.FIELDS``);
-- ``events.csv``: ``at,event,detail`` (start, page_connected, pause, resume, go_on, stop,
-  interrupt, channel_error, episode_end, error, end);
-- ``heard/``: every WAV file heard, as ``advice_NNNN_<name>``; ``qtables/episode_NNNN.npy``:
-  the learner's (46, 8) Q-table after each finished episode;
-- ``episodes.csv`` (``setup,run,episode,actions,reward`` as ``apprentice reproduce`` writes
-  it, set-up ``teach``), ``qtable.npz`` (the newest Q-table, as ``reproduce``'s
-  ``qtables.npz`` holds them, under the key ``teach``), ``actions_per_episode.png``,
-  ``config.yaml`` and ``command.txt`` (``apprentice.results.RunFolder``).
-
-Times in the CSV files are seconds since the session opened its folder (``started_at``), on a
-monotonic clock. The README's teaching section documents every column and the rule that binds
-advice to decisions.
+What each record holds is in docs/teaching.md (*The session and its records*); the README's
+teaching section documents every column and the rule that binds advice to decisions.
 """
 
 from __future__ import annotations

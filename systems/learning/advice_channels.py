@@ -1,29 +1,16 @@
 """The channels through which a person advises the ``HumanTeacher``.
 
-- the teaching page (``teaching_page.TeachingPage``): buttons and shortcut keys, in a browser;
-- ``KeyboardChannel``: lines typed in the terminal (any byte stream), in free words, through an
-  understanding of instructions; a line that is exactly "pause", "resume", "stop", "go on" or
-  "start" is that control;
-- ``WavFolderChannel``: WAV files that appear in a folder, each one utterance, through the same
-  understanding (its audio path);
-- ``MicrophoneChannel``: a live microphone through ``sounddevice`` (optional): utterances cut
-  from the stream by their energy, then understood like the WAV files;
-- ``ScriptedPerson``: a program that knows the task and advises a shortest-path action at once
-  at every decision open for advice; ``DelayedPerson``: the same advice given a reaction time
-  after the decision is shown, as a person would (tests, benchmarks).
+The teaching page (``teaching_page.TeachingPage``), ``KeyboardChannel`` (typed lines),
+``WavFolderChannel`` (WAV files in a folder), ``MicrophoneChannel`` (a live microphone through
+``sounddevice``, optional), and the programs ``ScriptedPerson`` and ``DelayedPerson`` (tests,
+benchmarks). What a channel accepts is bounded (``MAX_LINE_BYTES``, ``MAX_UTTERANCE_SECONDS``,
+``MAX_WAV_BYTES``, ``RATE`` through ``RateLimit``), so that no input can stall the robot or
+fill the disk; what is beyond is refused and listening goes on.
 
-What a channel accepts is bounded, so that no input can stall the robot or fill the disk: a
-typed line is at most ``MAX_LINE_BYTES`` and UTF-8, a WAV file at most ``MAX_UTTERANCE_SECONDS``
-by its header and ``MAX_WAV_BYTES`` on disk, and each channel passes on at most ``RATE`` pieces
-of advice a second (``RateLimit``); what is beyond is refused, one line each or one line for a
-flood, and listening goes on.
-
-The understanding is passed in (an object with ``understand_text(text)`` and
-``understand_audio(samples, sample_rate)``, both returning something with ``action``,
-``confidence``, ``reason`` and ``text``, and for audio optionally ``nbest``), so this module
-does not depend on the speech path. Channels that block on input (a terminal line, a folder to
-decode, a sound device) read in a daemon thread and hand what they understood to ``poll``
-through a bounded queue.
+The understanding is passed in (``understand_text``, ``understand_audio``), so this module
+does not depend on the speech path; channels that block on input read in a daemon thread and
+hand what they understood to ``poll`` through a bounded queue. Each channel, the bounds and the
+understanding's interface are in docs/teaching.md (*The channels*).
 """
 
 from __future__ import annotations

@@ -3,37 +3,17 @@
 The system's output is the hearing's message, ``HeardInstruction`` on port "heard", so the
 ``Learner`` is unchanged: advice the learner hears about its current observation replaces its
 own choice when it is afforded (Algorithm 1, lines 19-24). The person speaks through channels
-(``advice_channels``, ``teaching_page``): buttons and shortcut keys in the teaching page, a line
-typed in the terminal, WAV files appearing in a folder, a microphone. A channel turns what the
-person did into a ``HumanAdvice``: the class understood (or ``NO_ACTION`` with a reason) and a
-confidence, stamped with the time it was given.
+(``advice_channels``, ``teaching_page``); a channel turns what the person did into a
+``HumanAdvice``: the class understood (or ``NO_ACTION`` with a reason) and a confidence,
+stamped with the time it was given.
 
-Decisions. Every action the robot takes is a decision with an id (1, 2, ... over the session),
-shown to the person (page and terminal) at ``shown_at`` and taken at ``decided_at``. The first
-action of an episode is the learner's own (Algorithm 1 takes no advice for it): it is shown and
-taken at once. At every other decision the robot waits ``pace`` seconds for advice (a countdown
-on the page), or with ``pace = "until_advised"`` until advice comes or the person presses "go
-on". An instruction understood ends the wait, after ``correction`` seconds more (0.5 s) for a
-click or key press, so that a quick correction still counts. "pause" holds the robot before
-its next decision until "resume" (the countdown starts again); "stop" ends the session.
-
-The rule that binds advice to a decision (``TeachingDesk``):
-
-1. A piece of advice is *for* the decision on show at the time it was given, less
-   ``PERCEPTION_SECONDS`` (no one reacts to a new state sooner) (``for_decision``).
-2. Advice for the decision on show, before the robot takes it, is applied to it; a second
-   instruction for the same decision replaces the first (fate ``replaced``, naming the newer).
-3. Advice for a decision already taken is *late*. It is applied to the next decision only when
-   that decision is in the same state (the robot's action failed, or changed nothing the person
-   could see), and never across an episode's end; otherwise its fate is ``late`` and it is
-   applied to nothing.
-4. The fate of advice applied to a decision is ``followed`` when the learner did the advised
-   action, ``impossible`` when it was not afforded there (the learner then chooses its own).
-   Input that is no instruction is ``not_understood``; input refused before understanding (too
-   long, not text, not a WAV of an utterance, more than the channel's rate) is ``refused``.
-
-What happens is kept by a ``SessionRecords`` (decision rows, advice rows, events; the session
-folder writes them as CSV, ``apprentice.teaching``).
+Every action the robot takes is a decision with an id, shown to the person; the robot waits
+``pace`` seconds (or until advised) for advice at every decision but an episode's first. The
+``TeachingDesk`` binds each piece of advice to the decision on show when it was given, less
+``PERCEPTION_SECONDS``, and gives it a fate (followed, impossible, replaced, late, not
+understood, refused). What happens is kept by a ``SessionRecords`` (the session folder writes
+it as CSV, ``apprentice.teaching``). The decisions, the pause/stop controls and the binding rule
+in full are in docs/teaching.md (*The human teacher*).
 """
 
 from __future__ import annotations

@@ -24,35 +24,12 @@ HOME_MARGIN = 0.05
 class BaxterStationConfig:
     """The table, the objects and the motion settings of the physical robot.
 
-    ``time_step``: the discrete plant's step (s); SAP is stable at a few ms with our gains.
-    ``table_top_z``: height of the table top. ``table_center``: (x, y) of the centre of the
-    table top (0.5 m x 1.1 m, models/scene/table.sdf).
-    ``home``/``left_zone``/``right_zone``: (x, y) of the spots.
-    ``zone_size``: side of a square zone's dirty patch; ``dirt_cells``: dirt cells along a side.
-    ``clean_fraction``: a zone counts as clean when at least this share of its dirt is wiped.
-    ``hover_height``: suction-tip height above the table top when the hand is "at" a spot.
-    ``planner``/``planning_timeout``: OMPL planner and its time limit (s) per ``go``.
-    ``speed_fraction``: share of the joint velocity limits used by planned motions.
-    ``cartesian_speed``: tip speed (m/s) of approach, retreat and wiping strokes.
-    ``suction_tolerance``: how far (m) sideways from an object's grasp point the tip may be for
-    the cup to seal on its top face; ``suction_range``: how far (m) above the face the cup
-    still takes hold (the seal angle is the model's, ``models/drake_models.py``).
-    ``suction_vacuum`` (Pa below ambient) and ``suction_lip_radius`` (m): the cup's pull is the
-    vacuum times the lip's area (``suction_pull`` in ``models/drake_models.py``; 30 kPa on a
-    20 mm lip: 37.7 N), its moment that times the radius. ``suction_period``: how often (s)
-    the cup checks whether it seals, lets go, or can no longer hold what it holds.
-    ``executor_period``, ``diff_ik_period``, ``dirt_period``: how often (s) the skill executor
-    walks its steps, the differential IK solves its QP and the dirt is rubbed. Periods that are
-    whole numbers of ``time_step`` put every event on a plant step (others add Simulator
-    steps of their own).
-    ``wipe_force``/``wipe_speed``/``wipe_time``: a dirt cell is wiped when it lies under the
-    sponge while the sponge presses on the table with at least ``wipe_force`` (N) and slides at
-    least ``wipe_speed`` (m/s), for ``wipe_time`` (s) in all.
-    ``press_force``: the normal force (N) ``clean`` presses the sponge down with before its
-    strokes; ``press_depth``: how far (m) below the sponge's resting height the tip may go
-    looking for that force before ``clean`` gives up. ``poll_period``: how often (s) the
-    learner looks for a new observation. ``realtime_rate``: 0 runs the physics as fast as it
-    goes, 1 in real time.
+    Positions are (x, y) in the world frame (the table, the spots home, left and right zone),
+    with the zones' dirt grid, the planner and its speeds, the suction cup's reach and pull, the
+    periods of the executor, the differential IK, the dirt and the cup, the wiping thresholds
+    and the press of ``clean``, the learner's poll period and the real-time rate. Periods that
+    are whole numbers of ``time_step`` put every event on a plant step. What each field means,
+    with its unit: docs/baxter_station.md (*Settings*).
     """
 
     time_step: float = 0.004

@@ -1,26 +1,20 @@
 """The Baxter station: one Diagram with the physics, the skills and the arm's controllers.
 
-``MakeBaxterStation`` builds a ``BaxterStation`` (a Diagram, named "baxter_station"):
+``MakeBaxterStation`` builds a ``BaxterStation`` (a Diagram, named "baxter_station"): the plant
+with its PD control and gravity compensation (``baxter_plant.py``), the ``SkillExecutor``, the
+``DifferentialIK`` and the switch between them, the ``SuctionCup``, the ``DirtWiper``, the
+``TaskStateEstimator`` and, given a Meshcat, a ``MeshcatVisualizer``; with the robot interface
+of ``SymbolicTable``: input ``command``, outputs ``observation`` and ``busy``. It goes into the
+learning Diagram whole (``AddBaxterRobot``), so one Simulator advances the learner and the
+physics on one clock.
 
-    plant + SceneGraph, gravity compensation, implicit PD joint control  (baxter_plant.py)
-    SkillExecutor --desired_state--------------------> switch --desired_state--> plant
-                  --tip_command--> DifferentialIK ---> switch
-                  --arm_mode-----------------------> switch, DifferentialIK (its gate)
-                  --suction_on--> SuctionCup (asks for its welds, below)
-    plant state --> SuctionCup, DirtWiper, TaskStateEstimator, SkillExecutor, DifferentialIK
-    plant contact results --> DirtWiper --wiped_fraction--> TaskStateEstimator --task_state-->
-    SkillExecutor; DirtWiper --press_force--> SkillExecutor; SuctionCup --held--> SkillExecutor
-    (given a Meshcat) MeshcatVisualizer
-
-with the robot interface of ``SymbolicTable``: input ``command``, outputs ``observation`` and
-``busy``. It goes into the learning Diagram whole (``AddBaxterRobot``), so one Simulator
-advances the learner and the physics on one clock. Two things no system can do inside it:
-``RESET`` (the scene is teleported) and switching the suction cup's weld constraints (a
-parameter of the plant's Context). For either, a system ends its event with a termination
-status, ``AdvanceTo`` returns, and whoever owns the Simulator calls ``handle_termination`` on
-the Context and goes on (``BaxterDriver`` does, as do ``SimulateUntilDone`` and
-``SimulatePolicy``, through ``AdvanceUntilDone``, which also calls it once before the first
-step so that a new Context's welds are put in order).
+Two things no system can do inside it: ``RESET`` (the scene is teleported) and switching the
+suction cup's weld constraints (a parameter of the plant's Context). For either, a system ends
+its event with a termination status, ``AdvanceTo`` returns, and whoever owns the Simulator calls
+``handle_termination`` on the Context and goes on (``BaxterDriver``, and ``AdvanceUntilDone``
+for ``SimulateUntilDone`` and ``SimulatePolicy``, which also calls it once before the first
+step so that a new Context's welds are put in order). The wiring drawn port by port:
+docs/baxter_station.md (*The one Diagram*).
 """
 
 import numpy as np

@@ -1,24 +1,17 @@
 """``Learner``: a tabular learner over afforded actions (the paper's Algorithm 1) as a Drake
 LeafSystem, with any learning rule.
 
-The one place of the learner's protocol in a Diagram: it wraps ``sarsa.decide_fresh`` (after
-``sarsa.fresh_runs``, so the affordances and the heard instruction are evaluated only when
-some run has a fresh observation) with a ``learning_rules.LearningRule`` (SARSA by default). A
-periodic unrestricted update (at mid-period, after the robot has executed at offset 0) acts on
-every run whose observation is newer than the last one it acted upon, reading the affordances
-and the heard instruction that belong to that observation. Its abstract state is the
-``SarsaState`` (Q-tables and episode records of all its runs); the output "command" is the
-newest command per run, and the vector output "episode_results" the episodes so far (for
-Drake's ``LogVectorOutput``). With ``ends_simulation`` (the default), the update that ends the
-last episode of the last run also ends the simulation (``EventStatus.ReachedTermination``), so
-``AdvanceTo`` returns there without a per-step check by the caller. ``AdvanceTo`` then returns
-before the rest of that step (its integration and the publish events at its end): a Diagram
-whose other systems must see that step (a person's teaching session, whose desk logs the end of
-the episode) turns it off and stops by a monitor.
+The one place of the learner's protocol in a Diagram: it wraps ``sarsa.decide_fresh`` with a
+``learning_rules.LearningRule`` (SARSA by default). A periodic unrestricted update (at
+mid-period, after the robot has executed at offset 0) acts on every run whose observation is
+newer than the last one it acted upon. Its abstract state is the ``SarsaState``; the output
+"command" is the newest command per run, and "episode_results" the episodes so far. With
+``ends_simulation`` (the default), the update that ends the last episode of the last run also
+ends the simulation. At its first decision it checks what its inputs carry and says which port
+is wrong (``diagrams.wiring.CheckWiring`` checks the same when the Diagram is built).
 
-At its first decision the learner checks what its inputs carry (connected, the right message,
-a batch of its runs) and says which port is wrong; ``diagrams.wiring.CheckWiring`` checks the
-same when the Diagram is built, naming the system at the other end too.
+Why the update sits at mid-period, what ending the simulation skips and when to turn it off:
+docs/learning_rules.md (*The ``Learner`` system*).
 """
 
 from __future__ import annotations

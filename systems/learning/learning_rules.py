@@ -1,31 +1,17 @@
 """Learning rules: the small plain-Python cores a learner's protocol calls to choose and to learn.
 
-The protocol (``sarsa.decide_fresh``: act once per fresh observation, follow heard advice,
-number the commands, RESET after a terminal state, record episodes) is the same for every rule.
-A rule decides two things, vectorised over the runs that have a fresh observation:
+The protocol (``sarsa.decide_fresh``) is the same for every rule. A rule decides two things,
+vectorised over the runs that have a fresh observation: ``choose``, the learner's own choice a'
+among the afforded actions (epsilon-greedy by default; heard advice then replaces it, for every
+rule), and ``next_value``, the V(s') the one-step update Q(s, a) += alpha (r + gamma V(s') -
+Q(s, a)) bootstraps on (V = 0 at a terminal observation, whatever the rule). The rules here are
+``Sarsa`` (the paper's Algorithm 1), ``QLearning`` and ``ExpectedSarsa``.
 
-- ``choose``: the learner's own choice a' among the afforded actions of s' (the behaviour
-  policy; by default epsilon-greedy, ties broken at random). Heard advice, where afforded, then
-  replaces it (the protocol does that, for every rule).
-- ``next_value``: the value V(s') of the next state that the one-step update bootstraps on,
-  Q(s, a) += alpha (r + gamma V(s') - Q(s, a)); at a terminal observation the protocol uses
-  V = 0 (Q(s, a) += alpha (r - Q(s, a))), whatever the rule.
-
-The rules here:
-
-- ``Sarsa`` (the paper's Algorithm 1): V(s') = Q(s', a'), the action actually taken next
-  (advice included), so the learner learns the value of what it does;
-- ``QLearning``: V(s') = max over afforded a of Q(s', a), the greedy policy's value, whatever
-  the learner does next;
-- ``ExpectedSarsa``: V(s') = the expectation of Q(s', .) under the learner's own epsilon-greedy
-  policy over the afforded actions (exploration rate epsilon, ties among the best shared).
-
-A rule of your own is one subclass of ``LearningRule`` overriding ``next_value`` (and, for
-another behaviour policy, ``choose``), registered under a name with ``register_learning_rule``
-so that ``learner.algorithm`` can name it; or an instance given to ``Learner(rule=...)``. A
-rule must be a pure function of its arguments (the protocol calls it once per decision period),
-and a ``choose`` of your own draws its random numbers from ``counter_rng`` with the run keys
-and observation steps it is given, so that results stay independent of batching and workers.
+A rule of your own subclasses ``LearningRule``, registered with ``register_learning_rule`` so
+that ``learner.algorithm`` can name it, or is given to ``Learner(rule=...)``; it must be a pure
+function of its arguments and draw its random numbers from ``counter_rng`` with the run keys and
+observation steps it is given. Each rule's V(s') and the contract in full:
+docs/learning_rules.md.
 """
 
 from __future__ import annotations

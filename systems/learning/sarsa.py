@@ -7,22 +7,11 @@ the two give identical episodes for the same seed. What every learner does lives
 learning rule decides (its choice a' and the value V(s') it bootstraps on) is the rule's, a
 ``learning_rules.LearningRule`` (SARSA, the paper's Algorithm 1, by default).
 
-Per fresh observation of a run (Algorithm 1, for SARSA):
-
-- episode start: choose a_0 among the afforded actions (lines 1-8; the teacher does not
-  advise the first action);
-- terminal observation: Q(s, a) += alpha (r - Q(s, a)), record the episode, command RESET;
-- otherwise: choose a' among the afforded actions (lines 12-18); if an instruction was heard
-  for this observation (its ``step`` is the observation's) and it is afforded, it replaces a'
-  (lines 19-24); then Q(s, a) += alpha (r + gamma V(s') - Q(s, a)) (line 25; SARSA's
-  V(s') = Q(s', a')).
-
-Every command a run is sent (an action or RESET) gets the next sequence number, so the robot
-carries it out exactly once. The rules choose epsilon-greedily by default: with probability
-epsilon a uniformly random afforded action, else a greedy one, ties broken uniformly at random
-(Q starts at zero, so the first episode is a random afforded walk). An episode that reaches
-``max_actions`` is truncated: recorded with reward 0 and reset without a terminal update
-(truncation is not termination).
+Per fresh observation a run starts an episode, ends one at a terminal observation (update,
+record, RESET) or at ``max_actions`` (truncated: recorded with reward 0, no terminal update),
+or chooses a', lets afforded heard advice replace it and updates Q(s, a). Every command gets the
+run's next sequence number, so the robot carries it out exactly once. The step by step rule,
+with Algorithm 1's line numbers and the default epsilon-greedy choice: docs/learning_rules.md.
 """
 
 from __future__ import annotations

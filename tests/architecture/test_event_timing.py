@@ -8,27 +8,19 @@ import dataclasses
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
 
 from apprentice.diagrams import cleaning_diagram
 from apprentice.diagrams.config import load_config
-from apprentice.diagrams.run_until import AdvanceUntilDone
 from apprentice.systems.learning.learner import Learner
 
 
 def _learn(cleaning):
     """(learner state, simulated time at the end) of one Diagram run to the end."""
-    simulator = Simulator(cleaning.diagram)
-    learner = cleaning.learner
-    AdvanceUntilDone(
-        simulator,
-        learner,
-        lambda context: learner.learner_state(context).all_done(),
-        cleaning.time_bound,
-        ends_itself=True,
+    times = [0.0]
+    state = cleaning_diagram.SimulateUntilDone(
+        cleaning, on_step=lambda context: times.append(context.get_time())
     )
-    context = simulator.get_context()
-    return learner.learner_state(learner.GetMyContextFromRoot(context)), context.get_time()
+    return state, times[-1]
 
 
 @pytest.mark.parametrize("setup", ["rl", "irl_pro1_1m"])

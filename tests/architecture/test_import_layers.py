@@ -12,31 +12,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from package_sources import ROOT, package_modules
 
-ROOT = Path(__file__).resolve().parents[2]
-PACKAGE_DIRS = {
-    "apprentice": ROOT / "apprentice",
-    "apprentice.systems": ROOT / "systems",
-    "apprentice.diagrams": ROOT / "diagrams",
-    "apprentice.models": ROOT / "models",
-}
 DOMAINS = ("learning", "affordance", "speech", "baxter")
 DYNAMIC_IMPORTERS = ("import_module", "__import__")
-
-
-def module_files() -> dict[str, Path]:
-    """Every module of the package by its dotted name."""
-    modules = {}
-    for package, folder in PACKAGE_DIRS.items():
-        for path in folder.rglob("*.py"):
-            parts = path.relative_to(folder).with_suffix("").parts
-            if parts[-1] == "__init__":
-                parts = parts[:-1]
-            name = ".".join((package, *parts))
-            if package == "apprentice" and parts and parts[0] in ("systems", "diagrams", "models"):
-                continue
-            modules[name] = path
-    return modules
 
 
 def package_of(module: str, path: Path) -> str:
@@ -165,7 +144,7 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
     return None
 
 
-MODULES = module_files()
+MODULES = package_modules()
 GRAPH = import_graph(MODULES)
 
 

@@ -17,22 +17,13 @@ import typing
 from pathlib import Path
 
 from apprentice.systems.errors import UsageError
-from apprentice.systems.learning.human_teacher import DecisionRecord
+from apprentice.systems.learning.human_teacher import AdviceRecord, DecisionRecord
 from apprentice.systems.task.task_model import ACTIONS, NUM_STATES
 
 DECISION_COLUMNS = DecisionRecord.FIELDS
 """The decision columns, as the session writes them."""
-ADVICE_COLUMNS = (
-    "advice",
-    "arrived_at",
-    "channel",
-    "said",
-    "understood",
-    "confidence",
-    "for_decision",
-    "applied_to",
-    "fate",
-    "reaction_time",
+ADVICE_COLUMNS = tuple(
+    column for column in AdviceRecord.FIELDS if column not in ("nbest", "detail")
 )
 """The advice columns read (the file has more: nbest, detail)."""
 
